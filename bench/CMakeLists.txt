@@ -1,0 +1,1 @@
+# Benchmarks: Google Benchmark kernels and end-to-end drivers that print figures.

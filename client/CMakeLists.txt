@@ -1,0 +1,1 @@
+# The `cmaps` command-line tool.

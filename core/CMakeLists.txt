@@ -1,0 +1,9 @@
+# The cmaps core library: one static library per area, each with alias cmaps::<area>.
+# No gRPC or protobuf here: core is shared by the CLI and the server.
+add_subdirectory(src/mesh)
+add_subdirectory(src/shape)
+add_subdirectory(src/collection)
+add_subdirectory(src/eval)
+add_subdirectory(src/store)
+add_subdirectory(src/maps)
+add_subdirectory(src/sync)

@@ -1,0 +1,1 @@
+# cmaps::collection (filled in by the collection area)

@@ -1,0 +1,1 @@
+# cmaps::eval (filled in by the eval area)

@@ -1,0 +1,1 @@
+# cmaps::maps (filled in by the maps area)

@@ -1,0 +1,1 @@
+# cmaps::shape (filled in by the shape area)

@@ -1,0 +1,1 @@
+# cmaps::store (filled in by the store area)

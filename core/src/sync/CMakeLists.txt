@@ -1,0 +1,1 @@
+# cmaps::sync (filled in by the sync area)
