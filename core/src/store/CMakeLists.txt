@@ -1,1 +1,3 @@
-# cmaps::store (filled in by the store area)
+cmaps_cc_library(NAME store
+  SRCS snapshot_file.cc
+  DEPS absl::status absl::statusor absl::strings)
