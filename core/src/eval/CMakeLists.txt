@@ -1,1 +1,11 @@
-# cmaps::eval (filled in by the eval area)
+# cmaps::eval: ground truth I/O, map errors against it, summaries and curve plots.
+cmaps_cc_library(NAME eval
+  SRCS
+    ground_truth.cc
+    side_labels.cc
+    map_evaluation.cc
+    error_summary.cc
+    curve_plot.cc
+    internal/text_file.cc
+  DEPS Eigen3::Eigen absl::status absl::statusor absl::strings absl::str_format
+       absl::flat_hash_map)

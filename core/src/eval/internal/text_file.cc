@@ -1,0 +1,91 @@
+#include "eval/internal/text_file.h"
+
+#include <cstdio>
+#include <fstream>
+#include <system_error>
+
+#include "absl/strings/ascii.h"
+#include "absl/strings/escaping.h"
+#include "absl/strings/numbers.h"
+#include "absl/strings/str_cat.h"
+
+namespace cmaps::eval_internal {
+
+absl::StatusOr<std::string> ReadTextFile(const std::filesystem::path& path) {
+  std::error_code error;
+  if (!std::filesystem::is_regular_file(path, error)) {
+    return absl::NotFoundError(absl::StrCat("no such file: ", path.string()));
+  }
+  const std::uintmax_t size = std::filesystem::file_size(path, error);
+  if (error) {
+    return absl::UnavailableError(
+        absl::StrCat("cannot stat ", path.string(), ": ", error.message()));
+  }
+  if (size > kMaxTextFileBytes) {
+    return absl::ResourceExhaustedError(absl::StrCat(
+        path.string(), " is ", size, " bytes, over the limit of ", kMaxTextFileBytes));
+  }
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return absl::UnavailableError(absl::StrCat("cannot open ", path.string()));
+  std::string text(static_cast<size_t>(size), '\0');
+  in.read(text.data(), static_cast<std::streamsize>(size));
+  text.resize(static_cast<size_t>(in.gcount()));
+  if (in.bad()) return absl::DataLossError(absl::StrCat("failed reading ", path.string()));
+  return text;
+}
+
+absl::StatusOr<std::vector<long long>> ParseIntegerLines(
+    absl::string_view text, const std::filesystem::path& path) {
+  std::vector<long long> values;
+  int first_blank_line = 0;  // 1-based line of a blank line not yet followed by a value
+  int line_number = 0;
+  size_t begin = 0;
+  while (begin < text.size()) {
+    size_t end = text.find('\n', begin);
+    if (end == absl::string_view::npos) end = text.size();
+    const absl::string_view line = absl::StripAsciiWhitespace(text.substr(begin, end - begin));
+    begin = end + 1;
+    ++line_number;
+    if (line.empty()) {
+      if (first_blank_line == 0) first_blank_line = line_number;
+      continue;
+    }
+    if (first_blank_line != 0) {
+      return absl::InvalidArgumentError(
+          absl::StrCat(path.string(), ":", first_blank_line,
+                       ": blank line between entries (line k is template point k)"));
+    }
+    long long value = 0;
+    if (!absl::SimpleAtoi(line, &value)) {
+      return absl::InvalidArgumentError(absl::StrCat(
+          path.string(), ":", line_number, ": expected one integer, got \"",
+          absl::CEscape(line.substr(0, 40)), line.size() > 40 ? "...\"" : "\""));
+    }
+    values.push_back(value);
+  }
+  return values;
+}
+
+absl::Status WriteTextFileAtomically(const std::filesystem::path& path,
+                                     absl::string_view contents) {
+  const std::filesystem::path temp = path.string() + ".tmp";
+  std::FILE* file = std::fopen(temp.c_str(), "wb");
+  if (file == nullptr) {
+    return absl::UnavailableError(absl::StrCat("cannot write ", temp.string()));
+  }
+  const size_t written = std::fwrite(contents.data(), 1, contents.size(), file);
+  const bool ok = written == contents.size() && std::ferror(file) == 0;
+  if (std::fclose(file) != 0 || !ok) {
+    std::filesystem::remove(temp);
+    return absl::DataLossError(absl::StrCat("failed writing ", path.string()));
+  }
+  std::error_code error;
+  std::filesystem::rename(temp, path, error);
+  if (error) {
+    return absl::UnavailableError(
+        absl::StrCat("cannot rename into ", path.string(), ": ", error.message()));
+  }
+  return absl::OkStatus();
+}
+
+}  // namespace cmaps::eval_internal

@@ -1,0 +1,36 @@
+// Private helpers for the small line-oriented text formats of the benchmarks (.vts
+// vertex lists, .labels side labels): bounded whole-file reads, line splitting and
+// atomic writes.
+#ifndef CMAPS_EVAL_INTERNAL_TEXT_FILE_H_
+#define CMAPS_EVAL_INTERNAL_TEXT_FILE_H_
+
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include "absl/strings/string_view.h"
+#include <vector>
+
+#include "absl/status/status.h"
+#include "absl/status/statusor.h"
+
+namespace cmaps::eval_internal {
+
+// Refuse text files larger than this: a 5000-line .vts is 25 KB.
+inline constexpr std::uintmax_t kMaxTextFileBytes = std::uintmax_t{1} << 30;
+
+// The whole file; NotFound when missing, ResourceExhausted when over the limit.
+absl::StatusOr<std::string> ReadTextFile(const std::filesystem::path& path);
+
+// One integer per line, blanks around it allowed. Returns the values; trailing blank
+// lines are dropped, a blank line before the last value is an error. Errors are
+// InvalidArgument "<path>:<line>: <what>".
+absl::StatusOr<std::vector<long long>> ParseIntegerLines(
+    absl::string_view text, const std::filesystem::path& path);
+
+// Writes `contents` to `path` through `path`.tmp and a rename.
+absl::Status WriteTextFileAtomically(const std::filesystem::path& path,
+                                     absl::string_view contents);
+
+}  // namespace cmaps::eval_internal
+
+#endif  // CMAPS_EVAL_INTERNAL_TEXT_FILE_H_
