@@ -1,3 +1,16 @@
+# cmaps::mesh: triangle meshes, their loading (own strict readers, see mesh_io.h for why
+# not OpenMesh's) and validation.
 cmaps_cc_library(NAME mesh
-  SRCS triangle_mesh.cc off_writer.cc
-  DEPS Eigen3::Eigen absl::status absl::statusor absl::strings OpenMeshCore)
+  SRCS
+    triangle_mesh.cc
+    off_writer.cc
+    mesh_io.cc
+    mesh_validation.cc
+    internal/text_scanner.cc
+    internal/mesh_builder.cc
+    internal/off_reader.cc
+    internal/ply_reader.cc
+    internal/obj_reader.cc
+    internal/stl_reader.cc
+  DEPS Eigen3::Eigen absl::status absl::statusor absl::strings absl::str_format
+    absl::span absl::flat_hash_map OpenMeshCore)

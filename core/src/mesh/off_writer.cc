@@ -19,7 +19,8 @@ absl::Status WriteOff(const TriangleMesh& mesh, const std::filesystem::path& pat
                  mesh.vertices(v, 2));
   }
   for (int f = 0; f < mesh.num_faces(); ++f) {
-    std::fprintf(file, "3 %d %d %d\n", mesh.faces(f, 0), mesh.faces(f, 1), mesh.faces(f, 2));
+    std::fprintf(file, "3 %d %d %d\n", mesh.faces(f, 0), mesh.faces(f, 1),
+                 mesh.faces(f, 2));
   }
   const bool ok = std::ferror(file) == 0;
   if (std::fclose(file) != 0 || !ok) {

@@ -1,0 +1,144 @@
+#include "cmaps/mesh/mesh_io.h"
+
+#include <cstdio>
+#include <limits>
+#include <string>
+#include <system_error>
+#include <utility>
+
+#include "absl/strings/ascii.h"
+#include "absl/strings/str_cat.h"
+#include "mesh/internal/mesh_builder.h"
+#include "mesh/internal/obj_reader.h"
+#include "mesh/internal/off_reader.h"
+#include "mesh/internal/ply_reader.h"
+#include "mesh/internal/stl_reader.h"
+#include "mesh/internal/validation.h"
+
+namespace cmaps {
+namespace {
+
+using ReaderFn = absl::Status (*)(absl::string_view, mesh_internal::MeshBuilder*);
+
+// The reader for a file name's extension (case-insensitive), or null.
+ReaderFn ReaderFor(const std::filesystem::path& name) {
+  const std::string ext = absl::AsciiStrToLower(name.extension().string());
+  if (ext == ".off") return &mesh_internal::ReadOff;
+  if (ext == ".ply") return &mesh_internal::ReadPly;
+  if (ext == ".obj") return &mesh_internal::ReadObj;
+  if (ext == ".stl") return &mesh_internal::ReadStl;
+  return nullptr;
+}
+
+absl::Status UnknownExtension(const std::string& file) {
+  return absl::InvalidArgumentError(absl::StrCat(
+      file, ": unknown mesh format (extension must be .off, .ply, .obj or .stl)"));
+}
+
+absl::Status InFile(const std::string& file, const absl::Status& status) {
+  return absl::Status(status.code(), absl::StrCat(file, ": ", status.message()));
+}
+
+absl::Status CheckOptions(const MeshLoadOptions& options) {
+  if (absl::Status s = options.Validate(); !s.ok()) {
+    return absl::InvalidArgumentError(absl::StrCat("MeshLoadOptions: ", s.message()));
+  }
+  return absl::OkStatus();
+}
+
+absl::Status CheckSize(const std::string& file, uint64_t bytes,
+                       const MeshLoadOptions& options) {
+  if (bytes == 0)
+    return absl::InvalidArgumentError(absl::StrCat(file, ": the file is empty"));
+  if (bytes > static_cast<uint64_t>(options.max_file_bytes)) {
+    return absl::ResourceExhaustedError(
+        absl::StrCat(file, ": ", bytes,
+                     " bytes, more than max_file_bytes = ", options.max_file_bytes));
+  }
+  return absl::OkStatus();
+}
+
+}  // namespace
+
+absl::Status MeshLoadOptions::Validate() const {
+  if (max_file_bytes <= 0)
+    return absl::InvalidArgumentError("max_file_bytes must be > 0");
+  if (max_vertices <= 0) return absl::InvalidArgumentError("max_vertices must be > 0");
+  if (max_faces <= 0 || max_faces > std::numeric_limits<int>::max() / 3) {
+    return absl::InvalidArgumentError(absl::StrCat(
+        "max_faces must be in [1, ", std::numeric_limits<int>::max() / 3, "]"));
+  }
+  return absl::OkStatus();
+}
+
+absl::StatusOr<TriangleMesh> ParseMesh(std::string_view bytes, std::string_view file_name,
+                                       const MeshLoadOptions& options,
+                                       MeshReport* report) {
+  if (absl::Status s = CheckOptions(options); !s.ok()) return s;
+  const std::filesystem::path name = std::filesystem::path(file_name).filename();
+  const std::string file = name.string();
+  const ReaderFn read = ReaderFor(name);
+  if (read == nullptr) return UnknownExtension(file);
+  if (absl::Status s = CheckSize(file, bytes.size(), options); !s.ok()) return s;
+
+  mesh_internal::MeshBuilder builder(options);
+  // Debian's Abseil has its own string_view type.
+  if (absl::Status s = read(absl::string_view(bytes.data(), bytes.size()), &builder);
+      !s.ok()) {
+    return InFile(file, s);
+  }
+  MeshReport local;
+  MeshReport* out = report != nullptr ? report : &local;
+  *out = MeshReport();
+  out->format = builder.format();
+  out->input_faces = builder.num_input_faces();
+  out->polygons_triangulated = builder.polygons_triangulated();
+  out->stl_corners_merged = builder.merged_corners();
+  TriangleMesh mesh = builder.TakeMesh(name.stem().string());
+  if (absl::Status s = mesh_internal::ValidateAndCleanInPlace(&mesh, out); !s.ok()) {
+    return InFile(file, s);
+  }
+  return mesh;
+}
+
+absl::StatusOr<TriangleMesh> LoadMesh(const std::filesystem::path& path,
+                                      const MeshLoadOptions& options,
+                                      MeshReport* report) {
+  if (absl::Status s = CheckOptions(options); !s.ok()) return s;
+  const std::string file = path.filename().string();
+  // The extension first: never read a large file cmaps cannot parse anyway.
+  if (ReaderFor(path.filename()) == nullptr) return UnknownExtension(file);
+  std::error_code error;
+  const std::filesystem::file_status status = std::filesystem::status(path, error);
+  if (status.type() == std::filesystem::file_type::not_found) {
+    return absl::NotFoundError(absl::StrCat(file, ": no such file"));
+  }
+  if (error) {
+    return absl::InvalidArgumentError(
+        absl::StrCat(file, ": cannot access: ", error.message()));
+  }
+  if (status.type() != std::filesystem::file_type::regular) {
+    return absl::InvalidArgumentError(absl::StrCat(file, ": not a regular file"));
+  }
+  const uintmax_t size = std::filesystem::file_size(path, error);
+  if (error) {
+    return absl::InvalidArgumentError(
+        absl::StrCat(file, ": cannot read the size: ", error.message()));
+  }
+  if (absl::Status s = CheckSize(file, size, options); !s.ok()) return s;
+
+  std::string bytes(size, '\0');
+  std::FILE* stream = std::fopen(path.c_str(), "rb");
+  if (stream == nullptr) {
+    return absl::InvalidArgumentError(absl::StrCat(file, ": cannot open for reading"));
+  }
+  const size_t got = std::fread(bytes.data(), 1, bytes.size(), stream);
+  std::fclose(stream);
+  if (got != bytes.size()) {
+    return absl::InvalidArgumentError(absl::StrCat(file, ": read ", got, " of ", size,
+                                                   " bytes (changed while reading?)"));
+  }
+  return ParseMesh(bytes, path.filename().string(), options, report);
+}
+
+}  // namespace cmaps
