@@ -1,0 +1,27 @@
+# cmaps::network: the hub-and-spoke correspondence network (Sec. 5): eq 14 weights,
+# M_seed (MST + greedy), the query index (eq 15), quality (eqs 16-17), snapshot encoding.
+cmaps_cc_library(
+  NAME network
+  SRCS
+    edge_weights.cc
+    query_index.cc
+    network.cc
+    build_network.cc
+    quality.cc
+    network_codec.cc
+    internal/target_column.cc
+    internal/quality_terms.cc
+    internal/seed_search.cc
+  DEPS
+    cmaps::shape
+    cmaps::maps
+    cmaps::sync
+    cmaps::store
+    Eigen3::Eigen
+    absl::status
+    absl::statusor
+    absl::strings
+    absl::str_format
+    absl::flat_hash_set
+    OpenMP::OpenMP_CXX
+)

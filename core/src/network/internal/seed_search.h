@@ -1,0 +1,65 @@
+// State of the greedy augmentation of M_seed (Sec. 5.3): the distance columns of G for
+// every target shape, the per-map neighbour sums and the sampled cycles, all updated
+// incrementally when a candidate map pair is tried, and restored when it is refused.
+#ifndef CMAPS_NETWORK_INTERNAL_SEED_SEARCH_H_
+#define CMAPS_NETWORK_INTERNAL_SEED_SEARCH_H_
+
+#include <span>
+#include <vector>
+
+#include "cmaps/network/network.h"
+#include "cmaps/shape/knn_graph.h"
+#include "network/internal/quality_terms.h"
+#include "network/internal/target_column.h"
+
+namespace cmaps::network_internal {
+
+// The two numbers the acceptance rule looks at.
+struct SeedCriteria {
+  double cycle = 0.0;     // eq 16 over the cycle sample
+  double neighbor = 0.0;  // mean (or max, eq 17) over maps of the per-map qual_nb
+};
+
+class SeedSearch {
+ public:
+  // `layout` must outlive the search. Starts with an empty G; call Start().
+  SeedSearch(std::span<const Shape> shapes, const VertexLayout& layout, double sigma,
+             const NetworkOptions& options);
+
+  // G := the tree edges; full solves and full quality.
+  void Start(std::span<const GraphEdge> tree_edges);
+
+  enum class Outcome { kAccepted, kRefusedCycle, kRefusedNeighbor };
+  // Adds the edges of one candidate pair; keeps them when the acceptance rule holds.
+  Outcome Try(std::span<const GraphEdge> edges);
+
+  const SeedCriteria& criteria() const { return criteria_; }
+  int num_two_cycles() const { return static_cast<int>(two_.size()); }
+  int num_three_cycles() const { return static_cast<int>(three_.size()); }
+  bool cycles_sampled() const { return sampled_; }
+  size_t MemoryBytes() const;
+
+ private:
+  std::span<const int> Phi(int i, int j) const;
+  SeedCriteria Criteria(const std::vector<TermSum>& maps,
+                        const std::vector<TermSum>& two,
+                        const std::vector<TermSum>& three) const;
+
+  std::span<const Shape> shapes_;
+  const VertexLayout& layout_;
+  double sigma_;
+  NetworkOptions options_;
+  int n_;
+  std::vector<KnnGraph> knn_;
+  ReverseGraph graph_;
+  std::vector<TargetColumn> columns_;
+  std::vector<TermSum> map_sums_;  // n x n
+  std::vector<Cycle> two_, three_;
+  std::vector<TermSum> two_sums_, three_sums_;
+  bool sampled_ = false;
+  SeedCriteria criteria_;
+};
+
+}  // namespace cmaps::network_internal
+
+#endif  // CMAPS_NETWORK_INTERNAL_SEED_SEARCH_H_
