@@ -1,0 +1,34 @@
+// FaceArea and SurfaceArea against analytic areas.
+#include "cmaps/mesh/triangle_mesh.h"
+
+#include <cmath>
+
+#include "gtest/gtest.h"
+#include "mesh/mesh_files.h"
+
+namespace cmaps {
+namespace {
+
+TEST(TriangleMeshTest, UnitCubeHasAreaSix) {
+  const TriangleMesh cube = testing::ToMesh(testing::UnitCubeTriangles());
+  EXPECT_EQ(cube.num_vertices(), 8);
+  EXPECT_EQ(cube.num_faces(), 12);
+  EXPECT_DOUBLE_EQ(SurfaceArea(cube), 6.0);
+  for (int f = 0; f < cube.num_faces(); ++f) EXPECT_DOUBLE_EQ(FaceArea(cube, f), 0.5);
+}
+
+TEST(TriangleMeshTest, TetrahedronArea) {
+  const TriangleMesh tet = testing::ToMesh(testing::Tetrahedron());
+  // Three right triangles with legs 1 and an equilateral one with side sqrt(2).
+  EXPECT_DOUBLE_EQ(SurfaceArea(tet), 1.5 + std::sqrt(3.0) / 2.0);
+  EXPECT_DOUBLE_EQ(FaceArea(tet, 3), std::sqrt(3.0) / 2.0);
+}
+
+TEST(TriangleMeshTest, AreaScalesQuadratically) {
+  TriangleMesh cube = testing::ToMesh(testing::UnitCubeTriangles());
+  cube.vertices *= 3.0;
+  EXPECT_DOUBLE_EQ(SurfaceArea(cube), 54.0);
+}
+
+}  // namespace
+}  // namespace cmaps
