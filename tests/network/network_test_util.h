@@ -114,6 +114,32 @@ inline std::vector<BaseMaps> MakeBaseMaps(const Collection& c, const std::vector
   return result;
 }
 
+// Replaces X_bj on the `fraction` of base samples nearest to a random centre by a
+// permutation of their images, with Y_jb its exact inverse there: a pair that looks
+// perfect to align_2 (Sec. 5.1) but tears neighbourhoods apart. Needs X_bj and Y_jb to
+// be exact inverses on that region beforehand (error 0).
+inline void ScrambleRegion(const Collection& c, BaseMaps* maps, int j, double fraction,
+                           uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  const Shape& base = c.shapes[maps->base];
+  const int mb = base.num_samples();
+  const int centre = static_cast<int>(rng() % mb);
+  std::vector<int> region(mb);
+  std::iota(region.begin(), region.end(), 0);
+  std::sort(region.begin(), region.end(), [&](int a, int b) {
+    return base.distances(centre, a) < base.distances(centre, b);
+  });
+  region.resize(std::max(2, static_cast<int>(fraction * mb)));
+  std::vector<int> images;
+  for (int u : region) images.push_back(maps->x[j][u]);
+  std::vector<int> shuffled = images;
+  std::shuffle(shuffled.begin(), shuffled.end(), rng);
+  for (size_t k = 0; k < region.size(); ++k) {
+    maps->x[j][region[k]] = shuffled[k];
+    if (shuffled[k] != kUnmapped) maps->y[j][shuffled[k]] = region[k];
+  }
+}
+
 // Forward graph of G from the map pairs, parallel edges kept (the lightest wins).
 struct BruteGraph {
   std::vector<int> offset;

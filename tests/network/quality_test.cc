@@ -1,0 +1,156 @@
+// Quality measures (eqs 16-17, Table 1 statistics) on maps between points on a circle,
+// where rotations give every cycle term in closed form.
+#include "cmaps/network/quality.h"
+
+#include <cmath>
+#include <random>
+
+#include "gtest/gtest.h"
+#include "network/network_test_util.h"
+
+namespace cmaps {
+namespace {
+
+constexpr int kM = 24;
+
+double Chord(int steps) { return 2.0 * std::sin(M_PI * steps / kM); }
+
+Shape Circle() {
+  Eigen::MatrixX3d p(kM, 3);
+  for (int s = 0; s < kM; ++s) {
+    p.row(s) << std::cos(2 * M_PI * s / kM), std::sin(2 * M_PI * s / kM), 0.0;
+  }
+  return testing_network::ShapeFromPoints(p);
+}
+
+std::vector<int> Rotation(int r) {
+  std::vector<int> m(kM);
+  for (int s = 0; s < kM; ++s) m[s] = ((s + r) % kM + kM) % kM;
+  return m;
+}
+
+TEST(QualityTest, RotationsGiveClosedFormCycleTerms) {
+  const int n = 4;
+  const double sigma = 0.1;
+  std::vector<Shape> shapes(n, Circle());
+  std::mt19937_64 rng(3);
+  std::vector<int> rot(n * n, 0);
+  std::vector<std::vector<int>> phi(n * n);
+  for (int i = 0; i < n; ++i) {
+    for (int j = 0; j < n; ++j) {
+      rot[i * n + j] = i == j ? 0 : static_cast<int>(rng() % 4);
+      phi[i * n + j] = Rotation(rot[i * n + j]);
+    }
+  }
+  QualityOptions options;
+  options.neighbors = 2;
+  absl::StatusOr<QualityReport> r = EvaluateMapQuality(shapes, phi, sigma, options);
+  ASSERT_TRUE(r.ok()) << r.status();
+  // Rotations are isometries: no neighbour distortion.
+  EXPECT_NEAR(r->neighbor.mean, 0.0, 1e-5);
+  EXPECT_NEAR(r->neighbor.max, 0.0, 1e-5);
+  EXPECT_NEAR(r->qual_nb, 0.0, 1e-5);
+  // A cycle moves every point by the summed rotation: d(s, s') = chord(total).
+  double sum2 = 0, sum3 = 0, max_term = 0;
+  int count2 = 0, count3 = 0;
+  std::vector<double> shape_max(n, 0.0);
+  for (int a = 0; a < n; ++a) {
+    for (int b = 0; b < n; ++b) {
+      if (b == a) continue;
+      const double v2 = Chord(rot[a * n + b] + rot[b * n + a]) / sigma;
+      sum2 += v2;
+      ++count2;
+      max_term = std::max(max_term, v2);
+      shape_max[a] = std::max(shape_max[a], v2);
+      for (int c = 0; c < n; ++c) {
+        if (c == a || c == b) continue;
+        const double v3 = Chord(rot[a * n + b] + rot[b * n + c] + rot[c * n + a]) / sigma;
+        sum3 += v3;
+        ++count3;
+        max_term = std::max(max_term, v3);
+        shape_max[a] = std::max(shape_max[a], v3);
+      }
+    }
+  }
+  EXPECT_EQ(r->num_two_cycles, 12);
+  EXPECT_EQ(r->num_three_cycles, 24);
+  EXPECT_FALSE(r->cycles_sampled);
+  // 2- and 3-cycles weigh the same in the mean (not 12 : 24).
+  EXPECT_NEAR(r->cycle.mean, 0.5 * (sum2 / count2 + sum3 / count3), 1e-4);
+  EXPECT_NEAR(r->cycle.max, max_term, 1e-4);
+  EXPECT_NEAR(r->qual_cycle, max_term, 1e-4);  // every term of a cycle is equal
+  for (int a = 0; a < n; ++a) EXPECT_NEAR(r->per_shape[a].cycle_max, shape_max[a], 1e-4);
+}
+
+TEST(QualityTest, DoublingMapHasClosedFormNeighbourTerms) {
+  // s -> 2s stretches every 1-step edge of A_i (k = 2: s - 1, s + 1) to 2 steps.
+  const double sigma = 0.05;
+  std::vector<Shape> shapes(2, Circle());
+  std::vector<int> doubling(kM);
+  for (int s = 0; s < kM; ++s) doubling[s] = (2 * s) % kM;
+  std::vector<std::vector<int>> phi = {Rotation(0), doubling, Rotation(0), Rotation(0)};
+  QualityOptions options;
+  options.neighbors = 2;
+  absl::StatusOr<QualityReport> r = EvaluateMapQuality(shapes, phi, sigma, options);
+  ASSERT_TRUE(r.ok()) << r.status();
+  const double term = (Chord(2) - Chord(1)) / sigma;
+  // Map 0 -> 1 has every term equal to `term`, map 1 -> 0 none.
+  EXPECT_NEAR(r->qual_nb, term, 1e-4);
+  EXPECT_NEAR(r->mean_map_nb, term / 2, 1e-4);
+  EXPECT_NEAR(r->neighbor.mean, term / 2, 1e-4);
+  EXPECT_NEAR(r->neighbor.max, term, 1e-4);
+  EXPECT_NEAR(r->per_shape[0].neighbor.mean, term, 1e-4);
+  EXPECT_NEAR(r->per_shape[1].neighbor.mean, 0.0, 1e-5);
+}
+
+TEST(QualityTest, LargeCollectionsUseAFixedCycleSample) {
+  const int n = 14;  // 2184 3-cycles > 1500
+  std::vector<Shape> shapes(n, Circle());
+  std::vector<std::vector<int>> phi(n * n);
+  for (int ij = 0; ij < n * n; ++ij) phi[ij] = Rotation(ij % 3);
+  absl::StatusOr<QualityReport> sampled = EvaluateMapQuality(shapes, phi, 0.1);
+  ASSERT_TRUE(sampled.ok());
+  EXPECT_TRUE(sampled->cycles_sampled);
+  EXPECT_EQ(sampled->num_two_cycles, n * (n - 1));
+  EXPECT_EQ(sampled->num_three_cycles, 1500);
+  EXPECT_EQ(sampled->total_three_cycles, n * (n - 1) * (n - 2));
+  absl::StatusOr<QualityReport> again = EvaluateMapQuality(shapes, phi, 0.1);
+  ASSERT_TRUE(again.ok());
+  EXPECT_EQ(sampled->cycle.mean, again->cycle.mean);  // same seed, same sample
+  QualityOptions all;
+  all.max_sampled_cycles = 1 << 20;
+  absl::StatusOr<QualityReport> full = EvaluateMapQuality(shapes, phi, 0.1, all);
+  ASSERT_TRUE(full.ok());
+  EXPECT_FALSE(full->cycles_sampled);
+  EXPECT_LE(sampled->cycle.max, full->cycle.max + 1e-9);
+  EXPECT_NEAR(sampled->cycle.mean, full->cycle.mean, 0.15 * full->cycle.mean + 1e-6);
+}
+
+TEST(QualityTest, RejectsMapsThatDoNotFit) {
+  std::vector<Shape> shapes(2, Circle());
+  std::vector<std::vector<int>> phi = {Rotation(0), Rotation(1), Rotation(0), Rotation(0)};
+  EXPECT_TRUE(EvaluateMapQuality(shapes, phi, 0.1).ok());
+  EXPECT_FALSE(EvaluateMapQuality(shapes, phi, 0.0).ok());
+  auto bad = phi;
+  bad[1][3] = kM;
+  EXPECT_FALSE(EvaluateMapQuality(shapes, bad, 0.1).ok());
+  bad = phi;
+  bad[2].pop_back();
+  EXPECT_FALSE(EvaluateMapQuality(shapes, bad, 0.1).ok());
+  bad = phi;
+  bad.pop_back();
+  EXPECT_FALSE(EvaluateMapQuality(shapes, bad, 0.1).ok());
+  QualityOptions options;
+  EXPECT_TRUE(options.Validate().ok());
+  options.neighbors = 0;
+  EXPECT_FALSE(EvaluateMapQuality(shapes, phi, 0.1, options).ok());
+  // Unmapped images are left out and counted.
+  bad = phi;
+  bad[1][0] = kUnmapped;
+  absl::StatusOr<QualityReport> r = EvaluateMapQuality(shapes, bad, 0.1);
+  ASSERT_TRUE(r.ok());
+  EXPECT_GT(r->unmapped_terms, 0);
+}
+
+}  // namespace
+}  // namespace cmaps
