@@ -99,10 +99,11 @@ TEST(OffReaderTest, RefusesEmptyBlankAndGarbage) {
 }
 
 TEST(OffReaderTest, RefusesHeaderCountsTheFileCannotHold) {
-  // 5000 vertices declared, 2 present: refused from the size, before any parsing.
+  // 5000 vertices declared, 2 present: refused from the size, before any parsing (21
+  // bytes: room for one face of 8 bytes and two vertices of 6 at least).
   ExpectRefused(LoadText("trunc.off", "OFF\n5000 1 0\n0 0 0\n1 0 0\n3 0 1 2\n"),
                 "trunc.off",
-                "header declares 5000 vertices but the file can hold at most 3");
+                "header declares 5000 vertices but the file can hold at most 2");
   // 2^31: a count no int holds.
   ExpectRefused(
       LoadText("huge.off", "OFF\n2147483648 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n"),

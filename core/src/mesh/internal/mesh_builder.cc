@@ -12,29 +12,41 @@ namespace cmaps::mesh_internal {
 absl::Status CheckDeclaredCounts(absl::Span<const DeclaredRecords> records,
                                  int64_t available_bytes) {
   available_bytes = std::max<int64_t>(available_bytes, 0);
-  auto refuse = [](const DeclaredRecords& r, int64_t at_most) {
-    return absl::InvalidArgumentError(
-        absl::StrCat("header declares ", r.count, " ", r.what,
-                     " but the file can hold at most ", at_most));
+  auto fits_alone = [&](const DeclaredRecords& r) {
+    return r.min_bytes <= 0 || r.count <= available_bytes / r.min_bytes;
   };
-  // Each kind alone first, so that afterwards every term is at most available_bytes
-  // and the sum of a handful of them cannot overflow.
+  // Bytes of the kinds that fit alone (each at most available_bytes, so a handful of
+  // them cannot overflow).
   int64_t total = 0;
+  bool all_fit = true;
   for (const DeclaredRecords& r : records) {
-    if (r.min_bytes <= 0) continue;
-    if (r.count > available_bytes / r.min_bytes)
-      return refuse(r, available_bytes / r.min_bytes);
-    total += r.count * r.min_bytes;
+    if (!fits_alone(r)) {
+      all_fit = false;
+    } else if (r.min_bytes > 0) {
+      total += r.count * r.min_bytes;
+    }
   }
-  if (total <= available_bytes) return absl::OkStatus();
-  // Together they do not fit: blame the last kind (usually the faces, after vertices).
-  for (size_t i = records.size(); i-- > 0;) {
-    const DeclaredRecords& r = records[i];
-    if (r.min_bytes <= 0 || r.count <= 0) continue;
-    const int64_t others = total - r.count * r.min_bytes;
-    return refuse(r, std::max<int64_t>(available_bytes - others, 0) / r.min_bytes);
+  if (all_fit && total <= available_bytes) return absl::OkStatus();
+  // Blame the first kind that does not fit alone, else the last kind (usually the
+  // faces, after the vertices); "at most" leaves room for the others that fit.
+  size_t blame = records.size();
+  for (size_t i = 0; i < records.size() && blame == records.size(); ++i) {
+    if (!fits_alone(records[i])) blame = i;
   }
-  return absl::OkStatus();  // unreachable: total > 0 needs a positive term
+  if (blame == records.size()) {
+    while (blame > 0 &&
+           (records[blame - 1].min_bytes <= 0 || records[blame - 1].count <= 0)) {
+      --blame;
+    }
+    if (blame == 0) return absl::OkStatus();  // unreachable: total > 0 needs a term
+    --blame;
+  }
+  const DeclaredRecords& r = records[blame];
+  const int64_t others = total - (fits_alone(r) ? r.count * r.min_bytes : 0);
+  const int64_t at_most = std::max<int64_t>(available_bytes - others, 0) / r.min_bytes;
+  return absl::InvalidArgumentError(absl::StrCat("header declares ", r.count, " ", r.what,
+                                                 " but the file can hold at most ",
+                                                 at_most));
 }
 
 absl::Status MeshBuilder::CheckLimits(int64_t vertices, int64_t faces) const {

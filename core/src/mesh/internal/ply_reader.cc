@@ -399,8 +399,9 @@ absl::Status ReadBody(const Header& header, const Layout& layout, Source& source
           }
           if (!source.CanHoldList(count, property.type)) {
             return absl::InvalidArgumentError(
-                absl::StrCat(what, " ", i, " declares a list of ", count,
-                             " items but only ", source.remaining(), " bytes remain"));
+                absl::StrCat("truncated: ", what, " ", i, " of ", element.count,
+                             " declares a list of ", count, " items but only ",
+                             source.remaining(), " bytes remain"));
           }
           if (is_face && p == layout.face_indices) {
             ids.clear();  // filled item by item: never sized from `count`
