@@ -66,11 +66,14 @@ absl::StatusOr<QualityReport> EvaluateMapQuality(std::span<const Shape> shapes,
       }
     }
   }
+  int64_t work = 0;
+  for (const Shape& s : shapes) work += s.distances.rows();
+  const bool parallel = work * n >= (int64_t{1} << 14);
   std::vector<KnnGraph> knn(n);
-#pragma omp parallel for schedule(dynamic, 1)
+#pragma omp parallel for schedule(dynamic, 1) if (parallel)
   for (int i = 0; i < n; ++i) knn[i] = KnnGraph(shapes[i].distances, options.neighbors);
   std::vector<TermSum> map_sums(static_cast<size_t>(n) * n);
-#pragma omp parallel for schedule(dynamic, 4)
+#pragma omp parallel for schedule(dynamic, 4) if (parallel)
   for (int ij = 0; ij < n * n; ++ij) {
     const int i = ij / n, j = ij % n;
     if (i == j) continue;
@@ -86,11 +89,11 @@ absl::StatusOr<QualityReport> EvaluateMapQuality(std::span<const Shape> shapes,
   const std::vector<Cycle> three =
       ChooseCycles(n, 3, options.max_sampled_cycles, options.seed, &total_three);
   std::vector<TermSum> two_sums(two.size()), three_sums(three.size());
-#pragma omp parallel for schedule(dynamic, 16)
+#pragma omp parallel for schedule(dynamic, 16) if (parallel)
   for (size_t k = 0; k < two.size(); ++k) {
     two_sums[k] = network_internal::EvaluateCycle(shapes, view, two[k], sigma);
   }
-#pragma omp parallel for schedule(dynamic, 16)
+#pragma omp parallel for schedule(dynamic, 16) if (parallel)
   for (size_t k = 0; k < three.size(); ++k) {
     three_sums[k] = network_internal::EvaluateCycle(shapes, view, three[k], sigma);
   }
@@ -115,7 +118,9 @@ absl::StatusOr<QualityReport> EvaluateQuality(const Network& network,
   // All phi_ij materialised: n^2 M ints, transient.
   std::vector<std::vector<int>> phi(static_cast<size_t>(n) * n);
   std::vector<absl::Status> status(phi.size());
-#pragma omp parallel for schedule(dynamic, 8)
+  const bool parallel = static_cast<int64_t>(network.index().layout().num_vertices()) * n >=
+                        (int64_t{1} << 14);
+#pragma omp parallel for schedule(dynamic, 8) if (parallel)
   for (int ij = 0; ij < n * n; ++ij) {
     absl::StatusOr<PointMap> m = network.MapSamples(ij / n, ij % n);
     if (m.ok()) {

@@ -101,7 +101,8 @@ absl::StatusOr<QueryIndex> QueryIndex::Build(VertexLayout layout,
   const int nb = layout.num_base_points();
   index.table_.resize(static_cast<size_t>(n) * nb);
   // One reverse Dijkstra per target shape; columns are independent.
-#pragma omp parallel for schedule(dynamic, 1)
+  const bool parallel = static_cast<int64_t>(nv) * n >= (int64_t{1} << 16);
+#pragma omp parallel for schedule(dynamic, 1) if (parallel)
   for (int j = 0; j < n; ++j) {
     TargetColumn column(layout, j, /*track_next=*/true);
     column.Solve(graph);

@@ -13,8 +13,12 @@ SeedSearch::SeedSearch(std::span<const Shape> shapes, const VertexLayout& layout
       options_(options),
       n_(layout.num_shapes()),
       knn_(layout.num_shapes()),
-      graph_(layout.num_vertices()) {
-#pragma omp parallel for schedule(dynamic, 1)
+      graph_(layout.num_vertices()),
+      // Thread start-up and barriers cost more than small problems (a few ms per
+      // region on a loaded machine).
+      parallel_(static_cast<int64_t>(layout.num_vertices()) * layout.num_shapes() >=
+                (int64_t{1} << 16)) {
+#pragma omp parallel for schedule(dynamic, 1) if (parallel_)
   for (int i = 0; i < n_; ++i) {
     knn_[i] = KnnGraph(shapes_[i].distances, options_.quality_neighbors);
   }
@@ -63,10 +67,10 @@ SeedCriteria SeedSearch::Criteria(const std::vector<TermSum>& maps,
 
 void SeedSearch::Start(std::span<const GraphEdge> tree_edges) {
   for (const GraphEdge& e : tree_edges) graph_.Add(e);
-#pragma omp parallel for schedule(dynamic, 1)
+#pragma omp parallel for schedule(dynamic, 1) if (parallel_)
   for (int j = 0; j < n_; ++j) columns_[j].Solve(graph_);
   map_sums_.assign(static_cast<size_t>(n_) * n_, TermSum());
-#pragma omp parallel for schedule(dynamic, 1)
+#pragma omp parallel for schedule(dynamic, 1) if (parallel_)
   for (int ij = 0; ij < n_ * n_; ++ij) {
     const int i = ij / n_, j = ij % n_;
     if (i == j) continue;
@@ -76,11 +80,11 @@ void SeedSearch::Start(std::span<const GraphEdge> tree_edges) {
   const PhiView phi = [this](int i, int j) { return Phi(i, j); };
   two_sums_.resize(two_.size());
   three_sums_.resize(three_.size());
-#pragma omp parallel for schedule(dynamic, 16)
+#pragma omp parallel for schedule(dynamic, 16) if (parallel_)
   for (size_t k = 0; k < two_.size(); ++k) {
     two_sums_[k] = EvaluateCycle(shapes_, phi, two_[k], sigma_);
   }
-#pragma omp parallel for schedule(dynamic, 16)
+#pragma omp parallel for schedule(dynamic, 16) if (parallel_)
   for (size_t k = 0; k < three_.size(); ++k) {
     three_sums_[k] = EvaluateCycle(shapes_, phi, three_[k], sigma_);
   }
@@ -90,7 +94,7 @@ void SeedSearch::Start(std::span<const GraphEdge> tree_edges) {
 SeedSearch::Outcome SeedSearch::Try(std::span<const GraphEdge> edges) {
   for (const GraphEdge& e : edges) graph_.Add(e);
   std::vector<char> affected(static_cast<size_t>(n_) * n_, 0);
-#pragma omp parallel for schedule(dynamic, 1)
+#pragma omp parallel for schedule(dynamic, 1) if (parallel_)
   for (int j = 0; j < n_; ++j) {
     TargetColumn& column = columns_[j];
     column.AddEdges(graph_, edges, /*log=*/true);
@@ -106,7 +110,7 @@ SeedSearch::Outcome SeedSearch::Try(std::span<const GraphEdge> edges) {
     if (affected[ij]) changed_maps.push_back(ij);
   }
   std::vector<TermSum> maps = map_sums_;
-#pragma omp parallel for schedule(dynamic, 4)
+#pragma omp parallel for schedule(dynamic, 4) if (parallel_)
   for (size_t k = 0; k < changed_maps.size(); ++k) {
     const int i = changed_maps[k] / n_, j = changed_maps[k] % n_;
     maps[changed_maps[k]] =
@@ -116,12 +120,12 @@ SeedSearch::Outcome SeedSearch::Try(std::span<const GraphEdge> edges) {
   const PhiView phi = [this](int i, int j) { return Phi(i, j); };
   std::vector<TermSum> two = two_sums_, three = three_sums_;
   if (!changed_maps.empty()) {
-#pragma omp parallel for schedule(dynamic, 16)
+#pragma omp parallel for schedule(dynamic, 16) if (parallel_)
     for (size_t k = 0; k < two_.size(); ++k) {
       const Cycle& c = two_[k];
       if (hit(c.a, c.b) || hit(c.b, c.a)) two[k] = EvaluateCycle(shapes_, phi, c, sigma_);
     }
-#pragma omp parallel for schedule(dynamic, 16)
+#pragma omp parallel for schedule(dynamic, 16) if (parallel_)
     for (size_t k = 0; k < three_.size(); ++k) {
       const Cycle& c = three_[k];
       if (hit(c.a, c.b) || hit(c.b, c.c) || hit(c.c, c.a)) {
@@ -144,7 +148,7 @@ SeedSearch::Outcome SeedSearch::Try(std::span<const GraphEdge> edges) {
     criteria_ = next;
     return outcome;
   }
-#pragma omp parallel for schedule(dynamic, 1)
+#pragma omp parallel for schedule(dynamic, 1) if (parallel_)
   for (int j = 0; j < n_; ++j) columns_[j].Undo();
   for (auto it = edges.rbegin(); it != edges.rend(); ++it) graph_.RemoveLast(it->to);
   return outcome;

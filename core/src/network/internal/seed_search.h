@@ -52,6 +52,7 @@ class SeedSearch {
   int n_;
   std::vector<KnnGraph> knn_;
   ReverseGraph graph_;
+  bool parallel_;
   std::vector<TargetColumn> columns_;
   std::vector<TermSum> map_sums_;  // n x n
   std::vector<Cycle> two_, three_;
