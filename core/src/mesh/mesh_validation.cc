@@ -215,8 +215,8 @@ absl::Status ValidateAndCleanInPlace(TriangleMesh* mesh, MeshReport* report) {
   *report = std::move(fresh);
   report->name = mesh->name;
   report->num_vertices = nv;
-  if (nv == 0) return absl::InvalidArgumentError("no vertices");
   if (nf == 0) return absl::InvalidArgumentError("no faces");
+  if (nv == 0) return absl::InvalidArgumentError("no vertices");
   for (int v = 0; v < nv; ++v) {
     if (!mesh->vertices.row(v).allFinite()) {
       return absl::InvalidArgumentError(absl::StrCat(
