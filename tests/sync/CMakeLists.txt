@@ -1,1 +1,2 @@
-# tests for cmaps::sync
+# Tests for cmaps::sync, one binary per source file (tests/sync/<file>_test.cc).
+cmaps_cc_test(NAME sync_sharpening_test SRCS sharpening_test.cc DEPS cmaps::sync)

@@ -1,1 +1,16 @@
-# cmaps::sync (filled in by the sync area)
+# cmaps::sync: soft maps by diffusion and sharpening (Sec. 3) and the joint
+# optimisation (Sec. 4). Add new sources to SRCS; private helpers live in internal/.
+cmaps_cc_library(
+  NAME sync
+  SRCS
+    sharpening.cc
+    internal/neighbor_objective.cc
+  DEPS
+    cmaps::maps
+    cmaps::shape
+    Eigen3::Eigen
+    absl::status
+    absl::statusor
+    absl::str_format
+    OpenMP::OpenMP_CXX
+)

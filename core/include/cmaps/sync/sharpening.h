@@ -3,36 +3,78 @@
 // to maximise the neighbour-preservation objective F (eq 6) over the source's kNN
 // graph (k = 6). Solved by the climbing method (Leordeanu and Hebert 2006): a
 // multiplicative Baum-Eagon update per simplex that never decreases F.
+//
+// Conventions (docs/DESIGN.md): a soft map from S to T is an M_S x M_T row-major
+// sparse matrix; row s is the (unnormalised) distribution of s over the samples of T.
+// Distances are those of Shape::distances (normalised units); sigma is in the same
+// units.
 #ifndef CMAPS_SYNC_SHARPENING_H_
 #define CMAPS_SYNC_SHARPENING_H_
 
+#include <string>
+#include <vector>
+
 #include "absl/status/status.h"
+#include "absl/status/statusor.h"
 #include "cmaps/maps/point_map.h"
 #include "cmaps/shape/knn_graph.h"
 #include "cmaps/shape/shape.h"
 
 namespace cmaps {
 
+// Where the climbing starts inside each scaled simplex {g_s^{t->.} >= 0, sum = C(s,t)}.
+enum class SharpeningStart {
+  // C(s,t) spread evenly over t and its target neighbours. The paper's Fig. 4 (spread,
+  // then sharpen); every flow is positive, so the multiplicative update can reach any
+  // t' of the 1-ring.
+  kUniform,
+  // self_loop_share of C(s,t) stays on t, the rest is spread over its neighbours:
+  // starts next to the input map itself (C_hat = C is feasible).
+  kSelfLoop,
+};
+
 struct SharpeningOptions {
-  int source_neighbors = 6;    // k of A_S
-  int target_neighbors = 18;   // k of A_T
-  int max_iterations = 30;     // climbing iterations
+  int source_neighbors = 6;    // k of A_S (used by MakeSharpeningContext)
+  int target_neighbors = 18;   // k of A_T (used by MakeSharpeningContext)
+  int max_iterations = 30;     // climbing iterations (Baum-Eagon steps)
   double relative_tolerance = 1e-4;  // stop when F grows by less than this, relatively
   double prune_threshold = 1e-4;     // entries below this fraction of their row's mass
                                      // are dropped from the result (keeps it sparse)
+  SharpeningStart start = SharpeningStart::kUniform;  // initial flows, see above
+  double self_loop_share = 0.9;  // kSelfLoop only: share of C(s,t) kept on t, in (0, 1)
+  // Flows that fall below this fraction of their row's mass during the climb are set
+  // to zero (their mass moves to the rest of their simplex) so that later iterations
+  // only touch the live support. A step with such pruning is kept only if F did not
+  // decrease; otherwise it is redone without pruning, which keeps the trace monotone.
+  // 0 disables it (the plain, provably monotone climb).
+  double active_threshold = 1e-6;
+  int num_threads = 0;  // OpenMP threads; 0 = OpenMP's default
   absl::Status Validate() const;
 };
 
 struct SharpeningSummary {
-  int iterations = 0;
-  double initial_objective = 0.0;  // F before climbing
+  absl::Status status;  // not OK: invalid input, the input was returned unchanged
+  int iterations = 0;   // Baum-Eagon steps taken
+  bool converged = false;          // stopped by relative_tolerance, not max_iterations
+  double input_objective = 0.0;    // F(C) of the input map itself
+  double initial_objective = 0.0;  // F at the start of the climb (see SharpeningStart)
   double final_objective = 0.0;    // F after climbing, never below initial_objective
-  double mean_row_nonzeros_before = 0.0;
-  double mean_row_nonzeros_after = 0.0;
+  double pruned_objective = 0.0;   // F of the returned map (after the final pruning)
+  std::vector<double> objective_trace;  // F at the start and after every step;
+                                        // non-decreasing
+  int rejected_prunings = 0;  // climb steps whose active-set pruning was undone
+  double pruned_mass = 0.0;   // total mass dropped by the final pruning (before the
+                              // rows were renormalised to their input mass)
+  double mean_row_nonzeros_before = 0.0;  // over rows with mass
+  double mean_row_nonzeros_after = 0.0;   // over rows with mass
+  double seconds = 0.0;
+
+  std::string BriefReport() const;
 };
 
 // What sharpening needs of the two shapes: distances and kNN graphs, built once and
-// reused for every soft map between the same pair.
+// reused for every soft map between the same pair. The graphs are used as given (their
+// k, not SharpeningOptions' k, is what counts).
 struct SharpeningContext {
   const Shape* source = nullptr;
   const Shape* target = nullptr;
@@ -41,11 +83,31 @@ struct SharpeningContext {
   double sigma = 0.0;   // CollectionSigma
 };
 
-// S(C): same row sums as C, rows re-distributed along target_knn (eq 5).
+// Builds the context for soft maps from `source` to `target` (both must outlive it).
+// Fails on empty shapes, a distance matrix that does not match the samples, or a sigma
+// that is not positive and finite.
+absl::StatusOr<SharpeningContext> MakeSharpeningContext(const Shape& source,
+                                                        const Shape& target,
+                                                        double sigma,
+                                                        const SharpeningOptions& options);
+
+// OK when `soft_map` is M_S x M_T for the context's shapes with finite, non-negative
+// entries, the graphs match the shapes and sigma > 0. Sharpen and SharpeningObjective
+// check this themselves.
+absl::Status ValidateSharpeningInput(const SoftMap& soft_map,
+                                     const SharpeningContext& context);
+
+// S(C): same row sums as C, rows re-distributed along target_knn (eq 5). The support
+// of S(C)(s, .) lies in the 1-ring ({t} and its target neighbours) of the support of
+// C(s, .); rows without mass stay empty. On invalid input or options returns the
+// input unchanged and sets summary->status.
 SoftMap Sharpen(const SoftMap& soft_map, const SharpeningContext& context,
                 const SharpeningOptions& options, SharpeningSummary* summary = nullptr);
 
-// F(C) of eq 6, evaluated directly (used by tests and summaries).
+// F(C) of eq 6, evaluated directly over the supports of the rows (used by tests and
+// summaries): sum over directed edges (s, s') of source_knn of
+// sum_{t, t'} C(s,t) exp(-(d_S(s,s') - d_T(t,t'))^2 / (2 sigma^2)) C(s',t').
+// NaN on invalid input (see ValidateSharpeningInput).
 double SharpeningObjective(const SoftMap& soft_map, const SharpeningContext& context);
 
 }  // namespace cmaps
