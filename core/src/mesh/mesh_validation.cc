@@ -4,8 +4,8 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdint>
 #include <numeric>
-#include <tuple>
 #include <utility>
 
 #include "absl/strings/str_cat.h"
@@ -63,31 +63,28 @@ bool IsDegenerate(const TriangleMesh& mesh, int f, double area) {
 // Edge counts over all faces: boundary (1 face), non-manifold (3+), and two-face
 // edges whose faces run the same way along the edge.
 void CountEdges(const TriangleMesh& mesh, MeshReport* report) {
-  struct HalfEdge {
-    int lo, hi;
-    bool forward;  // the face runs lo -> hi
-  };
-  std::vector<HalfEdge> edges;
-  edges.reserve(3 * static_cast<size_t>(mesh.num_faces()));
+  // One key per (face, edge): lo in bits 33-63, hi in bits 1-31, bit 0 set when the
+  // face runs lo -> hi. Sorting plain integers groups each edge's faces.
+  std::vector<uint64_t> keys;
+  keys.reserve(3 * static_cast<size_t>(mesh.num_faces()));
   for (int f = 0; f < mesh.num_faces(); ++f) {
     for (int c = 0; c < 3; ++c) {
       const int a = mesh.faces(f, c), b = mesh.faces(f, (c + 1) % 3);
-      edges.push_back({std::min(a, b), std::max(a, b), a < b});
+      const uint64_t lo = static_cast<uint64_t>(std::min(a, b));
+      const uint64_t hi = static_cast<uint64_t>(std::max(a, b));
+      keys.push_back(lo << 33 | hi << 1 | (a < b ? 1 : 0));
     }
   }
-  std::sort(edges.begin(), edges.end(), [](const HalfEdge& x, const HalfEdge& y) {
-    return std::tie(x.lo, x.hi) < std::tie(y.lo, y.hi);
-  });
-  for (size_t i = 0; i < edges.size();) {
+  std::sort(keys.begin(), keys.end());
+  for (size_t i = 0; i < keys.size();) {
     size_t j = i;
-    while (j < edges.size() && edges[j].lo == edges[i].lo && edges[j].hi == edges[i].hi)
-      ++j;
+    while (j < keys.size() && keys[j] >> 1 == keys[i] >> 1) ++j;
     const size_t n = j - i;
     if (n == 1) ++report->boundary_edges;
     if (n >= 3) ++report->non_manifold_edges;
-    if (n == 2 && edges[i].forward == edges[i + 1].forward) {
+    // Sorted, two faces run the same way iff their direction bits are equal.
+    if (n == 2 && (keys[i] & 1) == (keys[i + 1] & 1))
       ++report->inconsistently_oriented_edges;
-    }
     i = j;
   }
 }
