@@ -30,7 +30,8 @@ struct Shape {
   std::string name;
   TriangleMesh mesh;                 // as loaded: vertex ids are the input file's ids
   Metric metric = Metric::kGeodesic;
-  double area = 0.0;                 // surface area in the file's units
+  double area = 0.0;                 // surface area in the file's units (of the main
+                                     // component: the whole surface when connected)
   double scale = 1.0;                // sqrt(area): every distance below is divided by it,
                                      // so results do not depend on the shape's size
   std::vector<int> samples;          // M vertex ids, in farthest-point order
@@ -39,12 +40,23 @@ struct Shape {
   std::vector<int> vertex_to_sample; // #V: nearest sample (geodesic Voronoi cell) of
                                      // every vertex; see docs/INPUT.md for vertices off
                                      // the main component and unreferenced vertices
+                                     // (index into `samples`; vertices off the main
+                                     // component take the sample of their nearest main
+                                     // component vertex in space, so every entry is a
+                                     // valid index)
 
   int num_samples() const { return static_cast<int>(samples.size()); }
 };
 
 // Samples `mesh` by farthest-point sampling and computes the distance matrix.
 // Fails (InvalidArgument) when the mesh has fewer usable vertices than 2.
+// The main component is component 0 of ConnectedComponents (mesh_validation.h), the
+// largest by area; samples lie on it only. Geodesic distances are fast-marching ones
+// (geodesic_distance.h), divided by sqrt(area): the samples and `distances` do not
+// change when the mesh is moved, rotated or uniformly scaled. The M full solves run in
+// parallel with OpenMP (omp_get_max_threads() threads). Also fails (InvalidArgument) on
+// a non-finite coordinate, a face index out of range, or a main component of zero
+// area.
 absl::StatusOr<Shape> PreprocessShape(TriangleMesh mesh, const PreprocessOptions& options);
 
 // sigma of the paper (Sec. 3.2, eq 6): 0.05 times the mean over shapes of the
