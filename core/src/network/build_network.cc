@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <ctime>
 #include <limits>
 #include <numeric>
 #include <tuple>
@@ -100,6 +101,7 @@ absl::StatusOr<Network> BuildNetwork(std::span<const Shape> shapes,
                                      const NetworkOptions& options,
                                      NetworkSummary* summary) {
   const Clock::time_point start = Clock::now();
+  const std::clock_t cpu_start = std::clock();
   CMAPS_RETURN_IF_ERROR(options.Validate());
   CMAPS_RETURN_IF_ERROR(CheckInputs(shapes, bases, sigma));
   const int n = static_cast<int>(shapes.size());
@@ -233,6 +235,7 @@ absl::StatusOr<Network> BuildNetwork(std::span<const Shape> shapes,
   sum.index_seconds = Since(index_start);
   sum.network_bytes = network.MemoryBytes();
   sum.total_seconds = Since(start);
+  sum.cpu_seconds = static_cast<double>(std::clock() - cpu_start) / CLOCKS_PER_SEC;
   return network;
 }
 

@@ -86,6 +86,7 @@ struct NetworkSummary {
   double greedy_seconds = 0.0;    // initial columns + augmentation
   double index_seconds = 0.0;     // final QueryIndex::Build
   double total_seconds = 0.0;
+  double cpu_seconds = 0.0;       // process CPU time over the build (all threads)
   size_t greedy_bytes = 0;        // distance columns kept during the greedy
   size_t network_bytes = 0;       // Network::MemoryBytes of the result
   std::string BriefReport() const;

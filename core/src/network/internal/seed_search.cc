@@ -2,6 +2,7 @@
 #include "network/internal/seed_search.h"
 
 #include <algorithm>
+#include <cmath>
 
 namespace cmaps::network_internal {
 
@@ -18,9 +19,14 @@ SeedSearch::SeedSearch(std::span<const Shape> shapes, const VertexLayout& layout
       // region on a loaded machine).
       parallel_(static_cast<int64_t>(layout.num_vertices()) * layout.num_shapes() >=
                 (int64_t{1} << 16)) {
+  reverse_.resize(n_);
 #pragma omp parallel for schedule(dynamic, 1) if (parallel_)
   for (int i = 0; i < n_; ++i) {
     knn_[i] = KnnGraph(shapes_[i].distances, options_.quality_neighbors);
+    reverse_[i].resize(layout_.num_samples(i));
+    for (int s = 0; s < layout_.num_samples(i); ++s) {
+      for (int nb : knn_[i].neighbors(s)) reverse_[i][nb].push_back(s);
+    }
   }
   columns_.reserve(n_);
   for (int j = 0; j < n_; ++j) columns_.emplace_back(layout_, j, /*track_next=*/false);
@@ -65,6 +71,50 @@ SeedCriteria SeedSearch::Criteria(const std::vector<TermSum>& maps,
   return c;
 }
 
+void SeedSearch::NeighborDelta(int i, int j, std::span<const std::pair<int, int>> changed,
+                               TermSum* sum) const {
+  const int offset = layout_.offset(i);
+  const std::span<const int> phi = Phi(i, j);
+  // old[s]: image before the update for changed samples, kNotChanged otherwise.
+  constexpr int kNotChanged = -2;
+  std::vector<int> old(layout_.num_samples(i), kNotChanged);
+  for (const auto& [vertex, image] : changed) old[vertex - offset] = image;
+  const Eigen::MatrixXf& di = shapes_[i].distances;
+  const Eigen::MatrixXf& dj = shapes_[j].distances;
+  const double inv = 1.0 / sigma_;
+  auto term = [&](int s, int nb, int ts, int tn) {
+    if (ts < 0 || tn < 0) {
+      sum->unmapped += 1;
+      return;
+    }
+    sum->sum += std::abs(static_cast<double>(di(s, nb)) - dj(ts, tn)) * inv;
+    sum->count += 1;
+  };
+  auto untermed = [&](int s, int nb, int ts, int tn) {
+    if (ts < 0 || tn < 0) {
+      sum->unmapped -= 1;
+      return;
+    }
+    sum->sum -= std::abs(static_cast<double>(di(s, nb)) - dj(ts, tn)) * inv;
+    sum->count -= 1;
+  };
+  auto before = [&](int s) { return old[s] != kNotChanged ? old[s] : phi[s]; };
+  for (const auto& entry : changed) {
+    const int s = entry.first - offset;
+    // Edges (s, nb): every one touches a changed sample.
+    for (int nb : knn_[i].neighbors(s)) {
+      untermed(s, nb, before(s), before(nb));
+      term(s, nb, phi[s], phi[nb]);
+    }
+    // Edges (r, s) from unchanged r (changed r were counted by their own out-edges).
+    for (int r : reverse_[i][s]) {
+      if (old[r] != kNotChanged) continue;
+      untermed(r, s, phi[r], before(s));
+      term(r, s, phi[r], phi[s]);
+    }
+  }
+}
+
 void SeedSearch::Start(std::span<const GraphEdge> tree_edges) {
   for (const GraphEdge& e : tree_edges) graph_.Add(e);
 #pragma omp parallel for schedule(dynamic, 1) if (parallel_)
@@ -94,32 +144,38 @@ void SeedSearch::Start(std::span<const GraphEdge> tree_edges) {
 SeedSearch::Outcome SeedSearch::Try(std::span<const GraphEdge> edges) {
   for (const GraphEdge& e : edges) graph_.Add(e);
   std::vector<char> affected(static_cast<size_t>(n_) * n_, 0);
+  std::vector<TermSum> maps = map_sums_;
 #pragma omp parallel for schedule(dynamic, 1) if (parallel_)
   for (int j = 0; j < n_; ++j) {
     TargetColumn& column = columns_[j];
     column.AddEdges(graph_, edges, /*log=*/true);
+    // Samples whose image in S_j changed, with the image they had before (the first
+    // log entry of a vertex holds it), grouped by shape as vertex ids are.
+    std::vector<std::pair<int, int>> changed;  // (vertex, old image)
+    for (const TargetColumn::Change& c : column.log()) changed.push_back({c.vertex, c.image});
+    std::stable_sort(changed.begin(), changed.end(),
+                     [](const auto& a, const auto& b) { return a.first < b.first; });
+    changed.erase(std::unique(changed.begin(), changed.end(),
+                              [](const auto& a, const auto& b) { return a.first == b.first; }),
+                  changed.end());
+    std::erase_if(changed, [&](const auto& c) { return column.image()[c.first] == c.second; });
     // Column j only writes the entries (i, j): no race.
-    for (const TargetColumn::Change& c : column.log()) {
-      if (column.image()[c.vertex] != c.image) {
-        affected[static_cast<size_t>(layout_.shape_of(c.vertex)) * n_ + j] = 1;
-      }
+    for (size_t begin = 0; begin < changed.size();) {
+      const int i = layout_.shape_of(changed[begin].first);
+      size_t end = begin;
+      while (end < changed.size() && layout_.shape_of(changed[end].first) == i) ++end;
+      affected[static_cast<size_t>(i) * n_ + j] = 1;
+      NeighborDelta(i, j, std::span(changed).subspan(begin, end - begin),
+                    &maps[static_cast<size_t>(i) * n_ + j]);
+      begin = end;
     }
   }
-  std::vector<int> changed_maps;
-  for (int ij = 0; ij < n_ * n_; ++ij) {
-    if (affected[ij]) changed_maps.push_back(ij);
-  }
-  std::vector<TermSum> maps = map_sums_;
-#pragma omp parallel for schedule(dynamic, 4) if (parallel_)
-  for (size_t k = 0; k < changed_maps.size(); ++k) {
-    const int i = changed_maps[k] / n_, j = changed_maps[k] % n_;
-    maps[changed_maps[k]] =
-        NeighborTerms(shapes_[i].distances, knn_[i], shapes_[j].distances, Phi(i, j), sigma_);
-  }
+  bool any_change = false;
+  for (char a : affected) any_change |= a != 0;
   auto hit = [&](int a, int b) { return affected[static_cast<size_t>(a) * n_ + b] != 0; };
   const PhiView phi = [this](int i, int j) { return Phi(i, j); };
   std::vector<TermSum> two = two_sums_, three = three_sums_;
-  if (!changed_maps.empty()) {
+  if (any_change) {
 #pragma omp parallel for schedule(dynamic, 16) if (parallel_)
     for (size_t k = 0; k < two_.size(); ++k) {
       const Cycle& c = two_[k];

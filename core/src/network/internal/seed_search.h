@@ -41,6 +41,10 @@ class SeedSearch {
 
  private:
   std::span<const int> Phi(int i, int j) const;
+  // Adds to *sum the change of the neighbour terms of phi_ij when the samples in
+  // `changed` (global vertex, previous image) took their current images.
+  void NeighborDelta(int i, int j, std::span<const std::pair<int, int>> changed,
+                     TermSum* sum) const;
   SeedCriteria Criteria(const std::vector<TermSum>& maps,
                         const std::vector<TermSum>& two,
                         const std::vector<TermSum>& three) const;
@@ -51,10 +55,15 @@ class SeedSearch {
   NetworkOptions options_;
   int n_;
   std::vector<KnnGraph> knn_;
+  // reverse_[i][n]: the samples s of S_i with n among their neighbours in knn_[i].
+  std::vector<std::vector<std::vector<int>>> reverse_;
   ReverseGraph graph_;
   bool parallel_;
   std::vector<TargetColumn> columns_;
-  std::vector<TermSum> map_sums_;  // n x n
+  // n x n sums of the neighbour terms per map. Updated by differences over the edges of
+  // A_i touching the samples whose image changed, so `max` is not maintained here (the
+  // acceptance rule only uses the means).
+  std::vector<TermSum> map_sums_;
   std::vector<Cycle> two_, three_;
   std::vector<TermSum> two_sums_, three_sums_;
   bool sampled_ = false;

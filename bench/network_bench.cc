@@ -1,0 +1,209 @@
+// Benchmarks of the correspondence network (Sec. 5) on synthetic collections: noisy,
+// re-ordered copies of one random 3D point cloud with M = 512 samples and Euclidean
+// distances, base maps from the ground truth with random errors and torn (scrambled)
+// regions. Figures: one point lookup (goal < 1 us median), a whole phi_ij on 512
+// samples (goal < 100 us), network + index build time and memory (goal < 50 MB for 100
+// shapes x 512 samples with 3-5 bases).
+//
+//   build/bench/network_bench --benchmark_repetitions=5 --benchmark_report_aggregates_only
+#include <algorithm>
+#include <map>
+#include <memory>
+#include <numeric>
+#include <random>
+#include <vector>
+
+#include <benchmark/benchmark.h>
+
+#include "cmaps/network/network.h"
+#include "cmaps/network/network_codec.h"
+#include "cmaps/network/quality.h"
+#include "cmaps/shape/shape.h"
+
+namespace cmaps {
+namespace {
+
+constexpr int kSamples = 512;
+
+struct Instance {
+  std::vector<Shape> shapes;
+  std::vector<BaseMaps> bases;
+  double sigma = 0.0;
+  std::unique_ptr<Network> network;
+  NetworkSummary summary;
+};
+
+// n shapes, |B| = 3 (n <= 20) or 5 bases; 2% random errors per map, and on every
+// second base a scrambled region of 10% (consistent X/Y, so align_2 likes it).
+Instance MakeInstance(int n) {
+  std::mt19937_64 rng(42 + n);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  std::normal_distribution<double> gauss(0.0, 0.01);
+  Eigen::MatrixX3d cloud(kSamples, 3);
+  for (int p = 0; p < kSamples; ++p) {
+    for (int d = 0; d < 3; ++d) cloud(p, d) = unit(rng);
+  }
+  Instance inst;
+  std::vector<std::vector<int>> truth(n), inverse(n);
+  for (int i = 0; i < n; ++i) {
+    truth[i].resize(kSamples);
+    std::iota(truth[i].begin(), truth[i].end(), 0);
+    std::shuffle(truth[i].begin(), truth[i].end(), rng);
+    inverse[i].resize(kSamples);
+    Eigen::MatrixX3d x(kSamples, 3);
+    for (int p = 0; p < kSamples; ++p) {
+      inverse[i][truth[i][p]] = p;
+      for (int d = 0; d < 3; ++d) x(p, d) = cloud(truth[i][p], d) + gauss(rng);
+    }
+    Shape s;
+    s.samples.resize(kSamples);
+    std::iota(s.samples.begin(), s.samples.end(), 0);
+    s.distances.resize(kSamples, kSamples);
+    for (int a = 0; a < kSamples; ++a) {
+      for (int b = 0; b < kSamples; ++b) {
+        s.distances(a, b) = static_cast<float>((x.row(a) - x.row(b)).norm());
+      }
+    }
+    s.max_distance = s.distances.maxCoeff();
+    inst.shapes.push_back(std::move(s));
+  }
+  inst.sigma = CollectionSigma(inst.shapes);
+  const int num_bases = n <= 20 ? 3 : 5;
+  for (int k = 0; k < num_bases; ++k) {
+    BaseMaps maps;
+    maps.base = k * (n / num_bases);
+    const int b = maps.base;
+    maps.x.resize(n);
+    maps.y.resize(n);
+    for (int j = 0; j < n; ++j) {
+      if (j == b) continue;
+      auto image = [&](int from, int p, int to) {
+        return unit(rng) < 0.02 ? static_cast<int>(rng() % kSamples)
+                               : inverse[to][truth[from][p]];
+      };
+      for (int u = 0; u < kSamples; ++u) maps.x[j].push_back(image(b, u, j));
+      for (int s = 0; s < kSamples; ++s) maps.y[j].push_back(image(j, s, b));
+      if (k % 2 == 1) {  // torn region: the 51 samples nearest to a random centre
+        const int centre = static_cast<int>(rng() % kSamples);
+        std::vector<int> region(kSamples);
+        std::iota(region.begin(), region.end(), 0);
+        std::partial_sort(region.begin(), region.begin() + 51, region.end(),
+                          [&](int a, int c) {
+                            return inst.shapes[b].distances(centre, a) <
+                                   inst.shapes[b].distances(centre, c);
+                          });
+        region.resize(51);
+        std::vector<int> images;
+        for (int u : region) images.push_back(maps.x[j][u]);
+        std::shuffle(images.begin(), images.end(), rng);
+        for (size_t q = 0; q < region.size(); ++q) {
+          maps.x[j][region[q]] = images[q];
+          maps.y[j][images[q]] = region[q];
+        }
+      }
+    }
+    inst.bases.push_back(std::move(maps));
+  }
+  return inst;
+}
+
+Instance& Get(int n) {
+  static std::map<int, std::unique_ptr<Instance>> cache;
+  std::unique_ptr<Instance>& slot = cache[n];
+  if (!slot) {
+    slot = std::make_unique<Instance>(MakeInstance(n));
+    absl::StatusOr<Network> network =
+        BuildNetwork(slot->shapes, slot->bases, slot->sigma, NetworkOptions(),
+                     &slot->summary);
+    if (!network.ok()) std::abort();
+    slot->network = std::make_unique<Network>(*std::move(network));
+  }
+  return *slot;
+}
+
+void BM_PointLookup(benchmark::State& state) {
+  const Instance& inst = Get(static_cast<int>(state.range(0)));
+  const bool with_route = state.range(1) != 0;
+  const int n = inst.network->num_shapes();
+  std::mt19937_64 rng(1);
+  std::vector<std::array<int, 3>> queries(4096);
+  for (auto& q : queries) {
+    q = {static_cast<int>(rng() % n), static_cast<int>(rng() % kSamples),
+         static_cast<int>(rng() % n)};
+  }
+  size_t k = 0;
+  for (auto _ : state) {
+    const auto& q = queries[k++ & 4095];
+    absl::StatusOr<PointLookup> r = inst.network->Lookup(q[0], q[1], q[2], with_route);
+    benchmark::DoNotOptimize(r);
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK(BM_PointLookup)->ArgsProduct({{20, 100}, {0, 1}})->ArgNames({"n", "route"});
+
+void BM_MapSamples(benchmark::State& state) {
+  const Instance& inst = Get(static_cast<int>(state.range(0)));
+  const int n = inst.network->num_shapes();
+  std::mt19937_64 rng(2);
+  for (auto _ : state) {
+    int i = static_cast<int>(rng() % n), j = static_cast<int>(rng() % n);
+    if (i == j) j = (j + 1) % n;
+    absl::StatusOr<PointMap> phi = inst.network->MapSamples(i, j);
+    benchmark::DoNotOptimize(phi);
+  }
+  state.SetItemsProcessed(state.iterations() * kSamples);
+}
+BENCHMARK(BM_MapSamples)->Arg(20)->Arg(100)->ArgName("n");
+
+// The build of the cached instance, timed once by NetworkSummary (builds of 100 shapes
+// take long enough that one run is the figure; repeat the binary for a spread).
+void BM_BuildNetwork(benchmark::State& state) {
+  const Instance& inst = Get(static_cast<int>(state.range(0)));
+  const NetworkSummary& summary = inst.summary;
+  for (auto _ : state) state.SetIterationTime(summary.total_seconds);
+  state.counters["index_MB"] = inst.network->index().MemoryBytes() / 1e6;
+  state.counters["network_MB"] = inst.network->MemoryBytes() / 1e6;
+  state.counters["greedy_MB"] = summary.greedy_bytes / 1e6;
+  state.counters["weights_s"] = summary.weights_seconds;
+  state.counters["greedy_s"] = summary.greedy_seconds;
+  state.counters["index_s"] = summary.index_seconds;
+  state.counters["tried"] = summary.candidates_considered;
+  state.counters["accepted"] = summary.candidates_accepted;
+  state.SetLabel(summary.BriefReport());
+}
+BENCHMARK(BM_BuildNetwork)
+    ->Arg(20)
+    ->Arg(100)
+    ->ArgName("n")
+    ->Iterations(1)
+    ->UseManualTime()
+    ->Unit(benchmark::kSecond);
+
+// Decoding a snapshot rebuilds the index (one reverse Dijkstra per shape).
+void BM_DecodeNetwork(benchmark::State& state) {
+  const Instance& inst = Get(static_cast<int>(state.range(0)));
+  const std::string bytes = EncodeNetwork(*inst.network);
+  for (auto _ : state) {
+    absl::StatusOr<Network> network = DecodeNetwork(bytes, inst.shapes);
+    benchmark::DoNotOptimize(network);
+  }
+  state.counters["snapshot_MB"] = bytes.size() / 1e6;
+}
+BENCHMARK(BM_DecodeNetwork)->Arg(20)->Arg(100)->ArgName("n")->Unit(benchmark::kMillisecond);
+
+void BM_EvaluateQuality(benchmark::State& state) {
+  const Instance& inst = Get(static_cast<int>(state.range(0)));
+  QualityReport report;
+  for (auto _ : state) {
+    absl::StatusOr<QualityReport> r = EvaluateQuality(*inst.network, inst.shapes, inst.sigma);
+    if (r.ok()) report = *r;
+  }
+  state.SetLabel(report.BriefReport());
+}
+BENCHMARK(BM_EvaluateQuality)->Arg(20)->Arg(100)->ArgName("n")->Unit(
+    benchmark::kMillisecond);
+
+}  // namespace
+}  // namespace cmaps
+
+BENCHMARK_MAIN();
