@@ -264,6 +264,7 @@ TEST(ClimbingTest, BaumEagonStepKeepsMassAndIgnoresZeroGradient) {
 // the plain simultaneous update (active_threshold = 0) and with active-set pruning.
 TEST(SharpenTest, ObjectiveTraceNeverDecreases) {
   std::mt19937 rng(3);
+  int rejected = 0;
   for (int trial = 0; trial < 12; ++trial) {
     const Shape source = PointShape(RandomPoints(30, rng));
     const Shape target = PointShape(RandomPoints(35, rng));
@@ -273,8 +274,11 @@ TEST(SharpenTest, ObjectiveTraceNeverDecreases) {
     SharpeningOptions options;
     options.max_iterations = 60;
     options.relative_tolerance = 0.0;
-    options.active_threshold = trial % 2 == 0 ? 0.0 : 1e-3;
-    options.start = trial % 4 < 2 ? SharpeningStart::kUniform : SharpeningStart::kSelfLoop;
+    // Plain climb, mild and default active-set pruning, and a pruning so aggressive
+    // (every flow under 60% of its simplex) that some steps must be rejected.
+    const double thresholds[] = {0.0, 1e-3, 1e-2, 0.6};
+    options.active_threshold = thresholds[trial % 4];
+    options.start = trial < 6 ? SharpeningStart::kUniform : SharpeningStart::kSelfLoop;
     SharpeningSummary summary;
     Sharpen(c, context, options, &summary);
     ASSERT_TRUE(summary.status.ok());
@@ -287,7 +291,10 @@ TEST(SharpenTest, ObjectiveTraceNeverDecreases) {
     EXPECT_GE(summary.final_objective, summary.initial_objective);
     EXPECT_GT(summary.final_objective, summary.initial_objective * 1.01)
         << "the climb should make real progress, trial " << trial;
+    if (options.active_threshold == 0.0) EXPECT_EQ(summary.rejected_prunings, 0);
+    rejected += summary.rejected_prunings;
   }
+  EXPECT_GT(rejected, 0) << "the rejection path was not exercised";
 }
 
 // Row sums (eq 5), non-negativity, and the support of S(C)(s, .) inside the 1-ring of
@@ -450,15 +457,18 @@ TEST(SharpenTest, ReachesTheGlobalMaximumOnADesignedInstance) {
 }
 
 // Random tiny instances: the climb (a local method) never beats the best vertex (a
-// check of the vertex argument and of F) and, from the default (uniform) start, usually
-// reaches it. Measured on these 20 seeds: 14 reach the best vertex within 0.1%, the
-// worst ends at 75% of it (a local maximum; the self-loop start does worse: 7 of 20).
-// Asserted with some margin: >= 12 of 20 and >= 70%.
+// check of the vertex argument and of F) and usually reaches it. Measured on these 20
+// seeds: from the uniform start 14 reach the best vertex within 0.1% (worst 75%, mean
+// 97.9%); from the default start (half the mass on the self loop) 8 do (worst 75%,
+// mean 94.7%). On these random, geometry-free maps spreading everything helps; on the
+// realistic maps of the benchmark the default start is better (see SharpeningStart).
+// Asserted with some margin below the measured figures.
 TEST(SharpenTest, ComparesWithExhaustiveSearchOnRandomTinyInstances) {
   std::mt19937 rng(21);
-  int at_global = 0;
-  double worst_ratio = 1.0;
   const int trials = 20;
+  int at_global[2] = {0, 0};
+  double worst_ratio[2] = {1.0, 1.0};
+  double mean_ratio[2] = {0.0, 0.0};
   for (int trial = 0; trial < trials; ++trial) {
     const Shape source = PointShape(RandomPoints(5, rng));
     const Shape target = PointShape(RandomPoints(5, rng));
@@ -466,23 +476,32 @@ TEST(SharpenTest, ComparesWithExhaustiveSearchOnRandomTinyInstances) {
     const SharpeningContext context = ContextFor(source, target, sigma, 2, 2);
     const SoftMap c = RandomSoftMap(5, 5, 2, false, rng);
     const VertexSearch search = BestVertex(c, source, target, 2, 2, sigma);
-    SharpeningOptions options;
-    options.source_neighbors = 2;
-    options.target_neighbors = 2;
-    options.max_iterations = 300;
-    options.relative_tolerance = 1e-12;
-    SharpeningSummary summary;
-    Sharpen(c, context, options, &summary);
-    // 1e-6: the climb's kernel is single precision, the search's double.
-    EXPECT_LE(summary.final_objective, search.best * (1.0 + 1e-6)) << "trial " << trial;
-    const double ratio = summary.final_objective / search.best;
-    worst_ratio = std::min(worst_ratio, ratio);
-    if (ratio > 1.0 - 1e-3) ++at_global;
+    for (int variant = 0; variant < 2; ++variant) {
+      SharpeningOptions options;
+      options.source_neighbors = 2;
+      options.target_neighbors = 2;
+      options.max_iterations = 300;
+      options.relative_tolerance = 1e-12;
+      if (variant == 0) options.start = SharpeningStart::kUniform;
+      SharpeningSummary summary;
+      Sharpen(c, context, options, &summary);
+      // 1e-6: the climb's kernel is single precision, the search's double.
+      EXPECT_LE(summary.final_objective, search.best * (1.0 + 1e-6))
+          << "trial " << trial << " variant " << variant;
+      const double ratio = summary.final_objective / search.best;
+      worst_ratio[variant] = std::min(worst_ratio[variant], ratio);
+      mean_ratio[variant] += ratio / trials;
+      if (ratio > 1.0 - 1e-3) ++at_global[variant];
+    }
   }
-  EXPECT_GE(worst_ratio, 0.7);
-  EXPECT_GE(at_global, 12) << "worst ratio " << worst_ratio;
-  RecordProperty("at_global", at_global);
-  RecordProperty("worst_ratio", std::to_string(worst_ratio));
+  EXPECT_GE(at_global[0], 12);
+  EXPECT_GE(worst_ratio[0], 0.7);
+  EXPECT_GE(mean_ratio[0], 0.95);
+  EXPECT_GE(at_global[1], 6);
+  EXPECT_GE(worst_ratio[1], 0.7);
+  EXPECT_GE(mean_ratio[1], 0.92);
+  RecordProperty("uniform_at_global", at_global[0]);
+  RecordProperty("default_at_global", at_global[1]);
 }
 
 // A blurred identity on 64 points along a circle gets sharper and keeps its peaks.
@@ -513,6 +532,50 @@ TEST(SharpenTest, SharpensABlurredIdentityOnACircle) {
     EXPECT_GT(top, dense.row(s).maxCoeff()) << "row " << s;
   }
   RecordProperty("nonzeros_after", std::to_string(summary.mean_row_nonzeros_after));
+}
+
+// A correct point map (the identity of a circle) is already as sharp and consistent as
+// it gets: it comes back unchanged, and F never ends below F(C).
+TEST(SharpenTest, KeepsACorrectPointMap) {
+  const Shape circle = PointShape(CirclePoints(48));
+  const SharpeningContext context =
+      ContextFor(circle, circle, 0.05 * circle.max_distance, 6, 18);
+  const SoftMap identity = Eigen::MatrixXd::Identity(48, 48).sparseView();
+  SharpeningSummary summary;
+  const Eigen::MatrixXd out(Sharpen(identity, context, SharpeningOptions(), &summary));
+  ASSERT_TRUE(summary.status.ok());
+  for (int s = 0; s < 48; ++s) {
+    Eigen::Index peak;
+    EXPECT_GT(out.row(s).maxCoeff(&peak), 0.99);
+    EXPECT_EQ(peak, s);
+  }
+  EXPECT_GE(SharpeningObjective(SoftMap(out.sparseView()), context),
+            summary.input_objective * (1.0 - 1e-12));
+  SharpeningOptions no_guard;
+  no_guard.keep_better_input = false;
+  SharpeningSummary unguarded;
+  Sharpen(identity, context, no_guard, &unguarded);
+  EXPECT_FALSE(unguarded.returned_input);
+  RecordProperty("unguarded_ratio",
+                 std::to_string(unguarded.pruned_objective / unguarded.input_objective));
+}
+
+// Rows whose source neighbours all lack mass do not enter F: they come back as they
+// are instead of being spread by the start (a partial map, e.g. a few landmarks).
+TEST(SharpenTest, IsolatedRowsAreReturnedAsTheyAre) {
+  const Shape circle = PointShape(CirclePoints(40));
+  const SharpeningContext context = ContextFor(circle, circle, 0.1, 3, 6);
+  Eigen::MatrixXd dense = Eigen::MatrixXd::Zero(40, 40);
+  dense(0, 0) = 0.7;
+  dense(0, 1) = 0.3;
+  dense(20, 25) = 1.0;
+  SharpeningOptions options;
+  options.keep_better_input = false;  // F(C) = 0: make sure the climb itself keeps them
+  SharpeningSummary summary;
+  const Eigen::MatrixXd out(Sharpen(SoftMap(dense.sparseView()), context, options,
+                                    &summary));
+  EXPECT_EQ(out, dense);
+  EXPECT_EQ(summary.final_objective, 0.0);
 }
 
 TEST(SharpenTest, EmptyMapStaysEmpty) {

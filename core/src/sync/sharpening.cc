@@ -14,7 +14,8 @@
 // decreases F. Optional active-set pruning zeroes flows that have become negligible so
 // that later iterations are cheaper; a step whose pruning lowered F is redone without
 // it. The final pruning of tiny entries of C_hat (prune_threshold) is the only step
-// that may lower F, by at most the contribution of the dropped mass.
+// that may lower F, by at most the contribution of the dropped mass; when the result
+// ends below F(C) itself, C is returned (keep_better_input).
 #include "cmaps/sync/sharpening.h"
 
 #include <algorithm>
@@ -63,10 +64,10 @@ std::string SharpeningSummary::BriefReport() const {
   if (!status.ok()) return absl::StrFormat("sharpening failed: %s", status.ToString());
   return absl::StrFormat(
       "sharpening: %d iterations%s, F %.6g -> %.6g (input %.6g, pruned %.6g), "
-      "nonzeros/row %.2f -> %.2f, %.3f s",
+      "nonzeros/row %.2f -> %.2f%s, %.3f s",
       iterations, converged ? " (converged)" : "", initial_objective, final_objective,
       input_objective, pruned_objective, mean_row_nonzeros_before,
-      mean_row_nonzeros_after, seconds);
+      mean_row_nonzeros_after, returned_input ? " (input kept)" : "", seconds);
 }
 
 namespace {
@@ -107,11 +108,33 @@ struct FlowProblem {
   std::vector<double> flow;     // g
 };
 
+// True for the rows with mass none of whose source neighbours has mass: F does not
+// depend on them at all, so their flows stay on the self loops (C_hat = C) instead of
+// being spread by the start and never sharpened again (a partial map's lone rows).
+std::vector<bool> IsolatedRows(const SoftMap& soft_map, const si::SourceEdges& edges) {
+  const int m = static_cast<int>(soft_map.rows());
+  std::vector<bool> has_mass(m, false);
+  for (int s = 0; s < m; ++s) {
+    for (SoftMap::InnerIterator it(soft_map, s); it; ++it) {
+      if (it.value() > 0.0) has_mass[s] = true;
+    }
+  }
+  std::vector<bool> isolated = has_mass;
+  for (size_t e = 0; e < edges.upper.size(); ++e) {
+    const int a = edges.lower[e];
+    const int b = edges.upper[e];
+    if (has_mass[a] && has_mass[b]) isolated[a] = isolated[b] = false;
+  }
+  return isolated;
+}
+
 FlowProblem BuildFlowProblem(const SoftMap& soft_map, const KnnGraph& target_knn,
+                             const si::SourceEdges& edges,
                              const SharpeningOptions& options) {
   FlowProblem p;
   p.num_rows = static_cast<int>(soft_map.rows());
   p.row_mass.assign(p.num_rows, 0.0);
+  const std::vector<bool> isolated = IsolatedRows(soft_map, edges);
   p.row_group_offsets.push_back(0);
   p.group_offsets.push_back(0);
   std::vector<int> ring_ids;
@@ -142,7 +165,10 @@ FlowProblem BuildFlowProblem(const SoftMap& soft_map, const KnnGraph& target_knn
     for (int64_t k = first_group; k < p.row_group_offsets.back(); ++k) {
       const int64_t ring = p.group_offsets[k + 1] - p.group_offsets[k];
       const double mass = p.group_mass[k];
-      if (options.start == SharpeningStart::kUniform || ring == 1) {
+      if (isolated[s]) {
+        p.flow.push_back(mass);
+        for (int64_t i = 1; i < ring; ++i) p.flow.push_back(0.0);
+      } else if (options.start == SharpeningStart::kUniform || ring == 1) {
         for (int64_t i = 0; i < ring; ++i) p.flow.push_back(mass / ring);
       } else {
         p.flow.push_back(mass * options.self_loop_share);
@@ -396,7 +422,7 @@ SoftMap Sharpen(const SoftMap& soft_map, const SharpeningContext& context,
   out.input_objective = si::EvaluateNeighborObjective(
       input_rows, edges, context.target->distances, context.sigma, threads, nullptr);
 
-  FlowProblem problem = BuildFlowProblem(soft_map, context.target_knn, options);
+  FlowProblem problem = BuildFlowProblem(soft_map, context.target_knn, edges, options);
   std::vector<double> gradient;
   double objective = EvaluateAtFlows(problem, edges, context, threads, gradient);
   out.initial_objective = objective;
@@ -436,9 +462,18 @@ SoftMap Sharpen(const SoftMap& soft_map, const SharpeningContext& context,
   out.mean_row_nonzeros_after = MeanRowNonzeros(pruned);
   out.pruned_objective = si::EvaluateNeighborObjective(
       pruned, edges, context.target->distances, context.sigma, threads, nullptr);
+  SoftMap result;
+  if (options.keep_better_input && out.pruned_objective < out.input_objective) {
+    out.returned_input = true;
+    out.mean_row_nonzeros_after = out.mean_row_nonzeros_before;
+    result = soft_map;
+    result.prune(0.0);  // drop explicit zeros, as the other branch does
+  } else {
+    result = ToMatrix(pruned, soft_map.cols());
+  }
   out.seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start_time).count();
-  return ToMatrix(pruned, soft_map.cols());
+  return result;
 }
 
 }  // namespace cmaps

@@ -23,13 +23,17 @@
 namespace cmaps {
 
 // Where the climbing starts inside each scaled simplex {g_s^{t->.} >= 0, sum = C(s,t)}.
+// Every flow starts positive either way, so the multiplicative update can reach any t'
+// of the 1-ring (a flow at zero stays there).
 enum class SharpeningStart {
-  // C(s,t) spread evenly over t and its target neighbours. The paper's Fig. 4 (spread,
-  // then sharpen); every flow is positive, so the multiplicative update can reach any
-  // t' of the 1-ring.
+  // C(s,t) spread evenly over t and its target neighbours (spread, then sharpen).
   kUniform,
-  // self_loop_share of C(s,t) stays on t, the rest is spread over its neighbours:
-  // starts next to the input map itself (C_hat = C is feasible).
+  // self_loop_share of C(s,t) stays on t, the rest is spread evenly over its
+  // neighbours. With share 0.5 this gave the highest F and the best peaks on every
+  // test family of bench/sharpening_bench.cc (point maps with 0-40% errors, sums of
+  // point maps, blurred maps): the uniform start blurs sharp inputs (a correct point
+  // map came back with 3.5 non-zeros per row and 2.5% of its peaks moved) and ends at
+  // a lower F within 30 iterations.
   kSelfLoop,
 };
 
@@ -40,14 +44,21 @@ struct SharpeningOptions {
   double relative_tolerance = 1e-4;  // stop when F grows by less than this, relatively
   double prune_threshold = 1e-4;     // entries below this fraction of their row's mass
                                      // are dropped from the result (keeps it sparse)
-  SharpeningStart start = SharpeningStart::kUniform;  // initial flows, see above
-  double self_loop_share = 0.9;  // kSelfLoop only: share of C(s,t) kept on t, in (0, 1)
-  // Flows that fall below this fraction of their row's mass during the climb are set
-  // to zero (their mass moves to the rest of their simplex) so that later iterations
-  // only touch the live support. A step with such pruning is kept only if F did not
-  // decrease; otherwise it is redone without pruning, which keeps the trace monotone.
-  // 0 disables it (the plain, provably monotone climb).
-  double active_threshold = 1e-6;
+  SharpeningStart start = SharpeningStart::kSelfLoop;  // initial flows, see above
+  double self_loop_share = 0.5;  // kSelfLoop only: share of C(s,t) kept on t, in (0, 1)
+  // Active set: a flow that falls below this fraction of its simplex's mass C(s,t)
+  // during the climb is set to zero (its mass goes to the rest of the simplex), so
+  // later iterations only touch the live support. A step with such pruning is kept
+  // only if F did not decrease; otherwise it is redone as a plain Baum-Eagon step and
+  // pruning is switched off, so the objective trace stays monotone. 0 disables it (the
+  // plain, provably monotone climb). Measured on the benchmark's maps, 1e-2 against 0:
+  // the same or a higher F, the same peaks, fewer non-zeros, 2.5-5x less time, no
+  // rejected step.
+  double active_threshold = 1e-2;
+  // The input C is itself feasible (every flow on its self loop). When the climb ends
+  // below F(C) (a map that is already sharp and consistent), return C unchanged, so
+  // that F(S(C)) >= F(C) always holds.
+  bool keep_better_input = true;
   int num_threads = 0;  // OpenMP threads; 0 = OpenMP's default
   absl::Status Validate() const;
 };
@@ -59,7 +70,8 @@ struct SharpeningSummary {
   double input_objective = 0.0;    // F(C) of the input map itself
   double initial_objective = 0.0;  // F at the start of the climb (see SharpeningStart)
   double final_objective = 0.0;    // F after climbing, never below initial_objective
-  double pruned_objective = 0.0;   // F of the returned map (after the final pruning)
+  double pruned_objective = 0.0;   // F of the climb's map after the final pruning
+  bool returned_input = false;     // keep_better_input applied: the input came back
   std::vector<double> objective_trace;  // F at the start and after every step;
                                         // non-decreasing
   int rejected_prunings = 0;  // climb steps whose active-set pruning was undone
@@ -99,8 +111,9 @@ absl::Status ValidateSharpeningInput(const SoftMap& soft_map,
 
 // S(C): same row sums as C, rows re-distributed along target_knn (eq 5). The support
 // of S(C)(s, .) lies in the 1-ring ({t} and its target neighbours) of the support of
-// C(s, .); rows without mass stay empty. On invalid input or options returns the
-// input unchanged and sets summary->status.
+// C(s, .); rows without mass stay empty, and so do rows with mass whose source
+// neighbours all lack mass (F does not depend on them: they are returned as they are).
+// On invalid input or options returns the input unchanged and sets summary->status.
 SoftMap Sharpen(const SoftMap& soft_map, const SharpeningContext& context,
                 const SharpeningOptions& options, SharpeningSummary* summary = nullptr);
 

@@ -27,6 +27,7 @@ SourceEdges BuildSourceEdges(const KnnGraph& knn, const Eigen::MatrixXf& distanc
       size_t j = i;
       while (j < list.size() && list[j] == list[i]) ++j;
       incoming[list[i]].push_back(static_cast<int64_t>(edges.upper.size()));
+      edges.lower.push_back(s);
       edges.upper.push_back(list[i]);
       edges.weight.push_back(static_cast<double>(j - i));
       edges.distance.push_back(distances(s, list[i]));

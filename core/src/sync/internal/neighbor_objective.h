@@ -68,6 +68,7 @@ struct SparseRows {
 // the edges in which it is the larger end (incoming[incoming_offsets[s'] ..]).
 struct SourceEdges {
   std::vector<int64_t> offsets{0};
+  std::vector<int> lower;
   std::vector<int> upper;
   std::vector<double> weight;
   std::vector<float> distance;
