@@ -88,19 +88,23 @@ TEST(StlReaderTest, NegativeZeroIsTheSamePosition) {
   EXPECT_EQ(report.stl_corners_merged, 2);
 }
 
-TEST(StlReaderTest, AcceptsUppercaseSeveralSolidsAndPolygonLoops) {
+TEST(StlReaderTest, AcceptsUppercaseSeveralSolidsPolygonLoopsAndOneLineFacets) {
   const std::string text =
       "SOLID one\nFACET NORMAL 0 0 1\nOUTER LOOP\nVERTEX 0 0 0\nVERTEX 1 0 0\nVERTEX 0 1 "
       "0\n"
       "ENDLOOP\nENDFACET\nENDSOLID one\n"
       "solid two\nfacet normal 0 0 1\nouter loop\nvertex 1 0 0\nvertex 2 0 0\n"
-      "vertex 2 1 0\nvertex 1 1 0\nendloop\nendfacet\nendsolid\n";
+      "vertex 2 1 0\nvertex 1 1 0\nendloop\nendfacet\n"
+      "facet normal 0 0 1 outer loop vertex 0 0 0 vertex 1 0 0 vertex 0 0 1 endloop "
+      "endfacet\n"
+      "endsolid\n";
   MeshReport report;
   const auto mesh = LoadBytes("multi.stl", text, &report);
   ASSERT_TRUE(mesh.ok()) << mesh.status();
   testing::ExpectMeshIs(
-      *mesh, {{{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {2, 0, 0}, {2, 1, 0}, {1, 1, 0}},
-              {{0, 1, 2}, {1, 3, 4}, {1, 4, 5}}});
+      *mesh,
+      {{{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {2, 0, 0}, {2, 1, 0}, {1, 1, 0}, {0, 0, 1}},
+       {{0, 1, 2}, {1, 3, 4}, {1, 4, 5}, {0, 1, 6}}});
   EXPECT_EQ(report.polygons_triangulated, 1);
 }
 
@@ -147,6 +151,8 @@ TEST(StlReaderTest, RefusesNonFiniteCorners) {
 
 TEST(StlReaderTest, RefusesBadAsciiAndGarbage) {
   const std::string facet_start = "solid x\nfacet normal 0 0 1\nouter loop\n";
+  ExpectRefused(LoadBytes("nonormal.stl", "solid x\nfacet 0 0 1\nouter loop\n"),
+                "nonormal.stl", "line 2: expected \"normal\", found '0'");
   ExpectRefused(LoadBytes("noloop.stl", "solid x\nfacet normal 0 0 1\nvertex 0 0 0\n"),
                 "noloop.stl", "line 3: expected \"outer\", found 'vertex'");
   ExpectRefused(LoadBytes("noend.stl", facet_start + "vertex 0 0 0\nvertex 1 0 0\n"),

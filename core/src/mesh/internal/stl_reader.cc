@@ -83,8 +83,9 @@ float ReadFloat(const char* p) { return std::bit_cast<float>(ReadUint32(p)); }
 absl::Status ReadBinary(absl::string_view data, int64_t triangles, MeshBuilder* builder) {
   builder->set_format("stl binary");
   if (absl::Status s = builder->CheckLimits(0, triangles); !s.ok()) return s;
-  // At most 3 new vertices per triangle; the count is exact (checked by the caller).
-  builder->Reserve(3 * triangles, triangles);
+  // The count is exact (checked by the caller). A closed surface has about half as
+  // many vertices as triangles; the vertex array grows if there are more.
+  builder->Reserve(triangles / 2 + 3, triangles);
   CornerMerger merger(builder);
   int64_t ids[3];
   for (int64_t t = 0; t < triangles; ++t) {
@@ -144,7 +145,13 @@ absl::Status ReadAscii(absl::string_view data, MeshBuilder* builder) {
                            absl::StrCat("expected \"facet\" or \"endsolid\", found ",
                                         t.empty() ? "the end of the file" : Quote(t)));
       }
-      scanner.NextLine();  // "normal nx ny nz": cmaps recomputes normals
+      // "normal nx ny nz": the values are not used (cmaps computes its own normals).
+      if (absl::Status s = expect("normal"); !s.ok()) return s;
+      for (int i = 0; i < 3; ++i) {
+        if (scanner.Token().empty()) {
+          return ErrorAtLine(scanner, "the file ends inside a facet normal");
+        }
+      }
       if (absl::Status s = expect("outer"); !s.ok()) return s;
       if (absl::Status s = expect("loop"); !s.ok()) return s;
       ids.clear();
