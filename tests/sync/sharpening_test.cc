@@ -291,7 +291,9 @@ TEST(SharpenTest, ObjectiveTraceNeverDecreases) {
     EXPECT_GE(summary.final_objective, summary.initial_objective);
     EXPECT_GT(summary.final_objective, summary.initial_objective * 1.01)
         << "the climb should make real progress, trial " << trial;
-    if (options.active_threshold == 0.0) EXPECT_EQ(summary.rejected_prunings, 0);
+    if (options.active_threshold == 0.0) {
+      EXPECT_EQ(summary.rejected_prunings, 0);
+    }
     rejected += summary.rejected_prunings;
   }
   EXPECT_GT(rejected, 0) << "the rejection path was not exercised";
@@ -325,9 +327,13 @@ TEST(SharpenTest, PreservesRowMassAndStaysInTheOneRing) {
     }
     for (int t = 0; t < 45; ++t) {
       EXPECT_GE(out(s, t), 0.0);
-      if (out(s, t) != 0.0) EXPECT_TRUE(ring.count(t)) << "row " << s << " col " << t;
+      if (out(s, t) != 0.0) {
+        EXPECT_TRUE(ring.count(t)) << "row " << s << " col " << t;
+      }
     }
-    if (dense.row(s).sum() == 0.0) EXPECT_EQ(out.row(s).sum(), 0.0);
+    if (dense.row(s).sum() == 0.0) {
+      EXPECT_EQ(out.row(s).sum(), 0.0);
+    }
   }
   EXPECT_LT(summary.pruned_mass, 1e-3 * dense.sum());
 }
