@@ -2,18 +2,17 @@
 // smoothly deformed spheres (Euclidean distances, normalised by sqrt(area) like
 // Shape::distances), sigma = 0.05 x mean max distance as CollectionSigma gives, and a
 // noisy blurred map with ~nnz non-zeros per row plus a few outliers per row. The paper
-// reports 0.01 s to 0.2 s per sharpening.
-//
-// Arguments: {non-zeros per row, active_threshold == 0 ? 0 : 1 (default pruning),
-//             threads}.
+// reports 0.01 s to 0.2 s per sharpening. Also a point map with wrong rows (what the
+// first diffusion step sharpens). Counters: climbing iterations, non-zeros per row in
+// and out, F in and out, the share of rows whose peak is the true image in and out.
+#include <benchmark/benchmark.h>
+
+#include <Eigen/Core>
 #include <algorithm>
 #include <cmath>
 #include <numeric>
 #include <random>
 #include <vector>
-
-#include <Eigen/Core>
-#include <benchmark/benchmark.h>
 
 #include "cmaps/sync/sharpening.h"
 
@@ -96,6 +95,20 @@ SoftMap NoisyBlurredMap(const Shape& target, int nnz, std::mt19937& rng) {
   return map;
 }
 
+// A point map (the first diffusion step sharpens X_init): the identity with a share of
+// rows sent to random samples.
+SoftMap NoisyPointMap(double error_rate, std::mt19937& rng) {
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  std::uniform_int_distribution<int> any(0, kSamples - 1);
+  std::vector<Eigen::Triplet<double>> triplets;
+  for (int s = 0; s < kSamples; ++s) {
+    triplets.emplace_back(s, u(rng) < error_rate ? any(rng) : s, 1.0);
+  }
+  SoftMap map(kSamples, kSamples);
+  map.setFromTriplets(triplets.begin(), triplets.end());
+  return map;
+}
+
 struct Fixture {
   Shape source = DeformedSphere(0.10, 0.0);
   Shape target = DeformedSphere(0.20, 0.7);
@@ -107,34 +120,35 @@ const Fixture& SharedFixture() {
   return *fixture;
 }
 
-void BM_Sharpen512(benchmark::State& state) {
+int CorrectPeaks(const SoftMap& map) {
+  int correct = 0;
+  for (int s = 0; s < kSamples; ++s) {
+    double best = -1.0;
+    int arg = -1;
+    for (SoftMap::InnerIterator it(map, s); it; ++it) {
+      if (it.value() > best) best = it.value(), arg = static_cast<int>(it.col());
+    }
+    correct += arg == s ? 1 : 0;
+  }
+  return correct;
+}
+
+void RunSharpening(benchmark::State& state, const SoftMap& map,
+                   SharpeningOptions options) {
   const Fixture& f = SharedFixture();
-  SharpeningOptions options;
-  if (state.range(1) == 0) options.active_threshold = 0.0;
-  options.num_threads = static_cast<int>(state.range(2));
   absl::StatusOr<SharpeningContext> context =
       MakeSharpeningContext(f.source, f.target, f.sigma, options);
   if (!context.ok()) {
     state.SkipWithError(context.status().ToString().c_str());
     return;
   }
-  std::mt19937 rng(42);
-  const SoftMap map = NoisyBlurredMap(f.target, static_cast<int>(state.range(0)), rng);
   SharpeningSummary summary;
   int correct = 0;
   for (auto _ : state) {
     SoftMap sharp = Sharpen(map, *context, options, &summary);
     benchmark::DoNotOptimize(sharp);
     state.PauseTiming();
-    correct = 0;
-    for (int s = 0; s < kSamples; ++s) {
-      double best = -1.0;
-      int arg = -1;
-      for (SoftMap::InnerIterator it(sharp, s); it; ++it) {
-        if (it.value() > best) best = it.value(), arg = static_cast<int>(it.col());
-      }
-      correct += arg == s ? 1 : 0;
-    }
+    correct = CorrectPeaks(sharp);
     state.ResumeTiming();
   }
   if (!summary.status.ok()) {
@@ -145,14 +159,41 @@ void BM_Sharpen512(benchmark::State& state) {
   state.counters["nnz_in"] = summary.mean_row_nonzeros_before;
   state.counters["nnz_out"] = summary.mean_row_nonzeros_after;
   state.counters["F_in"] = summary.input_objective;
-  state.counters["F_out"] = summary.pruned_objective;
-  state.counters["peak_ok"] = static_cast<double>(correct) / kSamples;
+  state.counters["F_out"] =
+      summary.returned_input ? summary.input_objective : summary.pruned_objective;
+  state.counters["peak_in"] = static_cast<double>(CorrectPeaks(map)) / kSamples;
+  state.counters["peak_out"] = static_cast<double>(correct) / kSamples;
   state.counters["rejected"] = summary.rejected_prunings;
 }
 
-BENCHMARK(BM_Sharpen512)
-    ->ArgNames({"nnz", "prune", "threads"})
+// Arguments: {non-zeros per row, active set (0: off, 1: default), threads}.
+void BM_SharpenBlurred512(benchmark::State& state) {
+  std::mt19937 rng(42);
+  const SoftMap map =
+      NoisyBlurredMap(SharedFixture().target, static_cast<int>(state.range(0)), rng);
+  SharpeningOptions options;
+  if (state.range(1) == 0) options.active_threshold = 0.0;
+  options.num_threads = static_cast<int>(state.range(2));
+  RunSharpening(state, map, options);
+}
+
+// Arguments: {percentage of wrong rows, threads}.
+void BM_SharpenPointMap512(benchmark::State& state) {
+  std::mt19937 rng(7);
+  const SoftMap map = NoisyPointMap(state.range(0) / 100.0, rng);
+  SharpeningOptions options;
+  options.num_threads = static_cast<int>(state.range(1));
+  RunSharpening(state, map, options);
+}
+
+BENCHMARK(BM_SharpenBlurred512)
+    ->ArgNames({"nnz", "active", "threads"})
     ->ArgsProduct({{10, 20, 30}, {0, 1}, {1, 2}})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+BENCHMARK(BM_SharpenPointMap512)
+    ->ArgNames({"wrong_percent", "threads"})
+    ->ArgsProduct({{0, 20}, {1, 2}})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 

@@ -3,6 +3,8 @@
 // the vertices of the feasible set, and hand-built maps on a circle.
 #include "cmaps/sync/sharpening.h"
 
+#include <Eigen/Core>
+#include <Eigen/SparseCore>
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -10,9 +12,6 @@
 #include <random>
 #include <set>
 #include <vector>
-
-#include <Eigen/Core>
-#include <Eigen/SparseCore>
 
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
@@ -578,8 +577,8 @@ TEST(SharpenTest, IsolatedRowsAreReturnedAsTheyAre) {
   SharpeningOptions options;
   options.keep_better_input = false;  // F(C) = 0: make sure the climb itself keeps them
   SharpeningSummary summary;
-  const Eigen::MatrixXd out(Sharpen(SoftMap(dense.sparseView()), context, options,
-                                    &summary));
+  const Eigen::MatrixXd out(
+      Sharpen(SoftMap(dense.sparseView()), context, options, &summary));
   EXPECT_EQ(out, dense);
   EXPECT_EQ(summary.final_objective, 0.0);
 }
@@ -624,10 +623,9 @@ TEST(SharpenTest, RejectsInvalidInputAndReturnsItUnchanged) {
 
   SharpeningContext no_graph = context;
   no_graph.target_knn = KnnGraph();
-  EXPECT_FALSE(
-      ValidateSharpeningInput(SoftMap(Eigen::MatrixXd::Identity(8, 8).sparseView()),
-                              no_graph)
-          .ok());
+  EXPECT_FALSE(ValidateSharpeningInput(
+                   SoftMap(Eigen::MatrixXd::Identity(8, 8).sparseView()), no_graph)
+                   .ok());
 
   SharpeningContext null_shape;
   EXPECT_FALSE(ValidateSharpeningInput(wrong_size, null_shape).ok());

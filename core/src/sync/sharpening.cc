@@ -18,12 +18,12 @@
 // ends below F(C) itself, C is returned (keep_better_input).
 #include "cmaps/sync/sharpening.h"
 
+#include <omp.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <span>
-
-#include <omp.h>
 
 #include "absl/strings/str_format.h"
 #include "sync/internal/climbing.h"
@@ -184,8 +184,8 @@ FlowProblem BuildFlowProblem(const SoftMap& soft_map, const KnnGraph& target_knn
 
 // C_hat(s, .) = J_out g_s (eq 5), into p.omega.values.
 void ComputeChat(FlowProblem& p, int threads) {
-#pragma omp parallel for schedule(dynamic, 16) num_threads(threads) \
-    if (p.flow.size() >= 65536)
+#pragma omp parallel for schedule(dynamic, 16) \
+    num_threads(threads) if (p.flow.size() >= 65536)
   for (int s = 0; s < p.num_rows; ++s) {
     double* chat = p.omega.values.data() + p.omega.offsets[s];
     std::fill(chat, chat + p.omega.size(s), 0.0);
@@ -227,9 +227,9 @@ double EvaluateAtFlows(FlowProblem& p, const si::SourceEdges& edges,
   ComputeChat(p, threads);
   const LiveSupport live = ExtractLive(p);
   std::vector<double> live_gradient;
-  const double objective = si::EvaluateNeighborObjective(
-      live.rows, edges, context.target->distances, context.sigma, threads,
-      &live_gradient);
+  const double objective =
+      si::EvaluateNeighborObjective(live.rows, edges, context.target->distances,
+                                    context.sigma, threads, &live_gradient);
   slot_gradient.assign(p.omega.ids.size(), 0.0);
   for (size_t i = 0; i < slot_gradient.size(); ++i) {
     if (live.slot_to_live[i] >= 0) slot_gradient[i] = live_gradient[live.slot_to_live[i]];
@@ -254,7 +254,8 @@ int64_t ClimbStep(FlowProblem& p, const std::vector<double>& slot_gradient,
       si::BaumEagonStepIndexed(x, {p.flow_local.data() + begin, size}, gradient,
                                p.group_mass[k]);
       if (active_threshold > 0.0) {
-        zeroed += si::PruneSimplex(x, p.group_mass[k], active_threshold * p.group_mass[k]);
+        zeroed +=
+            si::PruneSimplex(x, p.group_mass[k], active_threshold * p.group_mass[k]);
       }
     }
   }
@@ -277,8 +278,7 @@ si::SparseRows RowsOf(const SoftMap& soft_map) {
 double MeanRowNonzeros(const si::SparseRows& rows) {
   int64_t nonzero_rows = 0;
   for (int s = 0; s < rows.num_rows(); ++s) nonzero_rows += rows.size(s) > 0 ? 1 : 0;
-  return nonzero_rows == 0 ? 0.0
-                           : static_cast<double>(rows.ids.size()) / nonzero_rows;
+  return nonzero_rows == 0 ? 0.0 : static_cast<double>(rows.ids.size()) / nonzero_rows;
 }
 
 // Drops entries of C_hat below prune_threshold times the row's mass (the largest entry
@@ -332,10 +332,9 @@ SoftMap ToMatrix(const si::SparseRows& rows, Eigen::Index cols) {
 
 }  // namespace
 
-absl::StatusOr<SharpeningContext> MakeSharpeningContext(const Shape& source,
-                                                        const Shape& target,
-                                                        double sigma,
-                                                        const SharpeningOptions& options) {
+absl::StatusOr<SharpeningContext> MakeSharpeningContext(
+    const Shape& source, const Shape& target, double sigma,
+    const SharpeningOptions& options) {
   if (absl::Status status = options.Validate(); !status.ok()) return status;
   for (const Shape* shape : {&source, &target}) {
     if (absl::Status status =
@@ -386,9 +385,9 @@ absl::Status ValidateSharpeningInput(const SoftMap& soft_map,
   for (int s = 0; s < soft_map.outerSize(); ++s) {
     for (SoftMap::InnerIterator it(soft_map, s); it; ++it) {
       if (!(it.value() >= 0.0) || !std::isfinite(it.value())) {
-        return absl::InvalidArgumentError(absl::StrFormat(
-            "soft map entry (%d, %d) = %g is not finite and non-negative", s, it.col(),
-            it.value()));
+        return absl::InvalidArgumentError(
+            absl::StrFormat("soft map entry (%d, %d) = %g is not finite and non-negative",
+                            s, it.col(), it.value()));
       }
     }
   }
@@ -399,8 +398,8 @@ double SharpeningObjective(const SoftMap& soft_map, const SharpeningContext& con
   if (!ValidateSharpeningInput(soft_map, context).ok()) return std::nan("");
   const si::SourceEdges edges =
       si::BuildSourceEdges(context.source_knn, context.source->distances);
-  return si::EvaluateNeighborObjective(RowsOf(soft_map), edges,
-                                       context.target->distances, context.sigma,
+  return si::EvaluateNeighborObjective(RowsOf(soft_map), edges, context.target->distances,
+                                       context.sigma,
                                        /*num_threads=*/0, /*gradient=*/nullptr);
 }
 
@@ -414,7 +413,8 @@ SoftMap Sharpen(const SoftMap& soft_map, const SharpeningContext& context,
   if (out.status.ok()) out.status = ValidateSharpeningInput(soft_map, context);
   if (!out.status.ok()) return soft_map;
 
-  const int threads = options.num_threads > 0 ? options.num_threads : omp_get_max_threads();
+  const int threads =
+      options.num_threads > 0 ? options.num_threads : omp_get_max_threads();
   const si::SourceEdges edges =
       si::BuildSourceEdges(context.source_knn, context.source->distances);
   const si::SparseRows input_rows = RowsOf(soft_map);
@@ -458,13 +458,15 @@ SoftMap Sharpen(const SoftMap& soft_map, const SharpeningContext& context,
   out.final_objective = objective;
 
   // EvaluateAtFlows left C_hat of the last accepted flows in problem.omega.values.
-  const si::SparseRows pruned = PruneRows(problem, options.prune_threshold, &out.pruned_mass);
+  const si::SparseRows pruned =
+      PruneRows(problem, options.prune_threshold, &out.pruned_mass);
   out.mean_row_nonzeros_after = MeanRowNonzeros(pruned);
   out.pruned_objective = si::EvaluateNeighborObjective(
       pruned, edges, context.target->distances, context.sigma, threads, nullptr);
   SoftMap result;
   if (options.keep_better_input && out.pruned_objective < out.input_objective) {
     out.returned_input = true;
+    out.pruned_mass = 0.0;
     out.mean_row_nonzeros_after = out.mean_row_nonzeros_before;
     result = soft_map;
     result.prune(0.0);  // drop explicit zeros, as the other branch does
@@ -472,7 +474,8 @@ SoftMap Sharpen(const SoftMap& soft_map, const SharpeningContext& context,
     result = ToMatrix(pruned, soft_map.cols());
   }
   out.seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start_time).count();
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start_time)
+          .count();
   return result;
 }
 

@@ -31,16 +31,17 @@ enum class SharpeningStart {
   // self_loop_share of C(s,t) stays on t, the rest is spread evenly over its
   // neighbours. With share 0.5 this gave the highest F and the best peaks on every
   // test family of bench/sharpening_bench.cc (point maps with 0-40% errors, sums of
-  // point maps, blurred maps): the uniform start blurs sharp inputs (a correct point
-  // map came back with 3.5 non-zeros per row and 2.5% of its peaks moved) and ends at
-  // a lower F within 30 iterations.
+  // point maps, blurred maps). The uniform start blurs sharp inputs (without
+  // keep_better_input a correct point map came back with 3.5 non-zeros per row and
+  // 2.5% of its peaks moved) and ends at a lower F within 30 iterations; it does
+  // better only on random, geometry-free tiny maps (tests/sync/sharpening_test.cc).
   kSelfLoop,
 };
 
 struct SharpeningOptions {
-  int source_neighbors = 6;    // k of A_S (used by MakeSharpeningContext)
-  int target_neighbors = 18;   // k of A_T (used by MakeSharpeningContext)
-  int max_iterations = 30;     // climbing iterations (Baum-Eagon steps)
+  int source_neighbors = 6;          // k of A_S (used by MakeSharpeningContext)
+  int target_neighbors = 18;         // k of A_T (used by MakeSharpeningContext)
+  int max_iterations = 30;           // climbing iterations (Baum-Eagon steps)
   double relative_tolerance = 1e-4;  // stop when F grows by less than this, relatively
   double prune_threshold = 1e-4;     // entries below this fraction of their row's mass
                                      // are dropped from the result (keeps it sparse)
@@ -64,9 +65,9 @@ struct SharpeningOptions {
 };
 
 struct SharpeningSummary {
-  absl::Status status;  // not OK: invalid input, the input was returned unchanged
-  int iterations = 0;   // Baum-Eagon steps taken
-  bool converged = false;          // stopped by relative_tolerance, not max_iterations
+  absl::Status status;     // not OK: invalid input, the input was returned unchanged
+  int iterations = 0;      // Baum-Eagon steps taken
+  bool converged = false;  // stopped by relative_tolerance, not max_iterations
   double input_objective = 0.0;    // F(C) of the input map itself
   double initial_objective = 0.0;  // F at the start of the climb (see SharpeningStart)
   double final_objective = 0.0;    // F after climbing, never below initial_objective
@@ -74,9 +75,10 @@ struct SharpeningSummary {
   bool returned_input = false;     // keep_better_input applied: the input came back
   std::vector<double> objective_trace;  // F at the start and after every step;
                                         // non-decreasing
-  int rejected_prunings = 0;  // climb steps whose active-set pruning was undone
-  double pruned_mass = 0.0;   // total mass dropped by the final pruning (before the
-                              // rows were renormalised to their input mass)
+  int rejected_prunings = 0;            // climb steps whose active-set pruning was undone
+  double pruned_mass = 0.0;  // total mass dropped by the final pruning (before the
+                             // rows were renormalised to their input mass); 0 when
+                             // the input came back
   double mean_row_nonzeros_before = 0.0;  // over rows with mass
   double mean_row_nonzeros_after = 0.0;   // over rows with mass
   double seconds = 0.0;
@@ -99,8 +101,7 @@ struct SharpeningContext {
 // Fails on empty shapes, a distance matrix that does not match the samples, or a sigma
 // that is not positive and finite.
 absl::StatusOr<SharpeningContext> MakeSharpeningContext(const Shape& source,
-                                                        const Shape& target,
-                                                        double sigma,
+                                                        const Shape& target, double sigma,
                                                         const SharpeningOptions& options);
 
 // OK when `soft_map` is M_S x M_T for the context's shapes with finite, non-negative

@@ -1,10 +1,10 @@
 // Sparse evaluation of eq 6 and its gradient (see neighbor_objective.h).
 #include "sync/internal/neighbor_objective.h"
 
+#include <omp.h>
+
 #include <algorithm>
 #include <span>
-
-#include <omp.h>
 
 namespace cmaps::sync_internal {
 
@@ -91,7 +91,8 @@ __attribute__((target_clones("avx2", "default"))) void ProcessEdge(
   for (size_t j = 0; j < cols; ++j) {
     const float* __restrict column = block + j * rows;
     const double c = weight * values_u[j];
-    for (size_t i = 0; i < rows; ++i) accumulator_s[i] += static_cast<double>(column[i]) * c;
+    for (size_t i = 0; i < rows; ++i)
+      accumulator_s[i] += static_cast<double>(column[i]) * c;
     // Four interleaved partial sums (a fixed order, so the result is reproducible) let
     // the dot product vectorise.
     double partial[4] = {0.0, 0.0, 0.0, 0.0};
@@ -179,7 +180,8 @@ double EvaluateNeighborObjective(const SparseRows& rows, const SourceEdges& edge
       const int64_t begin = rows.offsets[u];
       const int64_t n = rows.size(u);
       if (n == 0) continue;
-      for (int64_t k = edges.incoming_offsets[u]; k < edges.incoming_offsets[u + 1]; ++k) {
+      for (int64_t k = edges.incoming_offsets[u]; k < edges.incoming_offsets[u + 1];
+           ++k) {
         const double* in = edge_out.data() + edge_out_offsets[edges.incoming[k]];
         for (int64_t i = 0; i < n; ++i) g[begin + i] += in[i];
       }

@@ -18,11 +18,10 @@
 #ifndef CMAPS_SYNC_INTERNAL_NEIGHBOR_OBJECTIVE_H_
 #define CMAPS_SYNC_INTERNAL_NEIGHBOR_OBJECTIVE_H_
 
+#include <Eigen/Core>
 #include <bit>
 #include <cstdint>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "cmaps/shape/knn_graph.h"
 
