@@ -3,3 +3,9 @@
 # Experiment tool: initial maps from ground truth with seeded corruption, as CSV.
 cmaps_cc_bench(NAME cmaps-make-initial-maps SRCS make_initial_maps.cc DEPS cmaps::maps)
 cmaps_cc_bench(NAME sharpening_bench SRCS sharpening_bench.cc DEPS cmaps::sync benchmark::benchmark)
+# Shape preprocessing (geodesic FPS + 512 x 512 matrix) on a 5k-vertex shape, 1 and 2
+# threads; also one fast-marching solve and the sequential sampling alone.
+cmaps_cc_bench(NAME preprocess_bench SRCS preprocess_bench.cc
+  DEPS cmaps::shape cmaps::mesh benchmark::benchmark OpenMP::OpenMP_CXX)
+target_include_directories(preprocess_bench PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+cmaps_cc_bench(NAME joint_optimization_bench SRCS joint_optimization_bench.cc DEPS cmaps::sync benchmark::benchmark)

@@ -3,12 +3,12 @@
 
 #include <algorithm>
 #include <cmath>
-#include <functional>
 #include <optional>
 
 #include <Eigen/Geometry>
 
 #include "absl/strings/str_format.h"
+#include "shape/internal/indexed_heap.h"
 #include "shape/internal/obtuse_split.h"
 #include "shape/internal/triangle_update.h"
 
@@ -205,26 +205,23 @@ int GeodesicDistance::March(std::span<const int> sources, double* dist, int labe
     std::fill(dist, dist + nv, kInfinity);
   }
   if constexpr (kMulti) owner.assign(nv, -1);
-  constexpr std::greater<std::pair<double, int>> kLater;
+  if (static_cast<int>(ws.heap_position.size()) != nv) ws.heap_position.assign(nv, -1);
+  internal::IndexedHeap queue(heap, ws.heap_position);
   auto lower = [&](int v, double d, int from) {
     if constexpr (kRelax) {
       if (dist[v] == kInfinity) touched.push_back(v);
     }
     if constexpr (kMulti) owner[v] = from;
     dist[v] = d;
-    heap.emplace_back(d, v);
-    std::push_heap(heap.begin(), heap.end(), kLater);
+    queue.Push(v, d);
   };
   for (int s : sources) {
     if (s >= 0 && s < nv && dist[s] > 0.0) lower(s, 0.0, s);
   }
 
   int improved = 0;
-  while (!heap.empty()) {
-    std::pop_heap(heap.begin(), heap.end(), kLater);
-    const auto [d, v] = heap.back();
-    heap.pop_back();
-    if (state[v] != kUnknown || d > dist[v]) continue;  // stale entry
+  while (!queue.empty()) {
+    const auto [d, v] = queue.Pop();
     // With several sources, a triangle update only combines two vertices reached from
     // the same source: the point-source model has one source (near the bisector of two
     // sources it would place a bogus one and under-estimate).

@@ -78,7 +78,8 @@ class GeodesicDistance {
 
    private:
     friend class GeodesicDistance;
-    std::vector<std::pair<double, int>> heap;
+    std::vector<std::pair<double, int>> heap;  // (distance, vertex), 4-ary
+    std::vector<int> heap_position;            // -1 when not in the heap
     std::vector<uint8_t> accepted;  // per-vertex march state
     std::vector<int> owner;         // several sources: the source that reached a vertex
     std::vector<double> tentative;  // used by RelaxNearest only; kept at +inf

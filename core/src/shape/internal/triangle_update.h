@@ -44,13 +44,14 @@ inline double PointSourceUpdate(double d0, double d1, double c, double tx, doubl
     h2 = 0.0;
   }
   const double sy = -std::sqrt(h2);
-  // Where S-T meets the x axis; ty - sy >= ty > 0.
-  const double x = sx + (tx - sx) * (-sy) / (ty - sy);
-  if (x < -kSlack * c || x > (1.0 + kSlack) * c) {
+  // S-T meets the x axis at x = (sx ty - tx sy) / (ty - sy), with ty - sy >= ty > 0:
+  // test x in [0, c] without dividing.
+  const double dy = ty - sy;
+  const double x_dy = sx * ty - tx * sy;
+  if (x_dy < -kSlack * c * dy || x_dy > (1.0 + kSlack) * c * dy) {
     return ThroughVertexUpdate(d0, d1, c, tx, ty);
   }
   const double dx = tx - sx;
-  const double dy = ty - sy;
   return std::sqrt(dx * dx + dy * dy);
 }
 
