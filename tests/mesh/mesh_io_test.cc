@@ -16,6 +16,7 @@
 #include <fstream>
 #include <iterator>
 #include <new>
+#include <random>
 #include <string>
 #include <vector>
 
@@ -210,6 +211,74 @@ TEST(MeshIoTest, HugeDeclaredCountsFailFastWithoutBigAllocations) {
     EXPECT_LT(largest, size_t{1} << 20) << c.name;  // never sized from the header
     EXPECT_LT(seconds, 0.5) << c.name;
   }
+}
+
+// Random corruption of valid files (flipped, overwritten, inserted bytes; cuts): every
+// result is either a valid mesh or an error naming the file, fast, without a large
+// allocation. Run under CMAPS_SANITIZE this also checks every read stays in bounds.
+TEST(MeshIoTest, CorruptedFilesNeverCrash) {
+  const testing::Soup cube = testing::UnitCubeQuads();
+  const testing::Soup triangles = testing::UnitCubeTriangles();
+  const struct {
+    std::string name, bytes;
+  } files[] = {
+      {"c.off", testing::ToOff(cube)},
+      {"c.obj", testing::ToObj(cube)},
+      {"a.ply", testing::ToPly(cube, testing::PlyEncoding::kAscii)},
+      {"l.ply", testing::ToPly(cube, testing::PlyEncoding::kLittleEndian,
+                               {"double", "int", "uint"})},
+      {"b.ply", testing::ToPly(cube, testing::PlyEncoding::kBigEndian)},
+      {"a.stl", testing::ToStlAscii(triangles)},
+      {"b.stl", testing::ToStlBinary(triangles)},
+  };
+  std::mt19937 random(31);
+  int accepted = 0, refused = 0;
+  for (const auto& file : files) {
+    for (int trial = 0; trial < 400; ++trial) {
+      std::string bytes = file.bytes;
+      std::uniform_int_distribution<size_t> position(0, bytes.size() - 1);
+      std::uniform_int_distribution<int> byte(0, 255);
+      const int edits = 1 + trial % 4;
+      for (int e = 0; e < edits; ++e) {
+        switch ((trial + e) % 5) {
+          case 0:
+            bytes[position(random)] ^= static_cast<char>(1 << (trial % 8));
+            break;
+          case 1:
+            bytes[position(random)] = static_cast<char>(byte(random));
+            break;
+          case 2:
+            bytes.insert(position(random), 1, "0123456789 -.e\n\xff"[trial % 17]);
+            break;
+          case 3:
+            bytes.resize(position(random));
+            break;
+          default:
+            bytes[position(random)] = "9\n -"[trial % 4];
+        }
+        if (bytes.empty()) bytes = "x";
+      }
+      absl::StatusOr<TriangleMesh> result = absl::InternalError("unset");
+      double seconds = 0;
+      const size_t largest =
+          LargestAllocation([&] { result = ParseMesh(bytes, file.name); }, &seconds);
+      EXPECT_LT(largest, size_t{1} << 20) << file.name << " trial " << trial;
+      EXPECT_LT(seconds, 0.5) << file.name << " trial " << trial;
+      if (result.ok()) {
+        ++accepted;
+        ASSERT_GT(result->num_faces(), 0);
+        ASSERT_GE(result->faces.minCoeff(), 0);
+        ASSERT_LT(result->faces.maxCoeff(), result->num_vertices());
+        ASSERT_TRUE(result->vertices.allFinite());
+      } else {
+        ++refused;
+        EXPECT_THAT(std::string(result.status().message()), StartsWith(file.name + ": "));
+      }
+    }
+  }
+  // Both outcomes occur: corruption of a coordinate digit is still a valid mesh.
+  EXPECT_GT(accepted, 50);
+  EXPECT_GT(refused, 500);
 }
 
 // ---- Agreement with OpenMesh's readers on valid files ------------------------------
