@@ -1,6 +1,7 @@
 # cmaps::initial: spectral per-shape data, the pairwise functional-map matcher and the
 # construction of the model graph M_init from meshes alone.
 cmaps_cc_library(NAME initial
-  SRCS laplacian.cc spectral_basis.cc
+  SRCS laplacian.cc spectral_basis.cc descriptors.cc shape_spectrum.cc functional_map.cc
+       pairwise_matcher.cc initial_maps.cc
   DEPS cmaps::shape cmaps::maps cmaps::mesh Eigen3::Eigen absl::status absl::statusor
        absl::strings absl::str_format absl::flat_hash_map OpenMP::OpenMP_CXX)

@@ -1,0 +1,217 @@
+// Driver for the built-in initial maps (core/include/cmaps/initial/): time of the whole
+// stage on 2 cores and ground-truth errors of the maps, per ../shared/data/README.md
+// (a sample map is evaluated on vertices by snapping each source vertex to its nearest
+// sample; images are target samples). Prints figures; asserts nothing.
+//
+//   initial_maps_bench [faust5k|tosca5k] [count] [stride] [num_samples]
+// faust5k: tr_reg_000, 005, ... (count shapes, every stride-th). tosca5k: classes cat,
+// dog, horse, michael (count shapes per class at most). Skips cleanly without data.
+#include <omp.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "absl/strings/str_format.h"
+#include "cmaps/eval/error_summary.h"
+#include "cmaps/eval/ground_truth.h"
+#include "cmaps/eval/map_evaluation.h"
+#include "cmaps/initial/initial_maps.h"
+#include "cmaps/mesh/mesh_io.h"
+#include "cmaps/shape/geodesic_distance.h"
+#include "cmaps/shape/shape.h"
+
+namespace cmaps {
+namespace {
+
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+
+double Since(Clock::time_point t) {
+  return std::chrono::duration<double>(Clock::now() - t).count();
+}
+
+// One shape with what evaluation needs: geodesic distances from every sample to every
+// vertex (so that a map whose images are samples costs no further solves).
+struct BenchShape {
+  Shape shape;
+  ShapeGroundTruth truth;
+  Eigen::MatrixXf sample_to_vertex;  // M by #V, file units
+};
+
+// Farthest-point samples, distances and Voronoi cells by fast marching (what
+// PreprocessShape does), keeping the M x #V table for the evaluation.
+absl::StatusOr<BenchShape> Prepare(TriangleMesh mesh, int num_samples) {
+  BenchShape out;
+  auto geodesics = GeodesicDistance::Create(mesh);
+  if (!geodesics.ok()) return geodesics.status();
+  const int nv = mesh.num_vertices();
+  Eigen::VectorXd nearest = Eigen::VectorXd::Constant(nv, std::numeric_limits<double>::infinity());
+  std::vector<int> label(nv, -1);
+  std::vector<int> samples;
+  int next = 0;
+  GeodesicDistance::Workspace ws;
+  for (int s = 0; s < num_samples; ++s) {
+    samples.push_back(next);
+    geodesics->RelaxNearest(next, s, &nearest, &label, &ws);
+    double far = -1;
+    for (int v = 0; v < nv; ++v) {
+      if (std::isfinite(nearest[v]) && nearest[v] > far) {
+        far = nearest[v];
+        next = v;
+      }
+    }
+  }
+  Shape& shape = out.shape;
+  shape.name = mesh.name;
+  shape.area = SurfaceArea(mesh);
+  shape.scale = std::sqrt(shape.area);
+  shape.samples = samples;
+  shape.vertex_to_sample = label;
+  out.sample_to_vertex.resize(num_samples, nv);
+#pragma omp parallel for schedule(dynamic, 8) num_threads(2)
+  for (int s = 0; s < num_samples; ++s) {
+    const int src = samples[s];
+    const Eigen::VectorXd d = geodesics->DistancesFrom(std::span<const int>(&src, 1));
+    out.sample_to_vertex.row(s) = d.cast<float>().transpose();
+  }
+  shape.distances.resize(num_samples, num_samples);
+  for (int a = 0; a < num_samples; ++a) {
+    for (int b = 0; b < num_samples; ++b) {
+      shape.distances(a, b) = static_cast<float>(
+          0.5 * (out.sample_to_vertex(a, samples[b]) + out.sample_to_vertex(b, samples[a])) /
+          shape.scale);
+    }
+  }
+  shape.max_distance = shape.distances.maxCoeff();
+  shape.mesh = std::move(mesh);
+  return out;
+}
+
+int Run(const std::string& dataset, int count, int stride, int num_samples) {
+  const fs::path root = fs::path(CMAPS_SHARED_DATA_DIR) / dataset;
+  if (!fs::exists(root)) {
+    std::printf("SKIP: %s not found (../shared/data is absent)\n", root.c_str());
+    return 0;
+  }
+  std::vector<std::vector<std::string>> collections;
+  if (dataset == "faust5k") {
+    std::vector<std::string> names;
+    for (int i = 0; i < count; ++i) names.push_back(absl::StrFormat("tr_reg_%03d", i * stride));
+    collections.push_back(names);
+  } else {
+    for (const char* cls : {"cat", "dog", "horse", "michael"}) {
+      std::vector<std::string> names;
+      for (int i = 0; i < count; ++i) {
+        const std::string name = absl::StrFormat("%s%d", cls, i * stride);
+        if (fs::exists(root / (name + ".off"))) names.push_back(name);
+      }
+      collections.push_back(names);
+    }
+  }
+  ErrorAccumulator all_plain, all_sym;
+  for (const auto& names : collections) {
+    const auto t_prep = Clock::now();
+    std::vector<BenchShape> bench(names.size());
+    for (size_t i = 0; i < names.size(); ++i) {
+      auto mesh = LoadMesh(root / (names[i] + ".off"));
+      if (!mesh.ok()) {
+        std::printf("cannot load %s: %s\n", names[i].c_str(), mesh.status().ToString().c_str());
+        return 1;
+      }
+      const int nv = mesh->num_vertices();
+      auto prepared = Prepare(*std::move(mesh), num_samples);
+      auto truth = ReadTemplateGroundTruth(root, names[i], nv);
+      if (!prepared.ok() || !truth.ok()) {
+        std::printf("cannot prepare %s\n", names[i].c_str());
+        return 1;
+      }
+      bench[i] = *std::move(prepared);
+      bench[i].truth = *std::move(truth);
+    }
+    std::vector<Shape> shapes;
+    for (auto& b : bench) shapes.push_back(b.shape);
+    std::printf("%s: %zu shapes (%s ... %s), %d samples, preprocessing %.1f s\n",
+                dataset.c_str(), names.size(), names.front().c_str(), names.back().c_str(),
+                num_samples, Since(t_prep));
+
+    InitialMapOptions options;
+    InitialMapSummary summary;
+    const auto t0 = Clock::now();
+    auto graph = ComputeInitialMaps(shapes, options, nullptr, &summary);
+    const double seconds = Since(t0);
+    if (!graph.ok()) {
+      std::printf("ComputeInitialMaps failed: %s\n", graph.status().ToString().c_str());
+      return 1;
+    }
+    std::printf("%s\nwall time of ComputeInitialMaps: %.1f s (%.3f s per map)\n",
+                summary.BriefReport().c_str(), seconds, seconds / summary.num_maps);
+
+    ErrorAccumulator plain, sym;
+    int flipped = 0;
+    for (const InitialMap& map : graph->maps()) {
+      const BenchShape& s = bench[map.source];
+      const BenchShape& t = bench[map.target];
+      auto vertex_map =
+          SampleMapToVertexMap(s.shape.vertex_to_sample, map.map, t.shape.samples);
+      if (!vertex_map.ok()) return 1;
+      // Images are target samples: look their rows up.
+      std::vector<int> sample_of(t.shape.mesh.num_vertices(), -1);
+      for (int k = 0; k < t.shape.num_samples(); ++k) sample_of[t.shape.samples[k]] = k;
+      TargetDistanceFn distances = [&](int v) -> Eigen::VectorXd {
+        return t.sample_to_vertex.row(sample_of[v]).transpose().cast<double>();
+      };
+      auto errors = EvaluateVertexMap(*vertex_map, s.truth, t.truth,
+                                      t.shape.mesh.num_vertices(), t.shape.scale, distances);
+      if (!errors.ok()) {
+        std::printf("evaluation failed: %s\n", errors.status().ToString().c_str());
+        return 1;
+      }
+      plain.Add(errors->errors);
+      sym.Add(errors->symmetric_errors);
+      // Flipped: closer to the mirrored ground truth than to the true one.
+      ShapeGroundTruth mirrored = t.truth;
+      if (mirrored.template_to_vertex_mirrored) {
+        mirrored.template_to_vertex = *mirrored.template_to_vertex_mirrored;
+        auto mirror_errors = EvaluateVertexMap(*vertex_map, s.truth, mirrored,
+                                               t.shape.mesh.num_vertices(), t.shape.scale,
+                                               distances);
+        if (mirror_errors.ok() &&
+            SummarizeErrors(mirror_errors->errors).mean <
+                SummarizeErrors(errors->errors).mean) {
+          ++flipped;
+        }
+      }
+    }
+    std::printf("plain:     %s\n", plain.Summary().BriefReport().c_str());
+    std::printf("sym-tol.:  %s\n", sym.Summary().BriefReport().c_str());
+    std::printf("flipped maps: %d of %zu (%.1f%%)\n\n", flipped, graph->maps().size(),
+                100.0 * flipped / std::max<size_t>(1, graph->maps().size()));
+    all_plain.Merge(plain);
+    all_sym.Merge(sym);
+  }
+  if (collections.size() > 1) {
+    std::printf("all classes plain:    %s\n", all_plain.Summary().BriefReport().c_str());
+    std::printf("all classes sym-tol.: %s\n", all_sym.Summary().BriefReport().c_str());
+  }
+  return 0;
+}
+
+}  // namespace
+}  // namespace cmaps
+
+int main(int argc, char** argv) {
+  const std::string dataset = argc > 1 ? argv[1] : "faust5k";
+  const int count = argc > 2 ? std::atoi(argv[2]) : 20;
+  const int stride = argc > 3 ? std::atoi(argv[3]) : 5;
+  const int samples = argc > 4 ? std::atoi(argv[4]) : 512;
+  if (dataset != "faust5k" && dataset != "tosca5k") {
+    std::printf("usage: initial_maps_bench [faust5k|tosca5k] [count] [stride] [samples]\n");
+    return 2;
+  }
+  return cmaps::Run(dataset, count, stride, samples);
+}

@@ -1,0 +1,86 @@
+// The model graph M_init from meshes alone (Sec. 2.2 of the paper assumes it given):
+// per-shape spectra once, then the pairwise matcher (pairwise_matcher.h) on selected
+// ordered pairs, in parallel over pairs.
+//
+// Pair selection: every ordered pair for small collections (n <= all_pairs_max_shapes;
+// 24 shapes are 552 maps, about 2.3 core-minutes at ~0.25 s per map at 5k vertices);
+// beyond, a sparse graph: each shape's num_neighbors nearest shapes in a shape-level
+// descriptor space (the first eigenvalues of the unit-area Laplacian, an isometry
+// invariant; distance sum_i ((a_i - b_i) / (a_i + b_i))^2), plus the edges of its
+// minimum spanning tree so that the graph is connected by construction, each edge in
+// both directions.
+#ifndef CMAPS_INITIAL_INITIAL_MAPS_H_
+#define CMAPS_INITIAL_INITIAL_MAPS_H_
+
+#include <span>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "absl/status/status.h"
+#include "absl/status/statusor.h"
+#include "cmaps/initial/pairwise_matcher.h"
+#include "cmaps/initial/shape_spectrum.h"
+#include "cmaps/maps/model_graph.h"
+#include "cmaps/pipeline/progress.h"
+#include "cmaps/shape/shape.h"
+
+namespace cmaps {
+
+struct InitialMapOptions {
+  SpectrumOptions spectrum;
+  MatcherOptions matcher;
+  int all_pairs_max_shapes = 24;  // n <= this: all n (n - 1) ordered pairs
+  int num_neighbors = 8;          // otherwise: k nearest shapes (plus MST edges)
+  int shape_descriptor_size = 30;  // eigenvalues 1..L of the shape-level descriptor
+  int num_threads = 2;            // OpenMP threads over shapes and pairs
+  absl::Status Validate() const;
+};
+
+struct InitialMapSummary {
+  int num_shapes = 0;
+  int num_maps = 0;             // maps in the model graph
+  int num_failed_pairs = 0;     // pairs whose matcher failed (left out, noted)
+  bool all_pairs = false;       // true: every ordered pair; false: kNN + MST graph
+  double spectrum_seconds = 0.0;   // wall time of all per-shape spectra
+  double matching_seconds = 0.0;   // wall time of all pairs
+  double max_eigensolve_seconds = 0.0;  // slowest single eigensolve
+  double mean_weight = 0.0;
+  double mean_distortion = 0.0;
+  std::string BriefReport() const;
+};
+
+// Ordered pairs (source, target) to match, by the rule above. `shape_descriptors`:
+// one vector per shape, all of the same size.
+std::vector<std::pair<int, int>> SelectPairs(
+    const std::vector<Eigen::VectorXd>& shape_descriptors, const InitialMapOptions& options);
+
+// Shape-level descriptor of a spectrum: eigenvalues 1..L (fewer when the basis is).
+Eigen::VectorXd ShapeDescriptor(const ShapeSpectrum& spectrum, int size);
+
+// Spectra of all shapes, in parallel. Fails with the first shape's error (naming it)
+// or Cancelled.
+absl::StatusOr<std::vector<ShapeSpectrum>> ComputeSpectra(std::span<const Shape> shapes,
+                                                          const SpectrumOptions& options,
+                                                          int num_threads,
+                                                          ProgressSink* progress = nullptr);
+
+// The whole stage. Needs at least 2 shapes; fails on bad options, a shape whose
+// spectrum cannot be computed, cancellation, or when the resulting graph is not
+// connected (too many pairs failed). `progress` and `summary` may be null.
+absl::StatusOr<ModelGraph> ComputeInitialMaps(std::span<const Shape> shapes,
+                                              const InitialMapOptions& options,
+                                              ProgressSink* progress = nullptr,
+                                              InitialMapSummary* summary = nullptr);
+// The same from precomputed spectra (spectra[i] of shapes[i]).
+absl::StatusOr<ModelGraph> ComputeInitialMaps(std::span<const Shape> shapes,
+                                              std::span<const ShapeSpectrum> spectra,
+                                              const InitialMapOptions& options,
+                                              ProgressSink* progress = nullptr,
+                                              InitialMapSummary* summary = nullptr);
+
+}  // namespace cmaps
+
+#endif  // CMAPS_INITIAL_INITIAL_MAPS_H_

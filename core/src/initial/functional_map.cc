@@ -1,0 +1,217 @@
+// Functional map fitting and ZoomOut (see functional_map.h).
+#include "cmaps/initial/functional_map.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include <Eigen/Cholesky>
+
+#include "absl/strings/str_cat.h"
+#include "cmaps/base/status_macros.h"
+
+namespace cmaps {
+namespace {
+
+// h += alpha * kron(b, c), with b of size kt x kt and c of size ks x ks, in the index
+// r = i + j ks of vec(P) (column-major P, ks by kt).
+void AddKron(Eigen::MatrixXd& h, const Eigen::MatrixXd& b, const Eigen::MatrixXd& c,
+             double alpha) {
+  const Eigen::Index ks = c.rows();
+  for (Eigen::Index j2 = 0; j2 < b.cols(); ++j2) {
+    for (Eigen::Index j = 0; j < b.rows(); ++j) {
+      const double factor = alpha * b(j, j2);
+      if (factor != 0.0) h.block(j * ks, j2 * ks, ks, ks).noalias() += factor * c;
+    }
+  }
+}
+
+// The normal matrix of sum over pairs |P X_T - s X_S P|^2 (see the header).
+Eigen::MatrixXd CommutativityNormal(const std::vector<Eigen::MatrixXd>& source_ops,
+                                    const std::vector<Eigen::MatrixXd>& target_ops,
+                                    int k, double sign) {
+  const int n = k * k;
+  Eigen::MatrixXd h = Eigen::MatrixXd::Zero(n, n);
+  Eigen::MatrixXd tt = Eigen::MatrixXd::Zero(k, k), ss = Eigen::MatrixXd::Zero(k, k);
+  const Eigen::MatrixXd identity = Eigen::MatrixXd::Identity(k, k);
+  for (size_t d = 0; d < source_ops.size(); ++d) {
+    const Eigen::MatrixXd xs = source_ops[d].topLeftCorner(k, k);
+    const Eigen::MatrixXd xt = target_ops[d].topLeftCorner(k, k);
+    tt.noalias() += xt * xt.transpose();
+    ss.noalias() += xs.transpose() * xs;
+    AddKron(h, xt, xs, -sign);
+    AddKron(h, xt.transpose(), xs.transpose(), -sign);
+  }
+  AddKron(h, tt, identity, 1.0);
+  AddKron(h, identity, ss, 1.0);
+  return h;
+}
+
+// Scales a term so that its normal matrix has unit mean diagonal.
+double TraceScale(const Eigen::MatrixXd& h) {
+  const double mean = h.trace() / static_cast<double>(h.rows());
+  return mean > 0 ? 1.0 / mean : 0.0;
+}
+
+}  // namespace
+
+absl::Status FunctionalMapOptions::Validate() const {
+  if (basis_size < 2 || basis_size > 200) {
+    return absl::InvalidArgumentError("basis_size must be in [2, 200]");
+  }
+  for (double w : {descriptor_weight, laplacian_weight, commutativity_weight,
+                   orientation_weight}) {
+    if (!(w >= 0.0 && std::isfinite(w))) {
+      return absl::InvalidArgumentError("weights must be finite and >= 0");
+    }
+  }
+  if (!(descriptor_weight > 0.0)) {
+    return absl::InvalidArgumentError("descriptor_weight must be > 0 (it fixes the scale)");
+  }
+  return absl::OkStatus();
+}
+
+absl::Status ZoomOutOptions::Validate() const {
+  if (final_size < 2 || final_size > 2000) {
+    return absl::InvalidArgumentError("final_size must be in [2, 2000]");
+  }
+  if (step < 1) return absl::InvalidArgumentError("step must be >= 1");
+  return absl::OkStatus();
+}
+
+absl::StatusOr<Eigen::MatrixXd> FitFunctionalMap(const ShapeSpectrum& source,
+                                                 const ShapeSpectrum& target,
+                                                 const FunctionalMapOptions& options) {
+  CMAPS_RETURN_IF_ERROR(options.Validate());
+  const int k = std::min({options.basis_size, source.operator_size(),
+                          target.operator_size()});
+  if (source.descriptor_coefficients.cols() != target.descriptor_coefficients.cols() ||
+      source.orientation_ops.size() != target.orientation_ops.size()) {
+    return absl::InvalidArgumentError("the two spectra have different descriptor counts");
+  }
+  if (k < 2) return absl::InvalidArgumentError("basis too small");
+  const int n = k * k;
+  const Eigen::MatrixXd as = source.descriptor_coefficients.topRows(k);
+  const Eigen::MatrixXd at = target.descriptor_coefficients.topRows(k);
+  const Eigen::MatrixXd identity = Eigen::MatrixXd::Identity(k, k);
+
+  Eigen::MatrixXd h = Eigen::MatrixXd::Zero(n, n);
+  Eigen::VectorXd rhs;
+  {
+    Eigen::MatrixXd hd = Eigen::MatrixXd::Zero(n, n);
+    AddKron(hd, at * at.transpose(), identity, 1.0);
+    const double scale = options.descriptor_weight * TraceScale(hd);
+    h += scale * hd;
+    const Eigen::MatrixXd r = as * at.transpose();
+    rhs = scale * Eigen::Map<const Eigen::VectorXd>(r.data(), n);
+  }
+  if (options.laplacian_weight > 0) {
+    Eigen::VectorXd diag(n);
+    for (int j = 0; j < k; ++j) {
+      for (int i = 0; i < k; ++i) {
+        const double d = target.basis.eigenvalues[j] - source.basis.eigenvalues[i];
+        diag[i + j * k] = d * d;
+      }
+    }
+    const double mean = diag.mean();
+    if (mean > 0) h.diagonal() += (options.laplacian_weight / mean) * diag;
+  }
+  if (options.commutativity_weight > 0) {
+    const Eigen::MatrixXd hc =
+        CommutativityNormal(source.multiplication_ops, target.multiplication_ops, k, 1.0);
+    h += options.commutativity_weight * TraceScale(hc) * hc;
+  }
+  if (options.orientation_weight > 0) {
+    const Eigen::MatrixXd ho =
+        CommutativityNormal(source.orientation_ops, target.orientation_ops, k,
+                            options.orientation_reversing ? -1.0 : 1.0);
+    h += options.orientation_weight * TraceScale(ho) * ho;
+  }
+  h.diagonal().array() += 1e-9;
+  Eigen::LDLT<Eigen::MatrixXd> ldlt(h);
+  if (ldlt.info() != Eigen::Success) return absl::InternalError("functional map solve failed");
+  const Eigen::VectorXd x = ldlt.solve(rhs);
+  if (!x.allFinite()) return absl::InternalError("functional map solve gave non-finite values");
+  return Eigen::MatrixXd(Eigen::Map<const Eigen::MatrixXd>(x.data(), k, k));
+}
+
+std::vector<int> NearestRows(const Eigen::MatrixXd& queries, const Eigen::MatrixXd& points) {
+  std::vector<int> out(queries.rows(), -1);
+  if (points.rows() == 0) return out;
+  const Eigen::VectorXd norms = points.rowwise().squaredNorm();
+  constexpr Eigen::Index kChunk = 256;
+  Eigen::MatrixXd scores;
+  for (Eigen::Index start = 0; start < queries.rows(); start += kChunk) {
+    const Eigen::Index m = std::min(kChunk, queries.rows() - start);
+    scores.noalias() = points * queries.middleRows(start, m).transpose();  // n by m
+    for (Eigen::Index q = 0; q < m; ++q) {
+      Eigen::Index best = 0;
+      (norms - 2.0 * scores.col(q)).minCoeff(&best);
+      out[start + q] = static_cast<int>(best);
+    }
+  }
+  return out;
+}
+
+std::vector<int> PointMapFromFunctionalMap(const ShapeSpectrum& source,
+                                           const ShapeSpectrum& target,
+                                           const Eigen::MatrixXd& p,
+                                           std::span<const int> source_vertices,
+                                           std::span<const int> target_vertices) {
+  const Eigen::Index ks = p.rows(), kt = p.cols();
+  Eigen::MatrixXd queries(source_vertices.size(), ks);
+  for (size_t r = 0; r < source_vertices.size(); ++r) {
+    queries.row(r) = source.basis.eigenvectors.row(source_vertices[r]).head(ks);
+  }
+  Eigen::MatrixXd points(target_vertices.size(), kt);
+  for (size_t r = 0; r < target_vertices.size(); ++r) {
+    points.row(r) = target.basis.eigenvectors.row(target_vertices[r]).head(kt);
+  }
+  // Adjoint form: Phi_S ~ Pi Phi_T P^T for an orthogonal P. Unlike comparing Phi_S P
+  // with Phi_T, it does not pull points towards the nodal sets of target functions
+  // that a least-squares P has shrunk (those the descriptors cannot resolve).
+  const std::vector<int> nearest = NearestRows(queries, points * p.transpose());
+  std::vector<int> out(nearest.size());
+  for (size_t r = 0; r < nearest.size(); ++r) out[r] = target_vertices[nearest[r]];
+  return out;
+}
+
+Eigen::MatrixXd FitFromCorrespondences(const ShapeSpectrum& source,
+                                       const ShapeSpectrum& target, int k,
+                                       std::span<const int> source_vertices,
+                                       std::span<const int> target_vertices) {
+  const Eigen::Index m = static_cast<Eigen::Index>(source_vertices.size());
+  Eigen::MatrixXd x(m, k), y(m, k);
+  for (Eigen::Index r = 0; r < m; ++r) {
+    x.row(r) = source.basis.eigenvectors.row(source_vertices[r]).head(k);
+    y.row(r) = target.basis.eigenvectors.row(target_vertices[r]).head(k);
+  }
+  Eigen::MatrixXd gram = x.transpose() * x;
+  // A tiny ridge keeps the solve defined when the points cannot resolve all k
+  // functions; relative to the Gram matrix's scale.
+  gram.diagonal().array() += 1e-8 * gram.trace() / k;
+  return Eigen::LDLT<Eigen::MatrixXd>(gram).solve(x.transpose() * y);
+}
+
+absl::StatusOr<Eigen::MatrixXd> ZoomOut(const ShapeSpectrum& source,
+                                        const ShapeSpectrum& target,
+                                        const Eigen::MatrixXd& initial,
+                                        const ZoomOutOptions& options) {
+  CMAPS_RETURN_IF_ERROR(options.Validate());
+  const int final_size =
+      std::min({options.final_size, source.basis.size(), target.basis.size(),
+                static_cast<int>(source.points.size())});
+  Eigen::MatrixXd p = initial;
+  int k = static_cast<int>(std::min(p.rows(), p.cols()));
+  p = p.topLeftCorner(k, k).eval();
+  while (k < final_size) {
+    const std::vector<int> images =
+        PointMapFromFunctionalMap(source, target, p, source.points, target.points);
+    k = std::min(final_size, k + options.step);
+    p = FitFromCorrespondences(source, target, k, source.points, images);
+  }
+  if (!p.allFinite()) return absl::InternalError("ZoomOut produced non-finite values");
+  return p;
+}
+
+}  // namespace cmaps

@@ -1,0 +1,264 @@
+// Construction of the model graph M_init from meshes (see initial_maps.h).
+#include "cmaps/initial/initial_maps.h"
+
+#include <omp.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <set>
+
+#include "absl/strings/str_cat.h"
+#include "absl/strings/str_format.h"
+#include "cmaps/base/status_macros.h"
+
+namespace cmaps {
+namespace {
+
+double Seconds(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+double DescriptorDistance(const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
+  const Eigen::Index n = std::min(a.size(), b.size());
+  double total = 0.0;
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const double s = std::abs(a[i]) + std::abs(b[i]);
+    if (s > 0) total += std::pow((a[i] - b[i]) / s, 2);
+  }
+  return total;
+}
+
+}  // namespace
+
+absl::Status InitialMapOptions::Validate() const {
+  CMAPS_RETURN_IF_ERROR(spectrum.Validate());
+  CMAPS_RETURN_IF_ERROR(matcher.Validate());
+  if (all_pairs_max_shapes < 2 || all_pairs_max_shapes > 1000) {
+    return absl::InvalidArgumentError("all_pairs_max_shapes must be in [2, 1000]");
+  }
+  if (num_neighbors < 1) return absl::InvalidArgumentError("num_neighbors must be >= 1");
+  if (shape_descriptor_size < 1) {
+    return absl::InvalidArgumentError("shape_descriptor_size must be >= 1");
+  }
+  if (num_threads < 1 || num_threads > 1024) {
+    return absl::InvalidArgumentError("num_threads must be in [1, 1024]");
+  }
+  return absl::OkStatus();
+}
+
+std::string InitialMapSummary::BriefReport() const {
+  return absl::StrFormat(
+      "initial maps: %d shapes, %d maps (%s), %d failed; spectra %.2f s (slowest "
+      "eigensolve %.2f s), matching %.2f s; mean weight %.3f, mean distortion %.4f",
+      num_shapes, num_maps, all_pairs ? "all pairs" : "kNN + MST", num_failed_pairs,
+      spectrum_seconds, max_eigensolve_seconds, matching_seconds, mean_weight,
+      mean_distortion);
+}
+
+Eigen::VectorXd ShapeDescriptor(const ShapeSpectrum& spectrum, int size) {
+  const int available = std::max(0, spectrum.basis.size() - 1);
+  const int n = std::min(size, available);
+  return spectrum.basis.eigenvalues.segment(1, n);
+}
+
+std::vector<std::pair<int, int>> SelectPairs(
+    const std::vector<Eigen::VectorXd>& shape_descriptors, const InitialMapOptions& options) {
+  const int n = static_cast<int>(shape_descriptors.size());
+  std::vector<std::pair<int, int>> pairs;
+  if (n <= options.all_pairs_max_shapes) {
+    for (int i = 0; i < n; ++i) {
+      for (int j = 0; j < n; ++j) {
+        if (i != j) pairs.emplace_back(i, j);
+      }
+    }
+    return pairs;
+  }
+  Eigen::MatrixXd distance(n, n);
+  for (int i = 0; i < n; ++i) {
+    for (int j = 0; j < n; ++j) {
+      distance(i, j) = DescriptorDistance(shape_descriptors[i], shape_descriptors[j]);
+    }
+  }
+  std::set<std::pair<int, int>> edges;  // undirected, (min, max)
+  const int k = std::min(options.num_neighbors, n - 1);
+  for (int i = 0; i < n; ++i) {
+    std::vector<int> order;
+    for (int j = 0; j < n; ++j) {
+      if (j != i) order.push_back(j);
+    }
+    std::partial_sort(order.begin(), order.begin() + k, order.end(), [&](int a, int b) {
+      return distance(i, a) < distance(i, b) || (distance(i, a) == distance(i, b) && a < b);
+    });
+    for (int r = 0; r < k; ++r) edges.emplace(std::min(i, order[r]), std::max(i, order[r]));
+  }
+  // Prim's minimum spanning tree on the complete graph: connected by construction.
+  std::vector<double> best(n, std::numeric_limits<double>::infinity());
+  std::vector<int> from(n, -1);
+  std::vector<uint8_t> in_tree(n, 0);
+  best[0] = 0.0;
+  for (int step = 0; step < n; ++step) {
+    int u = -1;
+    for (int v = 0; v < n; ++v) {
+      if (!in_tree[v] && (u < 0 || best[v] < best[u])) u = v;
+    }
+    in_tree[u] = 1;
+    if (from[u] >= 0) edges.emplace(std::min(u, from[u]), std::max(u, from[u]));
+    for (int v = 0; v < n; ++v) {
+      if (!in_tree[v] && distance(u, v) < best[v]) {
+        best[v] = distance(u, v);
+        from[v] = u;
+      }
+    }
+  }
+  for (const auto& [a, b] : edges) {
+    pairs.emplace_back(a, b);
+    pairs.emplace_back(b, a);
+  }
+  std::sort(pairs.begin(), pairs.end());
+  return pairs;
+}
+
+absl::StatusOr<std::vector<ShapeSpectrum>> ComputeSpectra(std::span<const Shape> shapes,
+                                                          const SpectrumOptions& options,
+                                                          int num_threads,
+                                                          ProgressSink* progress) {
+  CMAPS_RETURN_IF_ERROR(options.Validate());
+  NullProgress null_progress;
+  ProgressSink* sink = progress != nullptr ? progress : &null_progress;
+  const int n = static_cast<int>(shapes.size());
+  std::vector<ShapeSpectrum> spectra(n);
+  std::vector<absl::Status> errors(n);
+  std::atomic<int> done{0};
+  std::atomic<bool> cancelled{false};
+  sink->BeginStage("spectra", n);
+#pragma omp parallel for schedule(dynamic, 1) num_threads(num_threads)
+  for (int i = 0; i < n; ++i) {
+    if (cancelled.load() || sink->Cancelled()) {
+      cancelled.store(true);
+      continue;
+    }
+    absl::StatusOr<ShapeSpectrum> spectrum = ComputeShapeSpectrum(shapes[i], options);
+    if (spectrum.ok()) {
+      spectra[i] = *std::move(spectrum);
+    } else {
+      errors[i] = spectrum.status();
+    }
+    const int finished = ++done;
+#pragma omp critical(cmaps_initial_progress)
+    sink->Advance(finished);
+  }
+  if (cancelled.load()) return absl::CancelledError("spectra cancelled");
+  for (int i = 0; i < n; ++i) {
+    if (!errors[i].ok()) {
+      return absl::Status(errors[i].code(),
+                          absl::StrCat("shape ", shapes[i].name, ": ", errors[i].message()));
+    }
+  }
+  return spectra;
+}
+
+absl::StatusOr<ModelGraph> ComputeInitialMaps(std::span<const Shape> shapes,
+                                              const InitialMapOptions& options,
+                                              ProgressSink* progress,
+                                              InitialMapSummary* summary) {
+  CMAPS_RETURN_IF_ERROR(options.Validate());
+  if (shapes.size() < 2) return absl::InvalidArgumentError("need at least 2 shapes");
+  const auto start = std::chrono::steady_clock::now();
+  CMAPS_ASSIGN_OR_RETURN(
+      std::vector<ShapeSpectrum> spectra,
+      ComputeSpectra(shapes, options.spectrum, options.num_threads, progress));
+  const double spectrum_seconds = Seconds(start);
+  InitialMapSummary local;
+  absl::StatusOr<ModelGraph> graph =
+      ComputeInitialMaps(shapes, spectra, options, progress, &local);
+  local.spectrum_seconds = spectrum_seconds;
+  for (const ShapeSpectrum& s : spectra) {
+    local.max_eigensolve_seconds = std::max(local.max_eigensolve_seconds, s.basis.seconds);
+  }
+  if (summary != nullptr) *summary = local;
+  return graph;
+}
+
+absl::StatusOr<ModelGraph> ComputeInitialMaps(std::span<const Shape> shapes,
+                                              std::span<const ShapeSpectrum> spectra,
+                                              const InitialMapOptions& options,
+                                              ProgressSink* progress,
+                                              InitialMapSummary* summary) {
+  CMAPS_RETURN_IF_ERROR(options.Validate());
+  const int n = static_cast<int>(shapes.size());
+  if (n < 2) return absl::InvalidArgumentError("need at least 2 shapes");
+  if (spectra.size() != shapes.size()) {
+    return absl::InvalidArgumentError("one spectrum per shape is needed");
+  }
+  NullProgress null_progress;
+  ProgressSink* sink = progress != nullptr ? progress : &null_progress;
+  const auto start = std::chrono::steady_clock::now();
+  std::vector<Eigen::VectorXd> descriptors(n);
+  for (int i = 0; i < n; ++i) {
+    descriptors[i] = ShapeDescriptor(spectra[i], options.shape_descriptor_size);
+  }
+  const std::vector<std::pair<int, int>> pairs = SelectPairs(descriptors, options);
+  const int num_pairs = static_cast<int>(pairs.size());
+  std::vector<absl::StatusOr<PairwiseMatch>> matches(
+      num_pairs, absl::StatusOr<PairwiseMatch>(absl::UnknownError("not run")));
+  std::atomic<int> done{0};
+  std::atomic<bool> cancelled{false};
+  sink->BeginStage("initial maps", num_pairs);
+#pragma omp parallel for schedule(dynamic, 1) num_threads(options.num_threads)
+  for (int p = 0; p < num_pairs; ++p) {
+    if (cancelled.load() || sink->Cancelled()) {
+      cancelled.store(true);
+      continue;
+    }
+    const auto [i, j] = pairs[p];
+    matches[p] = MatchShapes(shapes[i], spectra[i], shapes[j], spectra[j], options.matcher);
+    const int finished = ++done;
+#pragma omp critical(cmaps_initial_progress)
+    sink->Advance(finished);
+  }
+  if (cancelled.load()) return absl::CancelledError("initial maps cancelled");
+
+  ModelGraph graph(n);
+  std::vector<int> samples_per_shape(n);
+  for (int i = 0; i < n; ++i) samples_per_shape[i] = shapes[i].num_samples();
+  InitialMapSummary local;
+  local.num_shapes = n;
+  local.all_pairs = n <= options.all_pairs_max_shapes;
+  for (int p = 0; p < num_pairs; ++p) {
+    const auto [i, j] = pairs[p];
+    absl::Status status = matches[p].status();
+    if (status.ok()) {
+      InitialMap map;
+      map.source = i;
+      map.target = j;
+      map.weight = matches[p]->weight;
+      map.map = std::move(matches[p]->map);
+      local.mean_weight += map.weight;
+      local.mean_distortion += matches[p]->distortion;
+      status = graph.AddMap(std::move(map), samples_per_shape);
+    }
+    if (!status.ok()) {
+      ++local.num_failed_pairs;
+      sink->Note(absl::StrCat("initial map ", shapes[i].name, " -> ", shapes[j].name,
+                              " left out: ", status.ToString()));
+    }
+  }
+  local.num_maps = static_cast<int>(graph.maps().size());
+  if (local.num_maps > 0) {
+    local.mean_weight /= local.num_maps;
+    local.mean_distortion /= local.num_maps;
+  }
+  local.matching_seconds = Seconds(start);
+  if (summary != nullptr) *summary = local;
+  if (!graph.IsConnected()) {
+    return absl::FailedPreconditionError(
+        absl::StrCat("the model graph is not connected: ", local.num_failed_pairs,
+                     " of ", num_pairs, " pairs failed"));
+  }
+  return graph;
+}
+
+}  // namespace cmaps
