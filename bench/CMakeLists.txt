@@ -8,3 +8,4 @@ cmaps_cc_bench(NAME sharpening_bench SRCS sharpening_bench.cc DEPS cmaps::sync b
 cmaps_cc_bench(NAME preprocess_bench SRCS preprocess_bench.cc
   DEPS cmaps::shape cmaps::mesh benchmark::benchmark OpenMP::OpenMP_CXX)
 target_include_directories(preprocess_bench PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+cmaps_cc_bench(NAME joint_optimization_bench SRCS joint_optimization_bench.cc DEPS cmaps::sync benchmark::benchmark)

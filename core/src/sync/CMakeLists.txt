@@ -5,6 +5,10 @@ cmaps_cc_library(
   SRCS
     sharpening.cc
     internal/neighbor_objective.cc
+    joint_optimization.cc
+    internal/joint_candidates.cc
+    internal/joint_problem.cc
+    internal/joint_solver.cc
   DEPS
     cmaps::maps
     cmaps::shape
