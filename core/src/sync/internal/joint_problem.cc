@@ -141,9 +141,9 @@ JointProblem::JointProblem(const JointProblemSetup& setup,
 // term and factor = near(test) its 0/1 factor of eqs 10-12, test() computing that
 // factor from the distances (against r). Callers use the factor without a branch: it
 // is 0 or 1 at random, and a mispredicted branch per pair would cost more than the
-// multiplication. The constructor runs
-// this once with near = "evaluate test() and record it as a bit"; afterwards near only
-// reads the bits, so the distance matrices are not touched again.
+// multiplication. The constructor runs this once with near = "evaluate test() and
+// record it as a bit"; afterwards near only reads the bits, so the distance matrices
+// are not touched again.
 template <typename Near, typename Visit>
 void JointProblem::ForEachPartner(int slot, Near&& near, Visit&& visit) const {
   const int row = slot_row_[slot];
