@@ -1,0 +1,90 @@
+// The whole `cmaps build` job as one library call, shared by the CLI and the server.
+// Every input is loaded and validated first (seconds), then the heavy stages run:
+//
+//   load         read and validate meshes (mesh/mesh_io.h)
+//   preprocess   samples, distances (shape/shape.h)
+//   initial_maps the model graph M_init: imported from CSV (maps/initial_map_csv.h)
+//   soft_maps    diffusion-and-sharpening from each base shape (Sec. 3)
+//   joint_maps   joint point-to-point optimisation (Sec. 4)
+//   network      M_seed and the correspondence network G (Sec. 5)
+//   index        the query index of the final network
+//
+// BuildSummary::stage_seconds uses these names, in this order.
+#ifndef CMAPS_PIPELINE_BUILD_PIPELINE_H_
+#define CMAPS_PIPELINE_BUILD_PIPELINE_H_
+
+#include <filesystem>
+#include <optional>
+#include <span>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "absl/status/status.h"
+#include "absl/status/statusor.h"
+#include "cmaps/maps/model_graph.h"
+#include "cmaps/mesh/mesh_io.h"
+#include "cmaps/pipeline/consistent_maps.h"
+#include "cmaps/pipeline/progress.h"
+#include "cmaps/shape/shape.h"
+#include "cmaps/store/snapshot_file.h"
+
+namespace cmaps {
+
+struct BuildOptions {
+  MeshLoadOptions load;
+  PreprocessOptions preprocess;
+  bool skip_invalid = false;  // leave malformed shapes out (and list them) instead of failing
+  int min_shapes = 2;         // a collection needs at least two shapes
+  // The user's initial maps (CSV, maps/initial_map_csv.h). Without them the build stops
+  // after preprocessing until the built-in matcher lands.
+  std::optional<std::filesystem::path> initial_maps_csv;
+  ConsistentMapsOptions maps;
+  absl::Status Validate() const;
+};
+
+struct SkippedInput {
+  std::string file;
+  std::string reason;
+};
+
+struct BuildSummary {
+  std::vector<std::pair<std::string, double>> stage_seconds;  // in pipeline order
+  std::vector<SkippedInput> skipped;
+  std::vector<std::string> input_notes;  // non-fatal findings, one per affected file
+  int num_shapes = 0;
+  int num_samples = 0;     // M actually used (the largest over shapes)
+  double sigma = 0.0;      // CollectionSigma, normalised units
+  int initial_maps = 0;    // maps in M_init
+  std::string completed_stage;
+  ConsistentMapsSummary maps;  // when the maps were computed
+  std::string BriefReport() const;
+};
+
+struct BuiltCollection {
+  std::vector<Shape> shapes;
+  double sigma = 0.0;
+  std::optional<ModelGraph> initial;     // M_init, once built
+  std::optional<ConsistentMaps> maps;    // the network, once built
+
+  int FindShape(std::string_view name) const;  // -1 when absent
+};
+
+// Runs the stages above. A malformed input fails the whole call naming the file, unless
+// skip_invalid (then it is listed in summary->skipped).
+absl::StatusOr<BuiltCollection> BuildCollection(
+    std::span<const std::filesystem::path> files, const BuildOptions& options,
+    ProgressSink& progress, BuildSummary* summary);
+
+// The stages after preprocessing, on a collection whose shapes are ready.
+absl::Status BuildMaps(BuiltCollection& collection, ModelGraph initial,
+                       const ConsistentMapsOptions& options, ProgressSink& progress,
+                       BuildSummary* summary);
+
+// The snapshot of a built collection (docs/SNAPSHOT.md), and back.
+SnapshotFile ToSnapshot(const BuiltCollection& collection);
+absl::StatusOr<BuiltCollection> FromSnapshot(const SnapshotFile& file);
+
+}  // namespace cmaps
+
+#endif  // CMAPS_PIPELINE_BUILD_PIPELINE_H_

@@ -1,0 +1,91 @@
+// The paper's outer loop (Sec. 2.2-2.3): pick base shapes one at a time, compute soft
+// maps (Sec. 3) and joint point-to-point maps (Sec. 4) from each, rebuild the
+// hub-and-spoke network (Sec. 5) over all bases so far, and stop when its quality
+// stabilises.
+//
+// Base selection (Sec. 2.3):
+//   first = argmax_j sum over maps j -> i of w_ji^init        (ties: smaller index)
+//   next  = argmin over non-base i of max over bases b of w_bi (the diffusion weights of
+//           the most recent soft maps from b)                  (ties: smaller index)
+// Stopping rule: after adding a base, the two Table 1 means (neighbour preservation and
+// cycle consistency) are compared with the previous network's; when both change by less
+// than stop_relative_change times their absolute value, the loop stops. If the new
+// network is worse on the sum of the two means, the previous one is kept (the paper:
+// "if the quality improves, proceed; otherwise stop and output the most recent set of
+// maps" - the most recent set that improved). Also stops at max_bases or when every
+// shape is a base.
+#ifndef CMAPS_PIPELINE_CONSISTENT_MAPS_H_
+#define CMAPS_PIPELINE_CONSISTENT_MAPS_H_
+
+#include <span>
+#include <string>
+#include <vector>
+
+#include "absl/status/status.h"
+#include "absl/status/statusor.h"
+#include "cmaps/maps/model_graph.h"
+#include "cmaps/network/network.h"
+#include "cmaps/network/quality.h"
+#include "cmaps/pipeline/progress.h"
+#include "cmaps/shape/shape.h"
+#include "cmaps/sync/diffusion.h"
+#include "cmaps/sync/joint_optimization.h"
+
+namespace cmaps {
+
+struct ConsistentMapsOptions {
+  DiffusionOptions diffusion;
+  JointOptimizationOptions joint;
+  NetworkOptions network;
+  QualityOptions quality;
+  int max_bases = 8;                   // hard cap on |B|
+  double stop_relative_change = 0.01;  // Sec. 2.3's 1%
+  absl::Status Validate() const;
+};
+
+// One iteration of the loop: the base added and the quality of the network after it.
+struct BaseIteration {
+  int base = 0;
+  QualityReport quality;
+  DiffusionResult diffusion;           // without its soft maps (dropped after use)
+  JointOptimizationSummary joint;
+  NetworkSummary network;
+};
+
+struct ConsistentMapsSummary {
+  double soft_maps_seconds = 0.0;   // diffusion-and-sharpening, all bases
+  double joint_maps_seconds = 0.0;  // joint optimisation, all bases
+  double network_seconds = 0.0;     // M_seed, G (eq 14), greedy augmentation
+  double index_seconds = 0.0;       // query index of the final network
+  std::vector<BaseIteration> iterations;
+  int kept_iterations = 0;          // the network returned has this many bases
+  std::string stop_reason;
+  std::string BriefReport() const;
+};
+
+struct ConsistentMaps {
+  std::vector<int> bases;            // in selection order
+  std::vector<BaseMaps> base_maps;   // X_bi, Y_ib of every base
+  Network network;
+  QualityReport quality;
+};
+
+absl::StatusOr<ConsistentMaps> ComputeConsistentMaps(const ModelGraph& initial,
+                                                     std::span<const Shape> shapes,
+                                                     double sigma,
+                                                     const ConsistentMapsOptions& options,
+                                                     ProgressSink& progress,
+                                                     ConsistentMapsSummary* summary);
+
+// Sec. 2.3's first base: the shape with the largest summed weight of its outgoing
+// initial maps.
+int FirstBaseShape(const ModelGraph& initial);
+
+// Sec. 2.3's next base, from the diffusion weights w_bi of every base so far
+// (weights[k][i] for the k-th base). -1 when every shape is a base.
+int NextBaseShape(const std::vector<int>& bases,
+                  const std::vector<std::vector<double>>& weights);
+
+}  // namespace cmaps
+
+#endif  // CMAPS_PIPELINE_CONSISTENT_MAPS_H_

@@ -1,0 +1,202 @@
+#include "cmaps/pipeline/build_pipeline.h"
+
+#include <atomic>
+#include <chrono>
+#include <optional>
+
+#include "absl/strings/str_cat.h"
+#include "absl/strings/str_format.h"
+#include "cmaps/base/status_macros.h"
+#include "cmaps/mesh/mesh_validation.h"
+#include "cmaps/maps/initial_map_csv.h"
+#include "cmaps/network/network_codec.h"
+#include "cmaps/store/model_graph_codec.h"
+#include "cmaps/store/shape_codec.h"
+
+namespace cmaps {
+namespace {
+
+constexpr char kNetworkSectionTag[] = "NETW";
+
+class StageTimer {
+ public:
+  StageTimer(std::string name, BuildSummary* summary)
+      : name_(std::move(name)), summary_(summary), start_(Clock::now()) {}
+  ~StageTimer() {
+    summary_->stage_seconds.emplace_back(
+        name_, std::chrono::duration<double>(Clock::now() - start_).count());
+    summary_->completed_stage = name_;
+  }
+
+ private:
+  using Clock = std::chrono::steady_clock;
+  std::string name_;
+  BuildSummary* summary_;
+  Clock::time_point start_;
+};
+
+// True when loading found something the user should hear about (see docs/INPUT.md).
+bool HasFindings(const MeshReport& report) {
+  return report.degenerate_faces_removed > 0 || report.duplicate_faces_removed > 0 ||
+         report.unreferenced_vertices > 0 || !report.is_manifold() ||
+         report.num_components > 1;
+}
+
+absl::StatusOr<std::vector<TriangleMesh>> LoadAll(
+    std::span<const std::filesystem::path> files, const BuildOptions& options,
+    ProgressSink& progress, BuildSummary* summary) {
+  progress.BeginStage("load", static_cast<int>(files.size()));
+  std::vector<TriangleMesh> meshes;
+  for (size_t i = 0; i < files.size(); ++i) {
+    if (progress.Cancelled()) return absl::CancelledError("build cancelled");
+    MeshReport report;
+    absl::StatusOr<TriangleMesh> mesh = LoadMesh(files[i], options.load, &report);
+    if (!mesh.ok()) {
+      if (!options.skip_invalid) return mesh.status();
+      summary->skipped.push_back({files[i].string(), std::string(mesh.status().message())});
+      progress.Note(absl::StrCat("skipped ", mesh.status().message()));
+    } else {
+      if (HasFindings(report)) {
+        summary->input_notes.push_back(report.BriefReport());
+      }
+      meshes.push_back(*std::move(mesh));
+    }
+    progress.Advance(static_cast<int>(i + 1));
+  }
+  if (static_cast<int>(meshes.size()) < options.min_shapes) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("a collection needs at least ", options.min_shapes,
+                     " valid shapes; got ", meshes.size()));
+  }
+  return meshes;
+}
+
+}  // namespace
+
+absl::Status BuildOptions::Validate() const {
+  CMAPS_RETURN_IF_ERROR(preprocess.Validate());
+  CMAPS_RETURN_IF_ERROR(load.Validate());
+  CMAPS_RETURN_IF_ERROR(maps.Validate());
+  if (min_shapes < 1) return absl::InvalidArgumentError("min_shapes must be >= 1");
+  return absl::OkStatus();
+}
+
+std::string BuildSummary::BriefReport() const {
+  std::string report = absl::StrFormat("%d shapes, M = %d samples, sigma = %.4f;",
+                                       num_shapes, num_samples, sigma);
+  for (const auto& [stage, seconds] : stage_seconds) {
+    absl::StrAppendFormat(&report, " %s %.2fs", stage, seconds);
+  }
+  if (!skipped.empty()) absl::StrAppend(&report, "; skipped ", skipped.size(), " input(s)");
+  return report;
+}
+
+int BuiltCollection::FindShape(std::string_view name) const {
+  for (size_t i = 0; i < shapes.size(); ++i) {
+    if (shapes[i].name == name) return static_cast<int>(i);
+  }
+  return -1;
+}
+
+absl::StatusOr<BuiltCollection> BuildCollection(
+    std::span<const std::filesystem::path> files, const BuildOptions& options,
+    ProgressSink& progress, BuildSummary* summary) {
+  BuildSummary local_summary;
+  if (summary == nullptr) summary = &local_summary;
+  CMAPS_RETURN_IF_ERROR(options.Validate());
+
+  std::vector<TriangleMesh> meshes;
+  {
+    StageTimer timer("load", summary);
+    CMAPS_ASSIGN_OR_RETURN(meshes, LoadAll(files, options, progress, summary));
+  }
+
+  BuiltCollection collection;
+  {
+    StageTimer timer("preprocess", summary);
+    const int n = static_cast<int>(meshes.size());
+    progress.BeginStage("preprocess", n);
+    std::vector<std::optional<absl::StatusOr<Shape>>> results(n);
+    std::atomic<int> done = 0;
+    // One shape per thread: the shapes are independent and each is sequential enough.
+#pragma omp parallel for schedule(dynamic, 1)
+    for (int i = 0; i < n; ++i) {
+      if (progress.Cancelled()) continue;
+      results[i] = PreprocessShape(std::move(meshes[i]), options.preprocess);
+      progress.Advance(++done);
+    }
+    if (progress.Cancelled()) return absl::CancelledError("build cancelled");
+    for (auto& result : results) {
+      if (!result->ok()) return result->status();
+      collection.shapes.push_back(**std::move(result));
+    }
+  }
+  collection.sigma = CollectionSigma(collection.shapes);
+  summary->num_shapes = static_cast<int>(collection.shapes.size());
+  for (const Shape& shape : collection.shapes) {
+    summary->num_samples = std::max(summary->num_samples, shape.num_samples());
+  }
+  summary->sigma = collection.sigma;
+  if (!options.initial_maps_csv) return collection;
+
+  ModelGraph initial;
+  {
+    StageTimer timer("initial_maps", summary);
+    progress.BeginStage("initial_maps", 0);
+    CMAPS_ASSIGN_OR_RETURN(initial,
+                           ReadModelGraphCsv(*options.initial_maps_csv, collection.shapes));
+  }
+  CMAPS_RETURN_IF_ERROR(
+      BuildMaps(collection, std::move(initial), options.maps, progress, summary));
+  return collection;
+}
+
+absl::Status BuildMaps(BuiltCollection& collection, ModelGraph initial,
+                       const ConsistentMapsOptions& options, ProgressSink& progress,
+                       BuildSummary* summary) {
+  summary->initial_maps = static_cast<int>(initial.maps().size());
+  CMAPS_ASSIGN_OR_RETURN(
+      ConsistentMaps maps, ComputeConsistentMaps(initial, collection.shapes, collection.sigma,
+                                                 options, progress, &summary->maps));
+  const ConsistentMapsSummary& m = summary->maps;
+  summary->stage_seconds.emplace_back("soft_maps", m.soft_maps_seconds);
+  summary->stage_seconds.emplace_back("joint_maps", m.joint_maps_seconds);
+  summary->stage_seconds.emplace_back("network", m.network_seconds);
+  summary->stage_seconds.emplace_back("index", m.index_seconds);
+  summary->completed_stage = "index";
+  collection.initial = std::move(initial);
+  collection.maps = std::move(maps);
+  return absl::OkStatus();
+}
+
+SnapshotFile ToSnapshot(const BuiltCollection& collection) {
+  SnapshotFile file;
+  file.SetSection(kShapesSectionTag, EncodeShapes(collection.shapes));
+  if (collection.initial) {
+    file.SetSection(kModelGraphSectionTag, EncodeModelGraph(*collection.initial));
+  }
+  if (collection.maps) {
+    file.SetSection(kNetworkSectionTag, EncodeNetwork(collection.maps->network));
+  }
+  return file;
+}
+
+absl::StatusOr<BuiltCollection> FromSnapshot(const SnapshotFile& file) {
+  const std::string* shapes = file.FindSection(kShapesSectionTag);
+  if (shapes == nullptr) return absl::DataLossError("snapshot has no shape section");
+  BuiltCollection collection;
+  CMAPS_ASSIGN_OR_RETURN(collection.shapes, DecodeShapes(*shapes));
+  collection.sigma = CollectionSigma(collection.shapes);
+  if (const std::string* initial = file.FindSection(kModelGraphSectionTag)) {
+    CMAPS_ASSIGN_OR_RETURN(collection.initial, DecodeModelGraph(*initial, collection.shapes));
+  }
+  if (const std::string* network = file.FindSection(kNetworkSectionTag)) {
+    ConsistentMaps maps;
+    CMAPS_ASSIGN_OR_RETURN(maps.network, DecodeNetwork(*network, collection.shapes));
+    maps.bases = maps.network.base_shapes();
+    collection.maps = std::move(maps);
+  }
+  return collection;
+}
+
+}  // namespace cmaps
