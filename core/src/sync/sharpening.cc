@@ -262,6 +262,29 @@ int64_t ClimbStep(FlowProblem& p, const std::vector<double>& slot_gradient,
   return zeroed;
 }
 
+// Drops the flows that are exactly zero (pruned, or never used by an isolated row)
+// from the arrays, so that later steps do not visit them; a zero flow would stay zero
+// under the multiplicative update anyway, so this changes no value. Every simplex
+// keeps at least one flow (its mass is positive).
+void CompactFlows(FlowProblem& p) {
+  int64_t write = 0;
+  int64_t group_begin = 0;
+  for (size_t k = 0; k + 1 < p.group_offsets.size(); ++k) {
+    const int64_t begin = group_begin;
+    const int64_t end = p.group_offsets[k + 1];
+    group_begin = end;
+    for (int64_t f = begin; f < end; ++f) {
+      if (p.flow[f] == 0.0) continue;
+      p.flow[write] = p.flow[f];
+      p.flow_local[write] = p.flow_local[f];
+      ++write;
+    }
+    p.group_offsets[k + 1] = write;
+  }
+  p.flow.resize(write);
+  p.flow_local.resize(write);
+}
+
 si::SparseRows RowsOf(const SoftMap& soft_map) {
   si::SparseRows rows;
   for (int s = 0; s < soft_map.rows(); ++s) {
@@ -423,6 +446,7 @@ SoftMap Sharpen(const SoftMap& soft_map, const SharpeningContext& context,
       input_rows, edges, context.target->distances, context.sigma, threads, nullptr);
 
   FlowProblem problem = BuildFlowProblem(soft_map, context.target_knn, edges, options);
+  CompactFlows(problem);  // isolated rows: only their self loops
   std::vector<double> gradient;
   double objective = EvaluateAtFlows(problem, edges, context, threads, gradient);
   out.initial_objective = objective;
@@ -445,6 +469,7 @@ SoftMap Sharpen(const SoftMap& soft_map, const SharpeningContext& context,
       ClimbStep(problem, gradient, 0.0, threads);
       next = EvaluateAtFlows(problem, edges, context, threads, next_gradient);
     }
+    if (zeroed > 0 && pruning) CompactFlows(problem);
     gradient = std::move(next_gradient);
     out.iterations = iteration + 1;
     out.objective_trace.push_back(next);
