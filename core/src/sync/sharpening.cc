@@ -138,6 +138,8 @@ FlowProblem BuildFlowProblem(const SoftMap& soft_map, const KnnGraph& target_knn
   p.row_group_offsets.push_back(0);
   p.group_offsets.push_back(0);
   std::vector<int> ring_ids;
+  std::vector<int> sorted;
+  std::vector<int> slot_of_target(static_cast<size_t>(soft_map.cols()), -1);
   for (int s = 0; s < p.num_rows; ++s) {
     ring_ids.clear();
     const int64_t first_group = static_cast<int64_t>(p.group_mass.size());
@@ -152,15 +154,20 @@ FlowProblem BuildFlowProblem(const SoftMap& soft_map, const KnnGraph& target_knn
     }
     p.row_group_offsets.push_back(static_cast<int64_t>(p.group_mass.size()));
     // Omega(s): sorted union of the rings; each flow remembers its slot.
-    std::vector<int> sorted = ring_ids;
+    sorted.clear();
+    for (int id : ring_ids) {
+      if (slot_of_target[id] < 0) {
+        slot_of_target[id] = 0;
+        sorted.push_back(id);
+      }
+    }
     std::sort(sorted.begin(), sorted.end());
-    sorted.erase(std::unique(sorted.begin(), sorted.end()), sorted.end());
+    for (size_t i = 0; i < sorted.size(); ++i)
+      slot_of_target[sorted[i]] = static_cast<int>(i);
     p.omega.ids.insert(p.omega.ids.end(), sorted.begin(), sorted.end());
     p.omega.offsets.push_back(static_cast<int64_t>(p.omega.ids.size()));
-    for (int id : ring_ids) {
-      p.flow_local.push_back(static_cast<int>(
-          std::lower_bound(sorted.begin(), sorted.end(), id) - sorted.begin()));
-    }
+    for (int id : ring_ids) p.flow_local.push_back(slot_of_target[id]);
+    for (int id : sorted) slot_of_target[id] = -1;
     // Initial flows (SharpeningStart).
     for (int64_t k = first_group; k < p.row_group_offsets.back(); ++k) {
       const int64_t ring = p.group_offsets[k + 1] - p.group_offsets[k];
