@@ -7,6 +7,7 @@
 //
 //   build/bench/network_bench --benchmark_repetitions=5 --benchmark_report_aggregates_only
 #include <algorithm>
+#include <cstdlib>
 #include <map>
 #include <memory>
 #include <numeric>
@@ -107,14 +108,26 @@ Instance MakeInstance(int n) {
   return inst;
 }
 
+// The greedy of Sec. 5.3 tries every pair of M_B (396 at n = 100, 5 bases); on a
+// loaded 2-core machine that takes minutes, so by default n = 100 tries the first 40
+// candidates (the figure per candidate extrapolates); CMAPS_BENCH_FULL=1 tries all.
+// CMAPS_BENCH_RELAX=1 sets NetworkOptions::relax_cycle_bound.
+int CandidateCap(int n) {
+  const char* full = std::getenv("CMAPS_BENCH_FULL");
+  return n <= 20 || (full != nullptr && full[0] == '1') ? -1 : 40;
+}
+
 Instance& Get(int n) {
   static std::map<int, std::unique_ptr<Instance>> cache;
   std::unique_ptr<Instance>& slot = cache[n];
   if (!slot) {
     slot = std::make_unique<Instance>(MakeInstance(n));
+    NetworkOptions options;
+    options.max_candidates = CandidateCap(n);
+    const char* relax = std::getenv("CMAPS_BENCH_RELAX");
+    options.relax_cycle_bound = relax != nullptr && relax[0] == '1';
     absl::StatusOr<Network> network =
-        BuildNetwork(slot->shapes, slot->bases, slot->sigma, NetworkOptions(),
-                     &slot->summary);
+        BuildNetwork(slot->shapes, slot->bases, slot->sigma, options, &slot->summary);
     if (!network.ok()) std::abort();
     slot->network = std::make_unique<Network>(*std::move(network));
   }
@@ -169,6 +182,11 @@ void BM_BuildNetwork(benchmark::State& state) {
   state.counters["index_s"] = summary.index_seconds;
   state.counters["tried"] = summary.candidates_considered;
   state.counters["accepted"] = summary.candidates_accepted;
+  state.counters["cpu_s"] = summary.cpu_seconds;
+  state.counters["cpu_s_per_candidate"] =
+      summary.candidates_considered > 0
+          ? summary.greedy_cpu_seconds / summary.candidates_considered
+          : 0.0;
   state.SetLabel(summary.BriefReport());
 }
 BENCHMARK(BM_BuildNetwork)

@@ -186,12 +186,16 @@ std::vector<std::pair<int, int>> ReplayGreedy(const Collection& c,
                                              ? r->qual_nb
                                              : r->mean_map_nb);
   };
-  double current_nb = criteria(seed).second;
+  auto [current_cycle, current_nb] = criteria(seed);
   for (const SeedPair& p : candidates) {
     seed.push_back(p);
     const auto [cycle, nb] = criteria(seed);
-    if (cycle <= options.max_cycle_quality && nb < current_nb) {
+    const double bound = options.relax_cycle_bound
+                             ? std::max(options.max_cycle_quality, current_cycle)
+                             : options.max_cycle_quality;
+    if (cycle <= bound && nb < current_nb) {
       current_nb = nb;
+      current_cycle = cycle;
       chosen.push_back({p.base, p.shape});
     } else {
       seed.pop_back();
@@ -219,6 +223,7 @@ TEST(NetworkTest, IncrementalGreedyMatchesAFromScratchReplay) {
     NetworkOptions options;
     options.compare_max_neighbor_quality = trial == 2;
     options.max_cycle_quality = trial == 1 ? 1.0 : 3.0;
+    options.relax_cycle_bound = trial == 3;
     NetworkSummary summary;
     absl::StatusOr<Network> network =
         BuildNetwork(c.shapes, bases, sigma, options, &summary);

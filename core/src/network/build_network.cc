@@ -200,6 +200,7 @@ absl::StatusOr<Network> BuildNetwork(std::span<const Shape> shapes,
     sum.sampled_two_cycles = search.num_two_cycles();
     sum.sampled_three_cycles = search.num_three_cycles();
     sum.cycles_sampled = search.cycles_sampled();
+    const std::clock_t loop_start = std::clock();
     for (int k : candidates) {
       if (options.max_candidates >= 0 && sum.candidates_considered >= options.max_candidates) {
         break;
@@ -218,6 +219,7 @@ absl::StatusOr<Network> BuildNetwork(std::span<const Shape> shapes,
           break;
       }
     }
+    sum.greedy_cpu_seconds = static_cast<double>(std::clock() - loop_start) / CLOCKS_PER_SEC;
     sum.cycle_after = search.criteria().cycle;
     sum.neighbor_after = search.criteria().neighbor;
     sum.greedy_bytes = search.MemoryBytes();

@@ -20,9 +20,12 @@
 // Cost. Eq 14 weights of all pairs are computed once. The greedy keeps, for every target
 // shape, the distances of all vertices of G (build-time memory n^2 M x 8 bytes: 42 MB
 // at 100 x 512) and updates them by decrease-only Dijkstra when a candidate's edges are
-// added (undone when it is refused), in parallel over targets (OpenMP). Only maps whose
-// images changed and the sampled cycles through them are re-evaluated. The final index
-// is rebuilt from scratch from M_seed (QueryIndex::Build).
+// added (undone when it is refused), in parallel over targets (OpenMP). The per-map
+// neighbour sums change by differences over the kNN edges touching the samples whose
+// image changed; only the sampled cycles through a changed map are re-evaluated. The
+// final index is rebuilt from scratch from M_seed (QueryIndex::Build). The work per
+// candidate is that of the vertices whose distances decrease, up to O(n^2 M log) when a
+// new base-to-base bridge reroutes everything; max_candidates bounds the loop.
 #ifndef CMAPS_NETWORK_NETWORK_H_
 #define CMAPS_NETWORK_NETWORK_H_
 
@@ -52,6 +55,11 @@ struct NetworkOptions {
   uint64_t seed = 20121106;         // of the cycle sample
   bool augment = true;              // false: M_seed is the MST alone
   bool compare_max_neighbor_quality = false;  // true: eq 17's max instead of the mean
+  // false (the paper): a pair is refused whenever qual_cycle > max_cycle_quality, so a
+  // tree that already exceeds the bound is never augmented. true: the bound is
+  // max(max_cycle_quality, current qual_cycle), i.e. beyond the paper's bound a pair
+  // may not make cycles worse.
+  bool relax_cycle_bound = false;
   int max_candidates = -1;          // cap on the pairs tried by the greedy; -1: all
   absl::Status Validate() const;
 };
@@ -87,6 +95,7 @@ struct NetworkSummary {
   double index_seconds = 0.0;     // final QueryIndex::Build
   double total_seconds = 0.0;
   double cpu_seconds = 0.0;       // process CPU time over the build (all threads)
+  double greedy_cpu_seconds = 0.0;  // process CPU time of the augmentation loop
   size_t greedy_bytes = 0;        // distance columns kept during the greedy
   size_t network_bytes = 0;       // Network::MemoryBytes of the result
   std::string BriefReport() const;

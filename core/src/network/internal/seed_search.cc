@@ -191,7 +191,10 @@ SeedSearch::Outcome SeedSearch::Try(std::span<const GraphEdge> edges) {
   }
   const SeedCriteria next = Criteria(maps, two, three);
   Outcome outcome = Outcome::kAccepted;
-  if (!(next.cycle <= options_.max_cycle_quality)) {
+  const double bound = options_.relax_cycle_bound
+                           ? std::max(options_.max_cycle_quality, criteria_.cycle)
+                           : options_.max_cycle_quality;
+  if (!(next.cycle <= bound)) {
     outcome = Outcome::kRefusedCycle;
   } else if (!(next.neighbor < criteria_.neighbor)) {
     outcome = Outcome::kRefusedNeighbor;
