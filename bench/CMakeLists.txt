@@ -2,7 +2,7 @@
 
 # Experiment tool: initial maps from ground truth with seeded corruption, as CSV.
 cmaps_cc_bench(NAME cmaps-make-initial-maps SRCS make_initial_maps.cc DEPS cmaps::maps)
-cmaps_cc_bench(NAME sharpening_bench SRCS sharpening_bench.cc DEPS cmaps::sync benchmark::benchmark)
+cmaps_cc_bench(NAME sharpening_bench SRCS sharpening_bench.cc DEPS cmaps::sync cmaps::shape cmaps::mesh benchmark::benchmark)
 # Shape preprocessing (geodesic FPS + 512 x 512 matrix) on a 5k-vertex shape, 1 and 2
 # threads; also one fast-marching solve and the sequential sampling alone.
 cmaps_cc_bench(NAME preprocess_bench SRCS preprocess_bench.cc
