@@ -1,0 +1,154 @@
+// Model-graph construction: pair selection (all pairs, kNN + MST connected by
+// construction, checked by an independent breadth-first search) and the whole stage
+// on three small shapes with known correspondences.
+#include "cmaps/initial/initial_maps.h"
+
+#include <mutex>
+#include <queue>
+#include <random>
+#include <set>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "initial/test_shapes.h"
+
+namespace cmaps {
+namespace {
+
+using initial_testing::MakeShape;
+using initial_testing::MovedCopy;
+using initial_testing::SymmetricBlob;
+
+bool ConnectedByBfs(int n, const std::vector<std::pair<int, int>>& pairs) {
+  std::vector<std::vector<int>> adjacent(n);
+  for (const auto& [a, b] : pairs) {
+    adjacent[a].push_back(b);
+    adjacent[b].push_back(a);
+  }
+  std::vector<uint8_t> seen(n, 0);
+  std::queue<int> queue;
+  queue.push(0);
+  seen[0] = 1;
+  int count = 1;
+  while (!queue.empty()) {
+    const int u = queue.front();
+    queue.pop();
+    for (int v : adjacent[u]) {
+      if (!seen[v]) {
+        seen[v] = 1;
+        ++count;
+        queue.push(v);
+      }
+    }
+  }
+  return count == n;
+}
+
+TEST(InitialMapsTest, DefaultsValidate) {
+  EXPECT_TRUE(InitialMapOptions().Validate().ok());
+  InitialMapOptions bad;
+  bad.num_threads = 0;
+  EXPECT_FALSE(bad.Validate().ok());
+}
+
+TEST(InitialMapsTest, SmallCollectionsGetAllOrderedPairs) {
+  std::vector<Eigen::VectorXd> descriptors(5, Eigen::VectorXd::Ones(3));
+  const auto pairs = SelectPairs(descriptors, InitialMapOptions());
+  EXPECT_EQ(pairs.size(), 20u);
+  const std::set<std::pair<int, int>> unique(pairs.begin(), pairs.end());
+  EXPECT_EQ(unique.size(), 20u);
+  for (const auto& [a, b] : pairs) EXPECT_NE(a, b);
+}
+
+TEST(InitialMapsTest, KnnGraphOfSeparatedClustersIsConnected) {
+  // Three far-apart clusters of 12 shapes: 2 nearest neighbours stay inside a cluster,
+  // so only the spanning-tree edges can connect them.
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> jitter(0.0, 0.01);
+  std::vector<Eigen::VectorXd> descriptors;
+  for (int c = 0; c < 3; ++c) {
+    for (int i = 0; i < 12; ++i) {
+      Eigen::VectorXd d(4);
+      for (int k = 0; k < 4; ++k) d[k] = (k + 1) * (1.0 + 5.0 * c) + jitter(rng);
+      descriptors.push_back(d);
+    }
+  }
+  InitialMapOptions options;
+  options.num_neighbors = 2;
+  const auto pairs = SelectPairs(descriptors, options);
+  EXPECT_TRUE(ConnectedByBfs(36, pairs));
+  const std::set<std::pair<int, int>> unique(pairs.begin(), pairs.end());
+  EXPECT_EQ(unique.size(), pairs.size());
+  int cross = 0;
+  for (const auto& [a, b] : pairs) {
+    EXPECT_NE(a, b);
+    EXPECT_TRUE(unique.count({b, a})) << a << " " << b;  // both directions
+    cross += a / 12 != b / 12;
+  }
+  EXPECT_EQ(cross, 4);  // two tree edges between clusters, in both directions
+  EXPECT_LT(pairs.size(), 36u * 35u / 4);  // sparse
+}
+
+class RecordingProgress : public ProgressSink {
+ public:
+  void BeginStage(std::string_view stage, int total) override {
+    std::lock_guard<std::mutex> lock(mutex_);
+    stages.emplace_back(stage);
+    totals.push_back(total);
+  }
+  void Advance(int done) override {
+    std::lock_guard<std::mutex> lock(mutex_);
+    last_done = std::max(last_done, done);
+  }
+  void Note(std::string_view message) override {}
+  std::vector<std::string> stages;
+  std::vector<int> totals;
+  int last_done = 0;
+
+ private:
+  std::mutex mutex_;
+};
+
+TEST(InitialMapsTest, ThreeShapesEndToEnd) {
+  const TriangleMesh blob = SymmetricBlob(4);
+  std::vector<int> perm1, perm2;
+  std::vector<Shape> shapes;
+  shapes.push_back(MakeShape(blob, 80));
+  shapes.push_back(MakeShape(MovedCopy(blob, false, 3.0, &perm1, 1), 80, 11));
+  shapes.push_back(MakeShape(MovedCopy(blob, false, 0.5, &perm2, 2), 80, 29));
+  InitialMapOptions options;
+  options.spectrum.eigen.num_eigenpairs = 60;
+  options.spectrum.operator_size = 30;
+  options.spectrum.num_points = 400;
+  options.matcher.zoomout.final_size = 60;
+  RecordingProgress progress;
+  InitialMapSummary summary;
+  auto graph = ComputeInitialMaps(shapes, options, &progress, &summary);
+  ASSERT_TRUE(graph.ok()) << graph.status();
+  EXPECT_EQ(graph->maps().size(), 6u);
+  EXPECT_TRUE(graph->IsConnected());
+  EXPECT_EQ(summary.num_maps, 6);
+  EXPECT_TRUE(summary.all_pairs);
+  ASSERT_EQ(progress.stages.size(), 2u);
+  EXPECT_EQ(progress.totals[1], 6);
+  EXPECT_EQ(progress.last_done, 6);
+  // 0 -> 1: sample s of shape 0 must land in the cell of the image of its vertex.
+  const InitialMap* map = graph->Find(0, 1);
+  ASSERT_NE(map, nullptr);
+  int correct = 0;
+  for (int s = 0; s < shapes[0].num_samples(); ++s) {
+    correct += map->map[s] == shapes[1].vertex_to_sample[perm1[shapes[0].samples[s]]];
+  }
+  EXPECT_GE(correct, 76);  // 95%: a few samples sit on cell borders
+  for (const InitialMap& m : graph->maps()) EXPECT_GT(m.weight, 0.0);
+}
+
+TEST(InitialMapsTest, RejectsTooFewShapes) {
+  std::vector<Shape> one(1);
+  EXPECT_EQ(ComputeInitialMaps(one, InitialMapOptions()).status().code(),
+            absl::StatusCode::kInvalidArgument);
+}
+
+}  // namespace
+}  // namespace cmaps

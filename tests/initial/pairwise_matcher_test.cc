@@ -1,0 +1,155 @@
+// The matcher against known answers: a rigidly moved, scaled and re-ordered copy must
+// be matched by the identity (through the vertex permutation); a mirrored copy of a
+// bilaterally symmetric shape by the mirror-partner map, which is the only
+// orientation-preserving isometry onto it (mapping each point to "itself" would be
+// orientation-reversing, i.e. the left-right flip the orientation term must reject).
+#include "cmaps/initial/pairwise_matcher.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+#include "cmaps/initial/descriptors.h"
+#include "initial/test_shapes.h"
+
+namespace cmaps {
+namespace {
+
+using initial_testing::MakeShape;
+using initial_testing::MirrorPartners;
+using initial_testing::MovedCopy;
+using initial_testing::SymmetricBlob;
+
+SpectrumOptions SmallSpectrum() {
+  SpectrumOptions options;
+  options.eigen.num_eigenpairs = 60;
+  options.operator_size = 30;
+  options.num_points = 400;
+  return options;
+}
+
+MatcherOptions SmallMatcher() {
+  MatcherOptions options;
+  options.zoomout.final_size = 60;
+  return options;
+}
+
+struct Fixture {
+  TriangleMesh mesh = SymmetricBlob(4);
+  std::vector<int> partner = MirrorPartners(mesh);
+};
+
+// Mean distance (in units of the target's sqrt(area)) between the matcher's image of
+// every source sample and `expected(sample vertex)` on the target.
+template <typename Expected>
+double MeanError(const Shape& source, const Shape& target, const PairwiseMatch& match,
+                 Expected expected) {
+  double total = 0.0;
+  for (int s = 0; s < source.num_samples(); ++s) {
+    const int image = match.vertex_images[s];
+    EXPECT_GE(image, 0);
+    if (image < 0) continue;
+    const int truth = expected(source.samples[s]);
+    total += (target.mesh.vertices.row(image) - target.mesh.vertices.row(truth)).norm();
+  }
+  return total / source.num_samples() / target.scale;
+}
+
+TEST(PairwiseMatcherTest, DefaultsValidate) {
+  EXPECT_TRUE(MatcherOptions().Validate().ok());
+  EXPECT_TRUE(SpectrumOptions().Validate().ok());
+  MatcherOptions bad;
+  bad.functional_map.descriptor_weight = 0;
+  EXPECT_FALSE(bad.Validate().ok());
+}
+
+TEST(PairwiseMatcherTest, WksIsInvariantToRigidMotionScaleAndOrder) {
+  Fixture f;
+  std::vector<int> perm;
+  const TriangleMesh moved = MovedCopy(f.mesh, false, 2.5, &perm);
+  auto a = ComputeShapeSpectrum(f.mesh, {}, SmallSpectrum());
+  auto b = ComputeShapeSpectrum(moved, {}, SmallSpectrum());
+  ASSERT_TRUE(a.ok() && b.ok());
+  for (int i = 0; i < 60; ++i) {
+    EXPECT_NEAR(a->basis.eigenvalues[i], b->basis.eigenvalues[i],
+                1e-7 * (1 + a->basis.eigenvalues[i]));
+  }
+  auto wa = WaveKernelSignature(a->basis);
+  auto wb = WaveKernelSignature(b->basis);
+  ASSERT_TRUE(wa.ok() && wb.ok());
+  double worst = 0.0;
+  for (int v = 0; v < f.mesh.num_vertices(); ++v) {
+    const int ca = a->laplacian.vertex_to_component[v];
+    const int cb = b->laplacian.vertex_to_component[perm[v]];
+    worst = std::max(worst, (wa->row(ca) - wb->row(cb)).norm() / wa->row(ca).norm());
+  }
+  EXPECT_LT(worst, 1e-5);
+}
+
+TEST(PairwiseMatcherTest, MovedCopyIsMatchedByTheIdentity) {
+  Fixture f;
+  std::vector<int> perm;
+  const Shape source = MakeShape(f.mesh, 100);
+  const Shape target = MakeShape(MovedCopy(f.mesh, false, 2.5, &perm), 100, 17);
+  auto ss = ComputeShapeSpectrum(source, SmallSpectrum());
+  auto ts = ComputeShapeSpectrum(target, SmallSpectrum());
+  ASSERT_TRUE(ss.ok() && ts.ok());
+  auto match = MatchShapes(source, *ss, target, *ts, SmallMatcher());
+  ASSERT_TRUE(match.ok()) << match.status();
+  const double error = MeanError(source, target, *match, [&](int v) { return perm[v]; });
+  const double flipped =
+      MeanError(source, target, *match, [&](int v) { return perm[f.partner[v]]; });
+  std::printf("identity error %.4f, against the flip %.4f, weight %.3f\n", error, flipped,
+              match->weight);
+  EXPECT_LT(error, 0.01);
+  EXPECT_GT(flipped, 0.1);
+  int exact = 0;
+  for (int s = 0; s < source.num_samples(); ++s) {
+    exact += match->vertex_images[s] == perm[source.samples[s]];
+  }
+  EXPECT_GE(exact, 90);
+  // Snapped to the target's samples: the sample whose cell holds the image.
+  for (int s = 0; s < source.num_samples(); ++s) {
+    EXPECT_EQ(match->map[s], target.vertex_to_sample[match->vertex_images[s]]);
+  }
+  // The weight sees only the snapping to the target's (differently placed) samples;
+  // a scrambled map of the same samples is far less isometric.
+  PointMap scrambled = match->map;
+  std::rotate(scrambled.begin(), scrambled.begin() + 37, scrambled.end());
+  EXPECT_LT(match->distortion, 0.05);
+  EXPECT_GT(SampleMapDistortion(source, target, scrambled), 4 * match->distortion);
+  EXPECT_NEAR(match->weight, std::exp(-match->distortion / 0.05), 1e-12);
+}
+
+TEST(PairwiseMatcherTest, MirroredCopyIsMatchedByMirrorPartners) {
+  Fixture f;
+  std::vector<int> perm;
+  const Shape source = MakeShape(f.mesh, 100);
+  const Shape target = MakeShape(MovedCopy(f.mesh, true, 0.4, &perm), 100, 5);
+  auto ss = ComputeShapeSpectrum(source, SmallSpectrum());
+  auto ts = ComputeShapeSpectrum(target, SmallSpectrum());
+  ASSERT_TRUE(ss.ok() && ts.ok());
+  auto match = MatchShapes(source, *ss, target, *ts, SmallMatcher());
+  ASSERT_TRUE(match.ok()) << match.status();
+  // Target vertex perm[partner[v]] sits where v would be after mirroring back.
+  const double error =
+      MeanError(source, target, *match, [&](int v) { return perm[f.partner[v]]; });
+  const double to_itself = MeanError(source, target, *match, [&](int v) { return perm[v]; });
+  std::printf("mirror-partner error %.4f, against 'itself' %.4f\n", error, to_itself);
+  EXPECT_LT(error, 0.01);
+  EXPECT_GT(to_itself, 0.1);
+}
+
+TEST(PairwiseMatcherTest, RejectsSpectraOfOtherShapes) {
+  Fixture f;
+  const Shape a = MakeShape(f.mesh, 50);
+  const Shape b = MakeShape(testing_meshes::Sphere(3), 50);
+  auto sa = ComputeShapeSpectrum(a, SmallSpectrum());
+  ASSERT_TRUE(sa.ok());
+  EXPECT_EQ(MatchShapes(a, *sa, b, *sa, SmallMatcher()).status().code(),
+            absl::StatusCode::kInvalidArgument);
+}
+
+}  // namespace
+}  // namespace cmaps
