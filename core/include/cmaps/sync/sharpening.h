@@ -112,9 +112,12 @@ absl::Status ValidateSharpeningInput(const SoftMap& soft_map,
 
 // S(C): same row sums as C, rows re-distributed along target_knn (eq 5). The support
 // of S(C)(s, .) lies in the 1-ring ({t} and its target neighbours) of the support of
-// C(s, .); rows without mass stay empty, and so do rows with mass whose source
-// neighbours all lack mass (F does not depend on them: they are returned as they are).
+// C(s, .). Rows without mass stay empty; rows with mass whose source neighbours all
+// lack mass do not enter F and are returned as they are (a partial map's lone rows).
 // On invalid input or options returns the input unchanged and sets summary->status.
+// Safe to call concurrently (no shared state); inside an enclosing OpenMP parallel
+// region its own loops run on the calling thread. The result does not depend on the
+// number of threads.
 SoftMap Sharpen(const SoftMap& soft_map, const SharpeningContext& context,
                 const SharpeningOptions& options, SharpeningSummary* summary = nullptr);
 
