@@ -4,6 +4,7 @@ cmaps_cc_library(
   NAME sync
   SRCS
     sharpening.cc
+    diffusion.cc
     internal/neighbor_objective.cc
     joint_optimization.cc
     internal/joint_candidates.cc

@@ -1,0 +1,468 @@
+// Diffusion-and-sharpening from one base shape (Sec. 3.1, eqs 1-2); the conventions,
+// the weights and the k_max rule are documented in cmaps/sync/diffusion.h.
+#include "cmaps/sync/diffusion.h"
+
+#include <omp.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <optional>
+#include <utility>
+
+#include "absl/strings/str_cat.h"
+#include "absl/strings/str_format.h"
+
+namespace cmaps {
+namespace {
+
+// Below this many entries to touch, a step runs on one thread.
+constexpr int64_t kSerialWork = 1 << 16;
+
+// Row-major sparse rows being assembled, then handed to Eigen in one copy.
+struct RowBuilder {
+  std::vector<int> outer = {0};
+  std::vector<int> inner;
+  std::vector<double> values;
+
+  SoftMap Finish(int rows, int cols) const {
+    Eigen::Map<const SoftMap> view(rows, cols, static_cast<Eigen::Index>(values.size()),
+                                   outer.data(), inner.data(), values.data());
+    return SoftMap(view);
+  }
+};
+
+// A dense accumulator of one output row, with the list of the columns it touched so
+// that clearing it costs the row's size, not M.
+class RowAccumulator {
+ public:
+  explicit RowAccumulator(int cols) : value_(cols, 0.0), used_(cols, 0) {}
+
+  void Add(int col, double v) {
+    if (!used_[col]) {
+      used_[col] = 1;
+      touched_.push_back(col);
+    }
+    value_[col] += v;
+  }
+
+  // Appends the row to `out` after pruning: entries below prune_threshold x mass go,
+  // then only the `cap` largest stay (cap 0: all); the kept entries are rescaled to the
+  // row's mass. Clears the accumulator.
+  void Emit(double prune_threshold, int cap, RowBuilder& out) {
+    double mass = 0.0;
+    for (const int c : touched_) mass += value_[c];
+    kept_.clear();
+    if (mass > 0.0) {
+      const double floor = prune_threshold * mass;
+      for (const int c : touched_) {
+        if (value_[c] > 0.0 && value_[c] >= floor) kept_.push_back(c);
+      }
+      if (cap > 0 && static_cast<int>(kept_.size()) > cap) {
+        std::nth_element(
+            kept_.begin(), kept_.begin() + cap, kept_.end(), [&](int a, int b) {
+              return value_[a] > value_[b] || (value_[a] == value_[b] && a < b);
+            });
+        kept_.resize(cap);
+      }
+      double kept_mass = 0.0;
+      for (const int c : kept_) kept_mass += value_[c];
+      const double scale = kept_mass > 0.0 ? mass / kept_mass : 0.0;
+      std::sort(kept_.begin(), kept_.end());
+      for (const int c : kept_) {
+        out.inner.push_back(c);
+        out.values.push_back(value_[c] * scale);
+      }
+    }
+    out.outer.push_back(static_cast<int>(out.inner.size()));
+    for (const int c : touched_) {
+      value_[c] = 0.0;
+      used_[c] = 0;
+    }
+    touched_.clear();
+  }
+
+ private:
+  std::vector<double> value_;
+  std::vector<char> used_;
+  std::vector<int> touched_;
+  std::vector<int> kept_;
+};
+
+// Eq 1 for one target shape i: sum over maps (j -> i) of P_j * (w_ji X_ji). X_ji is a
+// point map, so the product moves entry (s, u) of P_j to column X_ji(u).
+SoftMap WalkStep(const std::vector<SoftMap>& previous, const ModelGraph& graph, int i,
+                 int base_samples, int target_samples, const DiffusionOptions& options) {
+  RowAccumulator row(target_samples);
+  RowBuilder out;
+  for (int s = 0; s < base_samples; ++s) {
+    for (const int index : graph.in_maps(i)) {
+      const InitialMap& map = graph.maps()[index];
+      const SoftMap& p = previous[map.source];
+      if (p.nonZeros() == 0) continue;
+      for (SoftMap::InnerIterator it(p, s); it; ++it) {
+        const int t = map.map[it.col()];
+        if (t != kUnmapped) row.Add(t, map.weight * it.value());
+      }
+    }
+    row.Emit(options.prune_threshold, options.max_row_nonzeros, out);
+  }
+  return out.Finish(base_samples, target_samples);
+}
+
+// The same pruning as WalkStep's, applied to a finished matrix.
+SoftMap PruneRows(const SoftMap& m, const DiffusionOptions& options) {
+  RowAccumulator row(static_cast<int>(m.cols()));
+  RowBuilder out;
+  for (int s = 0; s < m.rows(); ++s) {
+    for (SoftMap::InnerIterator it(m, s); it; ++it) row.Add(it.col(), it.value());
+    row.Emit(options.prune_threshold, options.max_row_nonzeros, out);
+  }
+  return out.Finish(static_cast<int>(m.rows()), static_cast<int>(m.cols()));
+}
+
+double Mass(const SoftMap& m) { return m.nonZeros() == 0 ? 0.0 : m.sum(); }
+
+// Mean number of entries over the rows that have any.
+void CountRows(const SoftMap& m, int64_t* rows, int64_t* entries) {
+  for (int s = 0; s < m.rows(); ++s) {
+    const int64_t n = m.outerIndexPtr()[s + 1] - m.outerIndexPtr()[s];
+    if (n > 0) {
+      ++*rows;
+      *entries += n;
+    }
+  }
+}
+
+double Ratio(int64_t entries, int64_t rows) {
+  return rows == 0 ? 0.0 : static_cast<double>(entries) / static_cast<double>(rows);
+}
+
+SoftMap NormalizeRows(SoftMap m) {
+  for (int s = 0; s < m.rows(); ++s) {
+    double mass = 0.0;
+    for (SoftMap::InnerIterator it(m, s); it; ++it) mass += it.value();
+    if (mass <= 0.0) continue;
+    for (SoftMap::InnerIterator it(m, s); it; ++it) it.valueRef() /= mass;
+  }
+  return m;
+}
+
+// w S(W / w) with w = mass / M_b (eq 1's w_bj^(k) S(C_bj^(k))).
+absl::StatusOr<SoftMap> ScaledSharpen(const SoftMap& w_times_c, int base_samples,
+                                      const SharpeningContext& context,
+                                      const SharpeningOptions& options) {
+  const double w = Mass(w_times_c) / base_samples;
+  if (!(w > 0.0)) return w_times_c;
+  SharpeningSummary summary;
+  SoftMap sharpened = Sharpen(w_times_c / w, context, options, &summary);
+  if (!summary.status.ok()) return summary.status;
+  return SoftMap(sharpened * w);
+}
+
+}  // namespace
+
+absl::Status DiffusionOptions::Validate() const {
+  if (!(t_scale > 0.0) || !std::isfinite(t_scale)) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("t_scale must be positive and finite, got ", t_scale));
+  }
+  if (!(kmax_threshold > 0.0) || !std::isfinite(kmax_threshold)) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("kmax_threshold must be positive and finite, got ", kmax_threshold));
+  }
+  if (max_steps < 1 || max_steps > 1000) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("max_steps must be in [1, 1000], got ", max_steps));
+  }
+  if (!(prune_threshold >= 0.0 && prune_threshold < 1.0)) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("prune_threshold must be in [0, 1), got ", prune_threshold));
+  }
+  if (max_row_nonzeros < 0) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("max_row_nonzeros must be >= 0, got ", max_row_nonzeros));
+  }
+  if (!(sigma >= 0.0) || !std::isfinite(sigma)) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("sigma must be >= 0 and finite (0: CollectionSigma), got ", sigma));
+  }
+  if (num_threads < 0) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("num_threads must be >= 0, got ", num_threads));
+  }
+  if (sharpen_during || sharpen_after) {
+    if (absl::Status status = sharpening.Validate(); !status.ok()) {
+      return absl::InvalidArgumentError(absl::StrCat("sharpening: ", status.message()));
+    }
+  }
+  return absl::OkStatus();
+}
+
+std::string DiffusionResult::BriefReport() const {
+  const int others = std::max(0, static_cast<int>(soft_maps.size()) - 1);
+  return absl::StrFormat(
+      "diffusion from base %d: k_max %d%s, G %.3g, t %.3g, reached %d of %d shapes, "
+      "nonzeros/row %.2f, %d empty rows, %d sharpen calls, %.3f s",
+      base, steps, hit_max_steps ? " (max_steps)" : "", average_valence, t,
+      others - unreached_shapes, others, mean_row_nonzeros, empty_rows, sharpen_calls,
+      seconds);
+}
+
+std::string DiffusionResult::FullReport() const {
+  std::string report = BriefReport();
+  for (const DiffusionStepStats& s : step_stats) {
+    absl::StrAppendFormat(&report,
+                          "\n  k %2d: alpha %-10.4g reached %3d, nonzeros/row %.2f -> "
+                          "%.2f, norm %.4g, %.3f s",
+                          s.k, s.alpha, s.reached_shapes, s.mean_row_nonzeros,
+                          s.mean_row_nonzeros_sharpened, s.max_norm, s.seconds);
+  }
+  return report;
+}
+
+absl::StatusOr<DiffusionResult> DiffuseFromBase(const ModelGraph& graph,
+                                                std::span<const Shape> shapes, int base,
+                                                const DiffusionOptions& options) {
+  using Clock = std::chrono::steady_clock;
+  const Clock::time_point start = Clock::now();
+  if (absl::Status status = options.Validate(); !status.ok()) return status;
+  const int n = graph.num_shapes();
+  if (static_cast<int>(shapes.size()) != n) {
+    return absl::InvalidArgumentError(
+        absl::StrCat(shapes.size(), " shapes given for a model graph of ", n, " shapes"));
+  }
+  if (base < 0 || base >= n) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("base ", base, " outside [0, ", n, ")"));
+  }
+  for (const InitialMap& map : graph.maps()) {
+    const int ms = shapes[map.source].num_samples();
+    const int mt = shapes[map.target].num_samples();
+    bool fits = static_cast<int>(map.map.size()) == ms;
+    for (size_t s = 0; fits && s < map.map.size(); ++s) {
+      fits = map.map[s] == kUnmapped || (map.map[s] >= 0 && map.map[s] < mt);
+    }
+    if (!fits) {
+      return absl::InvalidArgumentError(absl::StrCat(
+          "initial map ", map.source, " -> ", map.target,
+          " does not fit the sample counts of the shapes (", ms, " -> ", mt, ")"));
+    }
+  }
+  const double valence = graph.AverageValence();
+  if (!(valence > 0.0)) {
+    return absl::InvalidArgumentError("the model graph has no maps (G = 0)");
+  }
+  const int mb = shapes[base].num_samples();
+  if (mb < 1) return absl::InvalidArgumentError("the base shape has no samples");
+
+  DiffusionResult result;
+  result.base = base;
+  result.average_valence = valence;
+  result.t = options.t_scale / valence;
+
+  // Shapes reachable from the base along directed maps: the only ones walks can reach.
+  std::vector<char> reachable(n, 0);
+  {
+    std::vector<int> stack = {base};
+    std::vector<char> seen(n, 0);
+    seen[base] = 1;
+    while (!stack.empty()) {
+      const int i = stack.back();
+      stack.pop_back();
+      for (const int index : graph.out_maps(i)) {
+        const int j = graph.maps()[index].target;
+        reachable[j] = 1;  // the base only when a walk comes back to it
+        if (!seen[j]) {
+          seen[j] = 1;
+          stack.push_back(j);
+        }
+      }
+    }
+  }
+
+  const int threads =
+      options.num_threads > 0 ? options.num_threads : omp_get_max_threads();
+  const bool sharpening = options.sharpen_during || options.sharpen_after;
+  std::vector<std::optional<SharpeningContext>> contexts(n);
+  if (sharpening) {
+    const double sigma = options.sigma > 0.0 ? options.sigma : CollectionSigma(shapes);
+    std::vector<absl::Status> errors(n);
+#pragma omp parallel for schedule(dynamic) num_threads(threads)
+    for (int i = 0; i < n; ++i) {
+      if (!reachable[i]) continue;
+      absl::StatusOr<SharpeningContext> context =
+          MakeSharpeningContext(shapes[base], shapes[i], sigma, options.sharpening);
+      if (context.ok()) {
+        contexts[i] = *std::move(context);
+      } else {
+        errors[i] = context.status();
+      }
+    }
+    for (int i = 0; i < n; ++i) {
+      if (!errors[i].ok()) {
+        return absl::Status(errors[i].code(),
+                            absl::StrCat("sharpening context ", base, " -> ", i, ": ",
+                                         errors[i].message()));
+      }
+    }
+  }
+
+  // previous[j] = P_j^(k-1); P_b^(0) = I.
+  std::vector<SoftMap> previous(n);
+  for (int i = 0; i < n; ++i) previous[i].resize(mb, shapes[i].num_samples());
+  {
+    RowBuilder identity;
+    for (int s = 0; s < mb; ++s) {
+      identity.inner.push_back(s);
+      identity.values.push_back(1.0);
+      identity.outer.push_back(s + 1);
+    }
+    previous[base] = identity.Finish(mb, mb);
+  }
+  std::vector<SoftMap> sum = previous;  // A_i of eq 2
+  sum[base].resize(mb, mb);
+  std::vector<SoftMap> walks(n), current(n);
+  std::vector<absl::Status> errors(n);
+  std::vector<double> norms(n), masses(n);
+  std::vector<char> reached_ever(n, 0);
+  int sharpen_calls = 0;
+  double alpha = 1.0;
+
+  for (int k = 1; k <= options.max_steps; ++k) {
+    const Clock::time_point step_start = Clock::now();
+    alpha *= result.t / k;
+    // Entries the products will touch: tiny steps run serially, where a thread team's
+    // barriers would cost more than the work (notably on a loaded machine).
+    int64_t work = 0;
+    for (int i = 0; i < n; ++i) {
+      if (!reachable[i]) continue;
+      for (const int index : graph.in_maps(i)) {
+        work += previous[graph.maps()[index].source].nonZeros();
+      }
+    }
+    const bool parallel_step =
+        threads > 1 && (options.sharpen_during || work > kSerialWork);
+#pragma omp parallel for schedule(dynamic) num_threads(threads) \
+    reduction(+ : sharpen_calls) if (parallel_step)
+    for (int i = 0; i < n; ++i) {
+      const int mi = shapes[i].num_samples();
+      norms[i] = 0.0;
+      masses[i] = 0.0;
+      if (!reachable[i]) {
+        walks[i].resize(mb, mi);
+        current[i].resize(mb, mi);
+        continue;
+      }
+      walks[i] = WalkStep(previous, graph, i, mb, mi, options);
+      masses[i] = Mass(walks[i]);
+      if (!(masses[i] > 0.0)) {
+        current[i] = walks[i];
+        continue;
+      }
+      if (options.sharpen_during) {
+        absl::StatusOr<SoftMap> sharpened =
+            ScaledSharpen(walks[i], mb, *contexts[i], options.sharpening);
+        ++sharpen_calls;
+        if (!sharpened.ok()) {
+          errors[i] = sharpened.status();
+          continue;
+        }
+        current[i] = *std::move(sharpened);
+      } else {
+        current[i] = walks[i];
+      }
+      // alpha_k ||S(C^(k))||_1 / M_b with C^(k) = W^(k) / w^(k), w^(k) = mass / M_b.
+      norms[i] = alpha * Mass(current[i]) / masses[i];
+      if (i != base) sum[i] += alpha * current[i];
+    }
+    for (int i = 0; i < n; ++i) {
+      if (!errors[i].ok()) {
+        return absl::Status(errors[i].code(),
+                            absl::StrCat("step ", k, ", sharpening ", base, " -> ", i,
+                                         ": ", errors[i].message()));
+      }
+      if (!std::isfinite(masses[i])) {
+        return absl::OutOfRangeError(
+            absl::StrCat("step ", k, ": the walk mass to shape ", i,
+                         " overflowed; the initial weights are too large"));
+      }
+    }
+
+    DiffusionStepStats stats;
+    stats.k = k;
+    stats.alpha = alpha;
+    int64_t rows = 0, entries = 0, sharp_rows = 0, sharp_entries = 0;
+    bool any_walk = false;
+    for (int i = 0; i < n; ++i) {
+      if (!(masses[i] > 0.0)) continue;
+      any_walk = true;
+      stats.max_norm = std::max(stats.max_norm, norms[i]);
+      reached_ever[i] = 1;
+      if (i == base) continue;
+      ++stats.reached_shapes;
+      CountRows(walks[i], &rows, &entries);
+      CountRows(current[i], &sharp_rows, &sharp_entries);
+    }
+    if (!any_walk) break;  // no walk of length k, hence none longer
+    stats.mean_row_nonzeros = Ratio(entries, rows);
+    stats.mean_row_nonzeros_sharpened = Ratio(sharp_entries, sharp_rows);
+    stats.seconds = std::chrono::duration<double>(Clock::now() - step_start).count();
+    result.step_stats.push_back(stats);
+    result.steps = k;
+    std::swap(previous, current);
+
+    bool all_reached = true;
+    for (int i = 0; i < n; ++i) {
+      if (i != base && reachable[i] && !reached_ever[i]) all_reached = false;
+    }
+    if (all_reached && stats.max_norm < options.kmax_threshold) break;
+    if (k == options.max_steps) result.hit_max_steps = true;
+  }
+
+  // Eq 2: the outer S, weights and row-normalised soft maps.
+  result.soft_maps.assign(n, SoftMap());
+  result.weights.assign(n, 0.0);
+  int64_t final_work = 0;
+  for (int i = 0; i < n; ++i) final_work += sum[i].nonZeros();
+  const bool parallel_final =
+      threads > 1 && (options.sharpen_after || final_work > kSerialWork);
+#pragma omp parallel for schedule(dynamic) num_threads(threads) \
+    reduction(+ : sharpen_calls) if (parallel_final)
+  for (int i = 0; i < n; ++i) {
+    if (i == base) continue;
+    SoftMap output = PruneRows(sum[i], options);
+    if (options.sharpen_after && reachable[i] && Mass(output) > 0.0) {
+      absl::StatusOr<SoftMap> sharpened =
+          ScaledSharpen(output, mb, *contexts[i], options.sharpening);
+      ++sharpen_calls;
+      if (!sharpened.ok()) {
+        errors[i] = sharpened.status();
+        continue;
+      }
+      output = *std::move(sharpened);
+    }
+    result.weights[i] = Mass(output) / mb;
+    result.soft_maps[i] = NormalizeRows(std::move(output));
+  }
+  int64_t rows = 0, entries = 0;
+  for (int i = 0; i < n; ++i) {
+    if (!errors[i].ok()) {
+      return absl::Status(
+          errors[i].code(),
+          absl::StrCat("final sharpening ", base, " -> ", i, ": ", errors[i].message()));
+    }
+    if (i == base) continue;
+    if (result.soft_maps[i].nonZeros() == 0) ++result.unreached_shapes;
+    int64_t shape_rows = 0;
+    CountRows(result.soft_maps[i], &shape_rows, &entries);
+    rows += shape_rows;
+    result.empty_rows += mb - shape_rows;
+  }
+  result.mean_row_nonzeros = Ratio(entries, rows);
+  result.sharpen_calls = sharpen_calls;
+  result.seconds = std::chrono::duration<double>(Clock::now() - start).count();
+  return result;
+}
+
+}  // namespace cmaps
