@@ -260,6 +260,18 @@ TEST(MeshValidationTest, FatalCasesNameTheMesh) {
   }
 }
 
+TEST(MeshValidationTest, ZeroAreaIsRefusedInEveryFormat) {
+  // Both faces lie on the x axis.
+  const Soup collinear = {{{0, 0, 0}, {1, 0, 0}, {3, 0, 0}, {2, 0, 0}},
+                          {{0, 1, 2}, {0, 2, 3}}};
+  for (const Loaded& l : LoadInEveryFormat(collinear, /*stl=*/true)) {
+    SCOPED_TRACE(l.format);
+    ASSERT_FALSE(l.mesh.ok());
+    EXPECT_THAT(std::string(l.mesh.status().message()),
+                HasSubstr(l.format + ": all 2 faces are degenerate (zero area)"));
+  }
+}
+
 TEST(MeshValidationTest, ReportsReadWell) {
   MeshReport report;
   ASSERT_TRUE(Validate(testing::Tetrahedron(), &report).ok());
