@@ -1,0 +1,41 @@
+// Dense vertex maps from sample maps: a map between the M samples of two shapes (an
+// initial map, or a consistent map phi_ij of the network) made dense on all vertices
+// of the source's main component, for `cmaps export --level vertices` and attribute
+// transfer. A functional map is fitted to the sample correspondences in a small basis
+// (where M points determine it well), refined by ZoomOut, and every source vertex takes
+// its nearest target vertex in the spectral embedding (functional_map.h).
+#ifndef CMAPS_INITIAL_DENSE_MAP_H_
+#define CMAPS_INITIAL_DENSE_MAP_H_
+
+#include "absl/status/status.h"
+#include "absl/status/statusor.h"
+#include "cmaps/initial/functional_map.h"
+#include "cmaps/initial/shape_spectrum.h"
+#include "cmaps/maps/model_graph.h"
+#include "cmaps/maps/vertex_map.h"
+#include "cmaps/shape/shape.h"
+
+namespace cmaps {
+
+struct DenseMapOptions {
+  int initial_size = 20;   // k of the fit to the sample correspondences (clamped to
+                           // half the number of mapped samples)
+  ZoomOutOptions zoomout;  // then up to final_size = 100
+  absl::Status Validate() const;
+};
+
+// `sample_map`: source / target are the indices of `source` / `target`, map has M_S
+// target sample indices (kUnmapped allowed; at least 4 mapped). Returns one row per
+// vertex of the source's main component (vertices off it have no spectral embedding
+// and are left out), with the sample map's source, target and weight.
+// Fails (InvalidArgument) on sizes that do not fit the shapes or too few mapped samples.
+absl::StatusOr<VertexMap> DenseMapFromSampleMap(const Shape& source,
+                                                const ShapeSpectrum& source_spectrum,
+                                                const Shape& target,
+                                                const ShapeSpectrum& target_spectrum,
+                                                const InitialMap& sample_map,
+                                                const DenseMapOptions& options = {});
+
+}  // namespace cmaps
+
+#endif  // CMAPS_INITIAL_DENSE_MAP_H_
