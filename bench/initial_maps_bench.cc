@@ -43,52 +43,25 @@ struct BenchShape {
   Eigen::MatrixXf sample_to_vertex;  // M by #V, file units
 };
 
-// Farthest-point samples, distances and Voronoi cells by fast marching (what
-// PreprocessShape does), keeping the M x #V table for the evaluation.
+// PreprocessShape (geodesic farthest-point samples, distances, Voronoi cells), plus the
+// M x #V table of geodesic distances from the samples for the evaluation.
 absl::StatusOr<BenchShape> Prepare(TriangleMesh mesh, int num_samples) {
   BenchShape out;
-  auto geodesics = GeodesicDistance::Create(mesh);
+  PreprocessOptions options;
+  options.num_samples = num_samples;
+  auto shape = PreprocessShape(std::move(mesh), options);
+  if (!shape.ok()) return shape.status();
+  out.shape = *std::move(shape);
+  auto geodesics = GeodesicDistance::Create(out.shape.mesh);
   if (!geodesics.ok()) return geodesics.status();
-  const int nv = mesh.num_vertices();
-  Eigen::VectorXd nearest = Eigen::VectorXd::Constant(nv, std::numeric_limits<double>::infinity());
-  std::vector<int> label(nv, -1);
-  std::vector<int> samples;
-  int next = 0;
-  GeodesicDistance::Workspace ws;
-  for (int s = 0; s < num_samples; ++s) {
-    samples.push_back(next);
-    geodesics->RelaxNearest(next, s, &nearest, &label, &ws);
-    double far = -1;
-    for (int v = 0; v < nv; ++v) {
-      if (std::isfinite(nearest[v]) && nearest[v] > far) {
-        far = nearest[v];
-        next = v;
-      }
-    }
-  }
-  Shape& shape = out.shape;
-  shape.name = mesh.name;
-  shape.area = SurfaceArea(mesh);
-  shape.scale = std::sqrt(shape.area);
-  shape.samples = samples;
-  shape.vertex_to_sample = label;
-  out.sample_to_vertex.resize(num_samples, nv);
+  const int m = out.shape.num_samples();
+  out.sample_to_vertex.resize(m, out.shape.mesh.num_vertices());
 #pragma omp parallel for schedule(dynamic, 8) num_threads(2)
-  for (int s = 0; s < num_samples; ++s) {
-    const int src = samples[s];
+  for (int s = 0; s < m; ++s) {
+    const int src = out.shape.samples[s];
     const Eigen::VectorXd d = geodesics->DistancesFrom(std::span<const int>(&src, 1));
     out.sample_to_vertex.row(s) = d.cast<float>().transpose();
   }
-  shape.distances.resize(num_samples, num_samples);
-  for (int a = 0; a < num_samples; ++a) {
-    for (int b = 0; b < num_samples; ++b) {
-      shape.distances(a, b) = static_cast<float>(
-          0.5 * (out.sample_to_vertex(a, samples[b]) + out.sample_to_vertex(b, samples[a])) /
-          shape.scale);
-    }
-  }
-  shape.max_distance = shape.distances.maxCoeff();
-  shape.mesh = std::move(mesh);
   return out;
 }
 

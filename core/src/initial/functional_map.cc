@@ -128,9 +128,17 @@ absl::StatusOr<Eigen::MatrixXd> FitFunctionalMap(const ShapeSpectrum& source,
     h += options.orientation_weight * TraceScale(ho) * ho;
   }
   h.diagonal().array() += 1e-9;
-  Eigen::LDLT<Eigen::MatrixXd> ldlt(h);
-  if (ldlt.info() != Eigen::Success) return absl::InternalError("functional map solve failed");
-  const Eigen::VectorXd x = ldlt.solve(rhs);
+  // h is positive definite (a sum of Gram matrices plus the ridge): Cholesky, about
+  // twice as fast as pivoted LDLT at k^2 = 900 unknowns; LDLT as the fallback.
+  Eigen::VectorXd x;
+  Eigen::LLT<Eigen::MatrixXd> llt(h);
+  if (llt.info() == Eigen::Success) {
+    x = llt.solve(rhs);
+  } else {
+    Eigen::LDLT<Eigen::MatrixXd> ldlt(h);
+    if (ldlt.info() != Eigen::Success) return absl::InternalError("functional map solve failed");
+    x = ldlt.solve(rhs);
+  }
   if (!x.allFinite()) return absl::InternalError("functional map solve gave non-finite values");
   return Eigen::MatrixXd(Eigen::Map<const Eigen::MatrixXd>(x.data(), k, k));
 }
