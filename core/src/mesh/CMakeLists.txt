@@ -1,5 +1,5 @@
-# cmaps::mesh: triangle meshes, their loading (own strict readers, see mesh_io.h for why
-# not OpenMesh's) and validation.
+# cmaps::mesh: triangle meshes, their loading (own strict readers; mesh_io.h says why not
+# OpenMesh's, which tests/mesh uses as the reference) and validation.
 cmaps_cc_library(NAME mesh
   SRCS
     triangle_mesh.cc
@@ -13,4 +13,4 @@ cmaps_cc_library(NAME mesh
     internal/obj_reader.cc
     internal/stl_reader.cc
   DEPS Eigen3::Eigen absl::status absl::statusor absl::strings absl::str_format
-    absl::span absl::flat_hash_map OpenMeshCore)
+    absl::span absl::flat_hash_map)
