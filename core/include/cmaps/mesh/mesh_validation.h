@@ -72,8 +72,9 @@ struct MeshReport {
     return non_manifold_edges == 0 && non_manifold_vertices == 0;
   }
 
-  // One line, e.g. "tr_reg_000: 6890 vertices, 13776 faces, 1 component (100% of
-  // area), watertight, manifold".
+  // One line, e.g. "tr_reg_000: 6890 vertices, 13776 faces, 1 component (main 100.0% of
+  // area), 0 boundary edges, manifold; removed 0 degenerate + 0 duplicate faces; 0
+  // unreferenced vertices" ("non-manifold (E edges, V vertices)" otherwise).
   std::string BriefReport() const;
   // Every field, one per line.
   std::string FullReport() const;
