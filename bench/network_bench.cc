@@ -5,7 +5,10 @@
 // samples (goal < 100 us), network + index build time and memory (goal < 50 MB for 100
 // shapes x 512 samples with 3-5 bases).
 //
-//   build/bench/network_bench --benchmark_repetitions=5 --benchmark_report_aggregates_only
+//   build/bench/network_bench --benchmark_repetitions=5
+//   --benchmark_report_aggregates_only
+#include <benchmark/benchmark.h>
+
 #include <algorithm>
 #include <cstdlib>
 #include <map>
@@ -13,8 +16,6 @@
 #include <numeric>
 #include <random>
 #include <vector>
-
-#include <benchmark/benchmark.h>
 
 #include "cmaps/network/network.h"
 #include "cmaps/network/network_codec.h"
@@ -80,7 +81,7 @@ Instance MakeInstance(int n) {
       if (j == b) continue;
       auto image = [&](int from, int p, int to) {
         return unit(rng) < 0.02 ? static_cast<int>(rng() % kSamples)
-                               : inverse[to][truth[from][p]];
+                                : inverse[to][truth[from][p]];
       };
       for (int u = 0; u < kSamples; ++u) maps.x[j].push_back(image(b, u, j));
       for (int s = 0; s < kSamples; ++s) maps.y[j].push_back(image(j, s, b));
@@ -207,19 +208,27 @@ void BM_DecodeNetwork(benchmark::State& state) {
   }
   state.counters["snapshot_MB"] = bytes.size() / 1e6;
 }
-BENCHMARK(BM_DecodeNetwork)->Arg(20)->Arg(100)->ArgName("n")->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_DecodeNetwork)
+    ->Arg(20)
+    ->Arg(100)
+    ->ArgName("n")
+    ->Unit(benchmark::kMillisecond);
 
 void BM_EvaluateQuality(benchmark::State& state) {
   const Instance& inst = Get(static_cast<int>(state.range(0)));
   QualityReport report;
   for (auto _ : state) {
-    absl::StatusOr<QualityReport> r = EvaluateQuality(*inst.network, inst.shapes, inst.sigma);
+    absl::StatusOr<QualityReport> r =
+        EvaluateQuality(*inst.network, inst.shapes, inst.sigma);
     if (r.ok()) report = *r;
   }
   state.SetLabel(report.BriefReport());
 }
-BENCHMARK(BM_EvaluateQuality)->Arg(20)->Arg(100)->ArgName("n")->Unit(
-    benchmark::kMillisecond);
+BENCHMARK(BM_EvaluateQuality)
+    ->Arg(20)
+    ->Arg(100)
+    ->ArgName("n")
+    ->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace cmaps

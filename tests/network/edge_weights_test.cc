@@ -73,8 +73,8 @@ TEST(EdgeWeightsTest, IsometryCostsOnlyTheHop) {
   PointMap identity(30);
   std::iota(identity.begin(), identity.end(), 0);
   const KnnGraph knn(c.shapes[0].distances, 32);
-  absl::StatusOr<std::vector<float>> w = MapEdgeWeights(
-      c.shapes[0].distances, knn, c.shapes[0].distances, identity, 2.5e-4);
+  absl::StatusOr<std::vector<float>> w =
+      MapEdgeWeights(c.shapes[0].distances, knn, c.shapes[0].distances, identity, 2.5e-4);
   ASSERT_TRUE(w.ok());
   for (float x : *w) EXPECT_FLOAT_EQ(x, 2.5e-4f);
 }
@@ -100,8 +100,9 @@ TEST(EdgeWeightsTest, RejectsInputsThatDoNotFit) {
   EXPECT_FALSE(MapEdgeWeights(d, knn, d, {0, 1, 3}, 0.0).ok());
   EXPECT_FALSE(MapEdgeWeights(d, knn, d, {0, 1, -2}, 0.0).ok());
   EXPECT_FALSE(MapEdgeWeights(d, knn, d, {0, 1, 2}, -1.0).ok());
-  EXPECT_FALSE(MapEdgeWeights(d, KnnGraph(Eigen::MatrixXf::Zero(2, 2), 1), d, {0, 1, 2}, 0.0)
-                   .ok());
+  EXPECT_FALSE(
+      MapEdgeWeights(d, KnnGraph(Eigen::MatrixXf::Zero(2, 2), 1), d, {0, 1, 2}, 0.0)
+          .ok());
   EXPECT_TRUE(MapEdgeWeights(d, knn, d, {0, kUnmapped, 2}, 0.0).ok());
 }
 

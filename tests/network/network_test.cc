@@ -9,10 +9,10 @@
 #include <numeric>
 #include <tuple>
 
-#include "gmock/gmock.h"
-#include "gtest/gtest.h"
 #include "cmaps/network/edge_weights.h"
 #include "cmaps/network/quality.h"
+#include "gmock/gmock.h"
+#include "gtest/gtest.h"
 #include "network/network_test_util.h"
 
 namespace cmaps {
@@ -118,7 +118,8 @@ TEST(NetworkTest, TreeIsAMinimumSpanningTree) {
 // (base, shape) pairs of M_seed in the order they were accepted (tree first).
 std::vector<std::pair<int, int>> ReplayGreedy(const Collection& c,
                                               const std::vector<BaseMaps>& bases,
-                                              double sigma, const NetworkOptions& options) {
+                                              double sigma,
+                                              const NetworkOptions& options) {
   const int n = static_cast<int>(c.shapes.size());
   std::vector<int> counts, base_ids;
   for (const Shape& s : c.shapes) counts.push_back(s.num_samples());
@@ -215,8 +216,8 @@ TEST(NetworkTest, IncrementalGreedyMatchesAFromScratchReplay) {
     for (int j = 1; j < 6; ++j) {
       testing_network::ScrambleRegion(c, &bases[0], j, 0.3, 50 * trial + j);
     }
-    for (BaseMaps& b :
-         MakeBaseMaps(c, {3, 5}, 0.05 + 0.05 * trial, trial == 3 ? 0.05 : 0.0, 9 + trial)) {
+    for (BaseMaps& b : MakeBaseMaps(c, {3, 5}, 0.05 + 0.05 * trial,
+                                    trial == 3 ? 0.05 : 0.0, 9 + trial)) {
       bases.push_back(std::move(b));
     }
     const double sigma = CollectionSigma(c.shapes);

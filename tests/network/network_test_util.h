@@ -5,14 +5,13 @@
 #ifndef CMAPS_TESTS_NETWORK_NETWORK_TEST_UTIL_H_
 #define CMAPS_TESTS_NETWORK_NETWORK_TEST_UTIL_H_
 
+#include <Eigen/Core>
 #include <algorithm>
 #include <limits>
 #include <numeric>
 #include <queue>
 #include <random>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "cmaps/maps/point_map.h"
 #include "cmaps/network/network.h"
@@ -86,8 +85,9 @@ inline int MapPoint(const Collection& c, int i, int p, int j) {
 
 // X_bj and Y_jb for every base: ground truth with a fraction `error` of entries replaced
 // by a random sample, and a fraction `unmapped` set to kUnmapped.
-inline std::vector<BaseMaps> MakeBaseMaps(const Collection& c, const std::vector<int>& bases,
-                                          double error, double unmapped, uint64_t seed) {
+inline std::vector<BaseMaps> MakeBaseMaps(const Collection& c,
+                                          const std::vector<int>& bases, double error,
+                                          double unmapped, uint64_t seed) {
   std::mt19937_64 rng(seed);
   std::uniform_real_distribution<double> unit(0.0, 1.0);
   const int n = static_cast<int>(c.shapes.size());

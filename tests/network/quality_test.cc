@@ -128,7 +128,8 @@ TEST(QualityTest, LargeCollectionsUseAFixedCycleSample) {
 
 TEST(QualityTest, RejectsMapsThatDoNotFit) {
   std::vector<Shape> shapes(2, Circle());
-  std::vector<std::vector<int>> phi = {Rotation(0), Rotation(1), Rotation(0), Rotation(0)};
+  std::vector<std::vector<int>> phi = {Rotation(0), Rotation(1), Rotation(0),
+                                       Rotation(0)};
   EXPECT_TRUE(EvaluateMapQuality(shapes, phi, 0.1).ok());
   EXPECT_FALSE(EvaluateMapQuality(shapes, phi, 0.0).ok());
   auto bad = phi;

@@ -22,8 +22,8 @@ double Since(Clock::time_point t) {
   return std::chrono::duration<double>(Clock::now() - t).count();
 }
 
-absl::Status CheckInputs(std::span<const Shape> shapes, const std::vector<BaseMaps>& bases,
-                         double sigma) {
+absl::Status CheckInputs(std::span<const Shape> shapes,
+                         const std::vector<BaseMaps>& bases, double sigma) {
   const int n = static_cast<int>(shapes.size());
   if (n == 0) return absl::InvalidArgumentError("no shape");
   if (!(sigma > 0.0) || !std::isfinite(sigma)) {
@@ -63,7 +63,8 @@ absl::Status CheckInputs(std::span<const Shape> shapes, const std::vector<BaseMa
 }
 
 // align_2(X_bj, Y_jb) with the identity (Sec. 5.1): base samples that come back within r.
-int AlignCount(const Eigen::MatrixXf& db, const PointMap& x, const PointMap& y, double r) {
+int AlignCount(const Eigen::MatrixXf& db, const PointMap& x, const PointMap& y,
+               double r) {
   int count = 0;
   for (int u = 0; u < static_cast<int>(x.size()); ++u) {
     if (x[u] == kUnmapped) continue;
@@ -114,12 +115,14 @@ absl::StatusOr<Network> BuildNetwork(std::span<const Shape> shapes,
   std::vector<int> counts(n), base_ids;
   for (int i = 0; i < n; ++i) counts[i] = shapes[i].num_samples();
   for (const BaseMaps& b : bases) base_ids.push_back(b.base);
-  CMAPS_ASSIGN_OR_RETURN(const VertexLayout layout, VertexLayout::Create(counts, base_ids));
+  CMAPS_ASSIGN_OR_RETURN(const VertexLayout layout,
+                         VertexLayout::Create(counts, base_ids));
 
   // Eq 14 weights and align_2 of every pair (b, j) of M_B.
   std::vector<KnnGraph> knn(n);
 #pragma omp parallel for schedule(dynamic, 1)
-  for (int i = 0; i < n; ++i) knn[i] = KnnGraph(shapes[i].distances, options.edge_neighbors);
+  for (int i = 0; i < n; ++i)
+    knn[i] = KnnGraph(shapes[i].distances, options.edge_neighbors);
   std::vector<SeedPair> pairs;
   for (const BaseMaps& b : bases) {
     for (int j = 0; j < n; ++j) {
@@ -151,14 +154,12 @@ absl::StatusOr<Network> BuildNetwork(std::span<const Shape> shapes,
     p.x_weights = *std::move(xw);
     p.y_weights = *std::move(yw);
     const int align = AlignCount(sb.distances, p.x, p.y, radius);
-    p.align_weight =
-        align > 0 ? 1.0 / align : std::numeric_limits<double>::infinity();
+    p.align_weight = align > 0 ? 1.0 / align : std::numeric_limits<double>::infinity();
   }
   for (size_t k = 0; k < pairs.size(); ++k) {
     if (!status[k].ok()) {
-      return absl::InvalidArgumentError(absl::StrCat("pair (", pairs[k].base, ", ",
-                                                     pairs[k].shape, "): ",
-                                                     status[k].message()));
+      return absl::InvalidArgumentError(absl::StrCat(
+          "pair (", pairs[k].base, ", ", pairs[k].shape, "): ", status[k].message()));
     }
   }
   sum.weights_seconds = Since(start);
@@ -202,7 +203,8 @@ absl::StatusOr<Network> BuildNetwork(std::span<const Shape> shapes,
     sum.cycles_sampled = search.cycles_sampled();
     const std::clock_t loop_start = std::clock();
     for (int k : candidates) {
-      if (options.max_candidates >= 0 && sum.candidates_considered >= options.max_candidates) {
+      if (options.max_candidates >= 0 &&
+          sum.candidates_considered >= options.max_candidates) {
         break;
       }
       ++sum.candidates_considered;
@@ -219,7 +221,8 @@ absl::StatusOr<Network> BuildNetwork(std::span<const Shape> shapes,
           break;
       }
     }
-    sum.greedy_cpu_seconds = static_cast<double>(std::clock() - loop_start) / CLOCKS_PER_SEC;
+    sum.greedy_cpu_seconds =
+        static_cast<double>(std::clock() - loop_start) / CLOCKS_PER_SEC;
     sum.cycle_after = search.criteria().cycle;
     sum.neighbor_after = search.criteria().neighbor;
     sum.greedy_bytes = search.MemoryBytes();
@@ -231,9 +234,9 @@ absl::StatusOr<Network> BuildNetwork(std::span<const Shape> shapes,
     if (pairs[k].in_tree || accepted[k]) seed.push_back(std::move(pairs[k]));
   }
   const Clock::time_point index_start = Clock::now();
-  CMAPS_ASSIGN_OR_RETURN(Network network,
-                         Network::Create(std::move(counts), std::move(base_ids),
-                                         std::move(seed)));
+  CMAPS_ASSIGN_OR_RETURN(
+      Network network,
+      Network::Create(std::move(counts), std::move(base_ids), std::move(seed)));
   sum.index_seconds = Since(index_start);
   sum.network_bytes = network.MemoryBytes();
   sum.total_seconds = Since(start);

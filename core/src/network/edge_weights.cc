@@ -18,21 +18,20 @@ absl::StatusOr<std::vector<float>> MapEdgeWeights(const Eigen::MatrixXf& source_
     return absl::InvalidArgumentError("distance matrices must be square");
   }
   if (source_neighbors.num_points() != ms) {
-    return absl::InvalidArgumentError(absl::StrCat("kNN graph has ",
-                                                   source_neighbors.num_points(),
-                                                   " points, the source has ", ms));
+    return absl::InvalidArgumentError(absl::StrCat(
+        "kNN graph has ", source_neighbors.num_points(), " points, the source has ", ms));
   }
   if (static_cast<int>(map.size()) != ms) {
-    return absl::InvalidArgumentError(
-        absl::StrCat("map has ", map.size(), " entries, the source has ", ms, " samples"));
+    return absl::InvalidArgumentError(absl::StrCat(
+        "map has ", map.size(), " entries, the source has ", ms, " samples"));
   }
   if (!(hop_cost >= 0.0) || !std::isfinite(hop_cost)) {
     return absl::InvalidArgumentError("hop_cost must be finite and >= 0");
   }
   for (int s = 0; s < ms; ++s) {
     if (map[s] != kUnmapped && (map[s] < 0 || map[s] >= mt)) {
-      return absl::InvalidArgumentError(
-          absl::StrCat("map image ", map[s], " of sample ", s, " is outside [0, ", mt, ")"));
+      return absl::InvalidArgumentError(absl::StrCat("map image ", map[s], " of sample ",
+                                                     s, " is outside [0, ", mt, ")"));
     }
   }
   const int k = source_neighbors.k();

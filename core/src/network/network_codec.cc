@@ -59,8 +59,9 @@ absl::StatusOr<Network> DecodeNetwork(std::string_view bytes,
   for (uint32_t i = 0; i < n; ++i) {
     CMAPS_ASSIGN_OR_RETURN(const uint32_t m, r.Get<uint32_t>());
     if (static_cast<int64_t>(m) != shapes[i].num_samples()) {
-      return absl::InvalidArgumentError(absl::StrCat(
-          "shape ", i, ": snapshot has ", m, " samples, shape has ", shapes[i].num_samples()));
+      return absl::InvalidArgumentError(absl::StrCat("shape ", i, ": snapshot has ", m,
+                                                     " samples, shape has ",
+                                                     shapes[i].num_samples()));
     }
     counts[i] = static_cast<int>(m);
   }
@@ -79,7 +80,8 @@ absl::StatusOr<Network> DecodeNetwork(std::string_view bytes,
   for (SeedPair& p : seed) {
     CMAPS_ASSIGN_OR_RETURN(const uint32_t base, r.Get<uint32_t>());
     CMAPS_ASSIGN_OR_RETURN(const uint32_t shape, r.Get<uint32_t>());
-    if (base >= n || shape >= n || base == shape) return Corrupt("pair shape out of range");
+    if (base >= n || shape >= n || base == shape)
+      return Corrupt("pair shape out of range");
     p.base = static_cast<int>(base);
     p.shape = static_cast<int>(shape);
     CMAPS_ASSIGN_OR_RETURN(p.align_weight, r.Get<double>());

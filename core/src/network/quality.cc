@@ -43,7 +43,8 @@ absl::StatusOr<QualityReport> EvaluateMapQuality(std::span<const Shape> shapes,
     return absl::InvalidArgumentError("sigma must be finite and > 0");
   }
   if (phi.size() != static_cast<size_t>(n) * n) {
-    return absl::InvalidArgumentError(absl::StrCat("want ", n * n, " maps, got ", phi.size()));
+    return absl::InvalidArgumentError(
+        absl::StrCat("want ", n * n, " maps, got ", phi.size()));
   }
   for (int i = 0; i < n; ++i) {
     const int mi = static_cast<int>(shapes[i].distances.rows());
@@ -118,8 +119,9 @@ absl::StatusOr<QualityReport> EvaluateQuality(const Network& network,
   // All phi_ij materialised: n^2 M ints, transient.
   std::vector<std::vector<int>> phi(static_cast<size_t>(n) * n);
   std::vector<absl::Status> status(phi.size());
-  const bool parallel = static_cast<int64_t>(network.index().layout().num_vertices()) * n >=
-                        (int64_t{1} << 14);
+  const bool parallel =
+      static_cast<int64_t>(network.index().layout().num_vertices()) * n >=
+      (int64_t{1} << 14);
 #pragma omp parallel for schedule(dynamic, 8) if (parallel)
   for (int ij = 0; ij < n * n; ++ij) {
     absl::StatusOr<PointMap> m = network.MapSamples(ij / n, ij % n);

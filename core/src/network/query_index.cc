@@ -118,7 +118,8 @@ absl::StatusOr<QueryIndex> QueryIndex::Build(VertexLayout layout,
 
 size_t QueryIndex::MemoryBytes() const {
   return table_.capacity() * sizeof(Entry) + out_begin_.capacity() * sizeof(int) +
-         out_base_point_.capacity() * sizeof(int) + out_weight_.capacity() * sizeof(float);
+         out_base_point_.capacity() * sizeof(int) +
+         out_weight_.capacity() * sizeof(float);
 }
 
 absl::Status QueryIndex::CheckIds(int i, int s, int j) const {
@@ -180,7 +181,8 @@ absl::StatusOr<std::vector<int>> QueryIndex::Path(int i, int s, int j) const {
   return path;
 }
 
-absl::StatusOr<PointLookup> QueryIndex::Lookup(int i, int s, int j, bool with_route) const {
+absl::StatusOr<PointLookup> QueryIndex::Lookup(int i, int s, int j,
+                                               bool with_route) const {
   if (absl::Status status = CheckIds(i, s, j); !status.ok()) return status;
   PointLookup result;
   if (i == j) {

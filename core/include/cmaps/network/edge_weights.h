@@ -25,9 +25,8 @@
 #ifndef CMAPS_NETWORK_EDGE_WEIGHTS_H_
 #define CMAPS_NETWORK_EDGE_WEIGHTS_H_
 
-#include <vector>
-
 #include <Eigen/Core>
+#include <vector>
 
 #include "absl/status/statusor.h"
 #include "cmaps/maps/point_map.h"

@@ -45,59 +45,59 @@
 namespace cmaps {
 
 struct NetworkOptions {
-  int edge_neighbors = 32;          // k of N(s) in eq 14
-  int quality_neighbors = 6;        // k of A_i in eq 17
-  double max_cycle_quality = 3.0;   // accept a pair only if qual_cycle <= this (Sec. 5.3)
+  int edge_neighbors = 32;         // k of N(s) in eq 14
+  int quality_neighbors = 6;       // k of A_i in eq 17
+  double max_cycle_quality = 3.0;  // accept a pair only if qual_cycle <= this (Sec. 5.3)
   double alignment_radius_sigmas = 2.0;  // align_2 radius of the MST weights (Sec. 5.1)
-  double hop_cost = 1e-4;           // added to every eq 14 weight (see edge_weights.h),
-                                    // normalised distance units
-  int max_sampled_cycles = 1500;    // per cycle length (see quality.h)
-  uint64_t seed = 20121106;         // of the cycle sample
-  bool augment = true;              // false: M_seed is the MST alone
+  double hop_cost = 1e-4;         // added to every eq 14 weight (see edge_weights.h),
+                                  // normalised distance units
+  int max_sampled_cycles = 1500;  // per cycle length (see quality.h)
+  uint64_t seed = 20121106;       // of the cycle sample
+  bool augment = true;            // false: M_seed is the MST alone
   bool compare_max_neighbor_quality = false;  // true: eq 17's max instead of the mean
   // false (the paper): a pair is refused whenever qual_cycle > max_cycle_quality, so a
   // tree that already exceeds the bound is never augmented. true: the bound is
   // max(max_cycle_quality, current qual_cycle), i.e. beyond the paper's bound a pair
   // may not make cycles worse.
   bool relax_cycle_bound = false;
-  int max_candidates = -1;          // cap on the pairs tried by the greedy; -1: all
+  int max_candidates = -1;  // cap on the pairs tried by the greedy; -1: all
   absl::Status Validate() const;
 };
 
 // One map pair of M_seed and the eq 14 weights of its edges.
 struct SeedPair {
-  int base = 0;                    // S_b
-  int shape = 0;                   // S_j, j != b
-  double align_weight = 0.0;       // 1 / align_2(X_bj, Y_jb), +inf when align_2 = 0
-  bool in_tree = false;            // from the spanning tree (else accepted by the greedy)
-  PointMap x;                      // X_bj: M_b entries, samples of S_j or kUnmapped
-  PointMap y;                      // Y_jb: M_j entries, samples of S_b or kUnmapped
-  std::vector<float> x_weights;    // omega(u, X_bj(u)), +inf where unmapped
-  std::vector<float> y_weights;    // omega(s, Y_jb(s)), +inf where unmapped
+  int base = 0;                  // S_b
+  int shape = 0;                 // S_j, j != b
+  double align_weight = 0.0;     // 1 / align_2(X_bj, Y_jb), +inf when align_2 = 0
+  bool in_tree = false;          // from the spanning tree (else accepted by the greedy)
+  PointMap x;                    // X_bj: M_b entries, samples of S_j or kUnmapped
+  PointMap y;                    // Y_jb: M_j entries, samples of S_b or kUnmapped
+  std::vector<float> x_weights;  // omega(u, X_bj(u)), +inf where unmapped
+  std::vector<float> y_weights;  // omega(s, Y_jb(s)), +inf where unmapped
 };
 
 struct NetworkSummary {
   int num_shapes = 0;
   int num_bases = 0;
-  int num_pairs = 0;              // |M_B|
+  int num_pairs = 0;  // |M_B|
   int tree_pairs = 0;
   int candidates_considered = 0;
   int candidates_accepted = 0;
-  int rejected_by_cycle = 0;      // qual_cycle above max_cycle_quality
-  int rejected_by_neighbor = 0;   // neighbour criterion did not decrease
+  int rejected_by_cycle = 0;     // qual_cycle above max_cycle_quality
+  int rejected_by_neighbor = 0;  // neighbour criterion did not decrease
   // Greedy criteria (sampled cycles) for the tree alone and for the final M_seed.
   double cycle_before = 0.0, cycle_after = 0.0;        // eq 16
   double neighbor_before = 0.0, neighbor_after = 0.0;  // the compared criterion
   int sampled_two_cycles = 0, sampled_three_cycles = 0;
   bool cycles_sampled = false;
-  double weights_seconds = 0.0;   // eq 14 and align_2 for all pairs
-  double greedy_seconds = 0.0;    // initial columns + augmentation
-  double index_seconds = 0.0;     // final QueryIndex::Build
+  double weights_seconds = 0.0;  // eq 14 and align_2 for all pairs
+  double greedy_seconds = 0.0;   // initial columns + augmentation
+  double index_seconds = 0.0;    // final QueryIndex::Build
   double total_seconds = 0.0;
-  double cpu_seconds = 0.0;       // process CPU time over the build (all threads)
+  double cpu_seconds = 0.0;         // process CPU time over the build (all threads)
   double greedy_cpu_seconds = 0.0;  // process CPU time of the augmentation loop
-  size_t greedy_bytes = 0;        // distance columns kept during the greedy
-  size_t network_bytes = 0;       // Network::MemoryBytes of the result
+  size_t greedy_bytes = 0;          // distance columns kept during the greedy
+  size_t network_bytes = 0;         // Network::MemoryBytes of the result
   std::string BriefReport() const;
 };
 
@@ -114,7 +114,9 @@ class Network {
 
   int num_shapes() const { return index_.layout().num_shapes(); }
   int num_samples(int shape) const { return index_.layout().num_samples(shape); }
-  const std::vector<int>& sample_counts() const { return index_.layout().sample_counts(); }
+  const std::vector<int>& sample_counts() const {
+    return index_.layout().sample_counts();
+  }
   const std::vector<int>& base_shapes() const { return index_.layout().base_shapes(); }
   const std::vector<SeedPair>& seed() const { return seed_; }
   const QueryIndex& index() const { return index_; }

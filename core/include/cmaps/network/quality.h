@@ -12,7 +12,8 @@
 //                distinct; c "starts at" S_i).
 //   nb term      qual_nb(X_ij, s, s') = |d_i(s, s') - d_j(phi_ij(s), phi_ij(s'))| for
 //                the directed edges (s, s') of the k = 6 kNN graph A_i, i != j.
-// Per cycle, the mean over s is eq 16's inner term; per map, the mean over A_i is eq 17's.
+// Per cycle, the mean over s is eq 16's inner term; per map, the mean over A_i is eq
+// 17's.
 //   qual_cycle(Phi) = max over cycles of the per-cycle mean                    (eq 16)
 //   qual_nb(Phi)    = max over maps of the per-map mean                        (eq 17)
 // Table 1 (Sec. 6.1: "removing both maxima and the average"): the mean and the max of
@@ -54,10 +55,10 @@ struct QualityStats {
 };
 
 struct ShapeQuality {
-  QualityStats neighbor;  // terms of the maps phi_ij leaving S_i (j != i)
-  QualityStats cycle;     // terms of the (sampled) cycles starting at S_i
-  double map_max = 0.0;   // max over the maps leaving S_i of the per-map mean
-  double cycle_max = 0.0; // max over the cycles starting at S_i of the per-cycle mean
+  QualityStats neighbor;   // terms of the maps phi_ij leaving S_i (j != i)
+  QualityStats cycle;      // terms of the (sampled) cycles starting at S_i
+  double map_max = 0.0;    // max over the maps leaving S_i of the per-map mean
+  double cycle_max = 0.0;  // max over the cycles starting at S_i of the per-cycle mean
 };
 
 struct QualityReport {

@@ -3,17 +3,17 @@
 // Edges of G leave a non-base point only towards base points (its Y maps), so for a
 // non-base s in S_i,
 //   dist_G(s, S_j) = min over out-edges (s -> u) of w(s, u) + D(u, S_j),
-// where D(u, S_j) is the distance from base point u to the nearest point of S_j. The index
-// stores, for every base point u (all samples of all base shapes) and every shape j:
-// D(u, S_j), the sample of S_j that attains it (phi_bj(u) of eq 15) and the next vertex of
-// a shortest path (to rebuild the route). That is |B| M n entries of 12 bytes, never
-// O(n^2 M). Column j is filled by one reverse multi-source Dijkstra from all points of S_j
-// (OpenMP across columns). A lookup reads |B| entries for a non-base point, one for a base
-// point.
+// where D(u, S_j) is the distance from base point u to the nearest point of S_j. The
+// index stores, for every base point u (all samples of all base shapes) and every shape
+// j: D(u, S_j), the sample of S_j that attains it (phi_bj(u) of eq 15) and the next
+// vertex of a shortest path (to rebuild the route). That is |B| M n entries of 12 bytes,
+// never O(n^2 M). Column j is filled by one reverse multi-source Dijkstra from all points
+// of S_j (OpenMP across columns). A lookup reads |B| entries for a non-base point, one
+// for a base point.
 //
 // Unreachable targets (possible only when some maps have kUnmapped entries; with a
-// spanning M_seed of total maps every shape is reachable): image kUnmapped, distance +inf,
-// empty route. phi_ii is the identity (distance 0, route {i}).
+// spanning M_seed of total maps every shape is reachable): image kUnmapped, distance
+// +inf, empty route. phi_ii is the identity (distance 0, route {i}).
 #ifndef CMAPS_NETWORK_QUERY_INDEX_H_
 #define CMAPS_NETWORK_QUERY_INDEX_H_
 

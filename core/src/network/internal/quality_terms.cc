@@ -39,7 +39,8 @@ TermSum NeighborTerms(const Eigen::MatrixXf& di, const KnnGraph& a_i,
 }
 
 TermSum CycleTerms(const Eigen::MatrixXf& da, std::span<const int> first,
-                   std::span<const int> second, std::span<const int> third, double sigma) {
+                   std::span<const int> second, std::span<const int> third,
+                   double sigma) {
   TermSum t;
   const double inv = 1.0 / sigma;
   const int m = static_cast<int>(first.size());
@@ -114,7 +115,8 @@ TermSum EvaluateCycle(std::span<const Shape> shapes, const PhiView& phi, const C
 }
 
 QualityReport Aggregate(int n, const std::vector<TermSum>& map_sums,
-                        const std::vector<Cycle>& two, const std::vector<TermSum>& two_sums,
+                        const std::vector<Cycle>& two,
+                        const std::vector<TermSum>& two_sums,
                         const std::vector<Cycle>& three,
                         const std::vector<TermSum>& three_sums, int64_t total_two,
                         int64_t total_three, double sigma) {

@@ -53,7 +53,8 @@ TermSum EvaluateCycle(std::span<const Shape> shapes, const PhiView& phi, const C
 // The report from per-map sums (map_sums[i * n + j], diagonal ignored) and the sums of
 // the evaluated cycles.
 QualityReport Aggregate(int n, const std::vector<TermSum>& map_sums,
-                        const std::vector<Cycle>& two, const std::vector<TermSum>& two_sums,
+                        const std::vector<Cycle>& two,
+                        const std::vector<TermSum>& two_sums,
                         const std::vector<Cycle>& three,
                         const std::vector<TermSum>& three_sums, int64_t total_two,
                         int64_t total_three, double sigma);

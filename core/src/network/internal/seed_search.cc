@@ -124,8 +124,8 @@ void SeedSearch::Start(std::span<const GraphEdge> tree_edges) {
   for (int ij = 0; ij < n_ * n_; ++ij) {
     const int i = ij / n_, j = ij % n_;
     if (i == j) continue;
-    map_sums_[ij] =
-        NeighborTerms(shapes_[i].distances, knn_[i], shapes_[j].distances, Phi(i, j), sigma_);
+    map_sums_[ij] = NeighborTerms(shapes_[i].distances, knn_[i], shapes_[j].distances,
+                                  Phi(i, j), sigma_);
   }
   const PhiView phi = [this](int i, int j) { return Phi(i, j); };
   two_sums_.resize(two_.size());
@@ -152,13 +152,16 @@ SeedSearch::Outcome SeedSearch::Try(std::span<const GraphEdge> edges) {
     // Samples whose image in S_j changed, with the image they had before (the first
     // log entry of a vertex holds it), grouped by shape as vertex ids are.
     std::vector<std::pair<int, int>> changed;  // (vertex, old image)
-    for (const TargetColumn::Change& c : column.log()) changed.push_back({c.vertex, c.image});
+    for (const TargetColumn::Change& c : column.log())
+      changed.push_back({c.vertex, c.image});
     std::stable_sort(changed.begin(), changed.end(),
                      [](const auto& a, const auto& b) { return a.first < b.first; });
-    changed.erase(std::unique(changed.begin(), changed.end(),
-                              [](const auto& a, const auto& b) { return a.first == b.first; }),
-                  changed.end());
-    std::erase_if(changed, [&](const auto& c) { return column.image()[c.first] == c.second; });
+    changed.erase(
+        std::unique(changed.begin(), changed.end(),
+                    [](const auto& a, const auto& b) { return a.first == b.first; }),
+        changed.end());
+    std::erase_if(changed,
+                  [&](const auto& c) { return column.image()[c.first] == c.second; });
     // Column j only writes the entries (i, j): no race.
     for (size_t begin = 0; begin < changed.size();) {
       const int i = layout_.shape_of(changed[begin].first);

@@ -45,8 +45,7 @@ class SeedSearch {
   // `changed` (global vertex, previous image) took their current images.
   void NeighborDelta(int i, int j, std::span<const std::pair<int, int>> changed,
                      TermSum* sum) const;
-  SeedCriteria Criteria(const std::vector<TermSum>& maps,
-                        const std::vector<TermSum>& two,
+  SeedCriteria Criteria(const std::vector<TermSum>& maps, const std::vector<TermSum>& two,
                         const std::vector<TermSum>& three) const;
 
   std::span<const Shape> shapes_;
