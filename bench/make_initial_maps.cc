@@ -23,6 +23,9 @@ constexpr char kUsage[] =
     "                        graph where every shape has >= K neighbours (both\n"
     "                        directions mapped, valence about K)\n"
     "  --wrong F             fraction of rows per map with a random wrong target (0)\n"
+    "  --wrong-patch-rings R 0: wrong rows independent (most are outvoted when rows\n"
+    "                        are snapped to samples); R > 0: wrong rows in patches of\n"
+    "                        radius R edge steps sent onto one wrong region (0)\n"
     "  --jitter F            fraction of rows moved within --jitter-rings (0)\n"
     "  --jitter-rings R      jitter radius in mesh edge steps (2)\n"
     "  --flip F              fraction of maps using the mirrored ground truth (0)\n"
@@ -76,6 +79,10 @@ int main(int argc, char** argv) {
       }
     } else if (flag == "--wrong") {
       if (!absl::SimpleAtod(value, &options.corruption.wrong_fraction)) return Usage(bad);
+    } else if (flag == "--wrong-patch-rings") {
+      if (!absl::SimpleAtoi(value, &options.corruption.wrong_patch_rings)) {
+        return Usage(bad);
+      }
     } else if (flag == "--jitter") {
       if (!absl::SimpleAtod(value, &options.corruption.jitter_fraction))
         return Usage(bad);

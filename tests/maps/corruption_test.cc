@@ -82,6 +82,7 @@ TEST(CorruptionTest, DefaultOptionsValidate) {
              o.jitter_fraction = 0.5;
            },
            [](CorruptionOptions& o) { o.jitter_rings = 0; },
+           [](CorruptionOptions& o) { o.wrong_patch_rings = -1; },
            [](CorruptionOptions& o) { o.flip_fraction = 2; },
            [](CorruptionOptions& o) { o.weight = 0; },
        }) {
@@ -130,6 +131,57 @@ TEST(CorruptionTest, WrongRowsAreExactlyTheFractionAndAllWrong) {
     EXPECT_EQ(wrong, expected);
   }
   EXPECT_EQ(summary.wrong_rows, 4 * expected);
+}
+
+// Whether u and v are within two edge steps (a common face, or a vertex sharing a face
+// with both).
+bool WithinTwoSteps(const TriangleMesh& mesh, int u, int v) {
+  if (u == v || ShareFace(mesh, u, v)) return true;
+  for (int w = 0; w < mesh.num_vertices(); ++w) {
+    if (ShareFace(mesh, u, w) && ShareFace(mesh, w, v)) return true;
+  }
+  return false;
+}
+
+TEST(CorruptionTest, WrongPatchesMapARegionOntoARegion) {
+  Fixture f;
+  CorruptionOptions options;
+  options.wrong_patch_rings = 1;
+  // 3 rows: fewer than the closed 1-ring of any grid vertex, so one patch makes them.
+  options.wrong_fraction = 3.0 / kVertices;
+  for (uint64_t seed = 1; seed <= 5; ++seed) {
+    options.seed = seed;
+    CorruptionSummary summary;
+    const absl::StatusOr<std::vector<VertexMap>> maps =
+        MakeCorruptedMaps(f.meshes, f.truth, f.pairs, options, &summary);
+    ASSERT_TRUE(maps.ok()) << maps.status();
+    EXPECT_EQ(summary.wrong_patches, 4);  // one per map
+    EXPECT_EQ(summary.wrong_rows, 4 * 3);
+    const TriangleMesh& mesh = f.meshes[0];
+    for (const VertexMap& map : *maps) {
+      std::vector<int> sources, targets;
+      for (int k = 0; k < kVertices; ++k) {
+        if (map.target_vertices[k] != k) {
+          sources.push_back(k);
+          targets.push_back(map.target_vertices[k]);
+        }
+      }
+      // A patch target may by chance hit a row's own truth: at most 3 rows moved.
+      ASSERT_LE(sources.size(), 3u);
+      for (size_t a = 0; a < sources.size(); ++a) {
+        for (size_t b = 0; b < a; ++b) {
+          EXPECT_TRUE(WithinTwoSteps(mesh, sources[a], sources[b]));
+          EXPECT_TRUE(WithinTwoSteps(mesh, targets[a], targets[b]));
+        }
+      }
+    }
+  }
+  // Many patches: the count is still exact.
+  options.wrong_fraction = 0.5;
+  CorruptionSummary summary;
+  ASSERT_TRUE(MakeCorruptedMaps(f.meshes, f.truth, f.pairs, options, &summary).ok());
+  EXPECT_EQ(summary.wrong_rows, 4 * kVertices / 2);
+  EXPECT_GT(summary.wrong_patches, 4);
 }
 
 TEST(CorruptionTest, JitterStaysWithinTheRings) {

@@ -116,6 +116,10 @@ absl::Status CorruptionOptions::Validate() const {
     return absl::InvalidArgumentError(
         absl::StrCat("jitter_rings must be in [1, 64], got ", jitter_rings));
   }
+  if (wrong_patch_rings < 0 || wrong_patch_rings > 64) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("wrong_patch_rings must be in [0, 64], got ", wrong_patch_rings));
+  }
   if (!in_unit(flip_fraction)) {
     return absl::InvalidArgumentError(
         absl::StrCat("flip_fraction must be in [0, 1], got ", flip_fraction));
@@ -128,8 +132,9 @@ absl::Status CorruptionOptions::Validate() const {
 }
 
 std::string CorruptionSummary::BriefReport() const {
-  return absl::StrFormat("%d maps (%d flipped), %d rows: %d wrong, %d jittered", maps,
-                         flipped_maps, rows, wrong_rows, jittered_rows);
+  return absl::StrFormat(
+      "%d maps (%d flipped), %d rows: %d wrong (%d patches), %d jittered", maps,
+      flipped_maps, rows, wrong_rows, wrong_patches, jittered_rows);
 }
 
 absl::StatusOr<std::vector<VertexMap>> MakeCorruptedMaps(
@@ -193,8 +198,23 @@ absl::StatusOr<std::vector<VertexMap>> MakeCorruptedMaps(
   std::vector<std::optional<VertexAdjacency>> adjacency(n);
   std::vector<std::vector<int>> stamps(n);
   int stamp_value = 0;
-  std::vector<int> ball;
+  auto ensure_adjacency = [&](int shape) {
+    if (!adjacency[shape].has_value()) {
+      adjacency[shape] = BuildAdjacency(meshes[shape]);
+      stamps[shape].assign(meshes[shape].num_vertices(), -1);
+    }
+  };
+  // The balls of KRing with their center: every vertex within `rings` steps.
+  auto closed_ball = [&](int shape, int center, int rings, std::vector<int>& out) {
+    ensure_adjacency(shape);
+    KRing(*adjacency[shape], center, rings, stamps[shape], ++stamp_value, out);
+    out.push_back(center);
+  };
+  // Rows of every source vertex (template points k with gt_S[k] = v), for patches.
+  std::vector<std::optional<VertexAdjacency>> rows_of_vertex(n);
+  std::vector<int> ball, target_ball;
   std::vector<int64_t> order(rows);
+  std::vector<char> is_wrong(rows);
 
   CorruptionSummary local;
   std::vector<VertexMap> maps;
@@ -217,24 +237,63 @@ absl::StatusOr<std::vector<VertexMap>> MakeCorruptedMaps(
 
     std::iota(order.begin(), order.end(), 0);
     std::shuffle(order.begin(), order.end(), rng);
-    if (num_target_vertices > 1) {
+    std::fill(is_wrong.begin(), is_wrong.end(), 0);
+    if (num_target_vertices > 1 && options.wrong_patch_rings == 0) {
       std::uniform_int_distribution<int> other(0, num_target_vertices - 2);
       for (int64_t k = 0; k < wrong_count; ++k) {
         int& t = map.target_vertices[order[k]];
         const int draw = other(rng);  // uniform over the vertices other than t
         t = draw >= t ? draw + 1 : draw;
+        is_wrong[order[k]] = 1;
         ++local.wrong_rows;
       }
+    } else if (num_target_vertices > 1 && wrong_count > 0) {
+      if (!rows_of_vertex[source].has_value()) {
+        VertexAdjacency index;  // offsets / ids reused as vertex -> rows
+        const int nv = meshes[source].num_vertices();
+        index.offsets.assign(nv + 1, 0);
+        for (const int v : map.source_vertices) ++index.offsets[v + 1];
+        for (int v = 0; v < nv; ++v) index.offsets[v + 1] += index.offsets[v];
+        index.ids.resize(map.source_vertices.size());
+        std::vector<int> fill(index.offsets.begin(), index.offsets.end() - 1);
+        for (int64_t r = 0; r < rows; ++r) {
+          index.ids[fill[map.source_vertices[r]]++] = static_cast<int>(r);
+        }
+        rows_of_vertex[source] = std::move(index);
+      }
+      const VertexAdjacency& index = *rows_of_vertex[source];
+      std::uniform_int_distribution<int> any_target(0, num_target_vertices - 1);
+      int64_t wrong = 0;
+      // Seeds in the shuffled row order; each grows a patch on the source and sends it
+      // onto the ball around one random target vertex.
+      for (int64_t k = 0; k < rows && wrong < wrong_count; ++k) {
+        if (is_wrong[order[k]]) continue;
+        closed_ball(source, map.source_vertices[order[k]], options.wrong_patch_rings,
+                    ball);
+        closed_ball(target, any_target(rng), options.wrong_patch_rings, target_ball);
+        std::uniform_int_distribution<size_t> pick(0, target_ball.size() - 1);
+        ++local.wrong_patches;
+        for (const int v : ball) {
+          for (int e = index.offsets[v]; e < index.offsets[v + 1] && wrong < wrong_count;
+               ++e) {
+            const int r = index.ids[e];
+            if (is_wrong[r]) continue;
+            is_wrong[r] = 1;
+            map.target_vertices[r] = target_ball[pick(rng)];
+            ++wrong;
+          }
+        }
+      }
+      local.wrong_rows += wrong;
     }
     if (jitter_count > 0) {
-      if (!adjacency[target].has_value()) {
-        adjacency[target] = BuildAdjacency(meshes[target]);
-        stamps[target].assign(num_target_vertices, -1);
-      }
-      for (int64_t k = wrong_count; k < wrong_count + jitter_count; ++k) {
+      int64_t jittered = 0;
+      for (int64_t k = 0; k < rows && jittered < jitter_count; ++k) {
+        if (is_wrong[order[k]]) continue;
+        ++jittered;
         int& t = map.target_vertices[order[k]];
-        KRing(*adjacency[target], t, options.jitter_rings, stamps[target], ++stamp_value,
-              ball);
+        closed_ball(target, t, options.jitter_rings, ball);
+        ball.pop_back();  // t itself
         if (ball.empty()) continue;
         std::uniform_int_distribution<size_t> pick(0, ball.size() - 1);
         t = ball[pick(rng)];

@@ -7,8 +7,18 @@
 // For a pair (S, T) with templates gt_S, gt_T there is one row per template point k:
 // source vertex gt_S[k] -> target vertex gt_T[k], or gt_T_mirrored[k] for a flipped
 // map. Then, per map and in this order:
-//   - wrong: exactly round(wrong_fraction * K) rows, chosen at random, get a target
-//     vertex drawn uniformly among all target vertices except the correct one;
+//   - wrong: exactly round(wrong_fraction * K) rows get a wrong target. With
+//     wrong_patch_rings = 0 the rows are chosen at random, each independently, and get
+//     a target vertex drawn uniformly among all target vertices except the correct
+//     one. With wrong_patch_rings = R > 0 they come in patches, the way a matcher's
+//     mistakes look (a region mapped onto another region): a random seed row's source
+//     vertex, with all rows whose source vertex is within R edge steps of it, is sent
+//     onto random vertices within R steps of one uniformly drawn target vertex; seeds
+//     are drawn until the count is reached (the last patch is cut to it). Independent
+//     wrong rows are mostly outvoted when the rows are snapped to samples (vertex_map.h:
+//     ~10 template points per sample for FAUST at M = 512): measured on 10 faust5k
+//     shapes at M = 256, wrong_fraction 0.3 left a mean sample-level error of 0.029
+//     (units of sqrt(area)); patches survive the vote;
 //   - jitter: exactly round(jitter_fraction * K) of the other rows get a target vertex
 //     drawn uniformly among the vertices within jitter_rings edge steps (k-ring on the
 //     mesh's vertex adjacency, so it is intrinsic) of the correct one, itself excluded;
@@ -37,6 +47,7 @@ namespace cmaps {
 struct CorruptionOptions {
   double wrong_fraction = 0.0;   // in [0, 1]: rows per map with a random wrong target
   double jitter_fraction = 0.0;  // in [0, 1 - wrong_fraction]: rows moved locally
+  int wrong_patch_rings = 0;     // in [0, 64]: 0 independent wrong rows, R patches
   int jitter_rings = 2;          // >= 1: radius of the jitter in edge steps
   double flip_fraction = 0.0;    // in [0, 1]: maps using the mirrored ground truth
   double weight = 1.0;           // w_ij^init written for every map, > 0
@@ -49,6 +60,7 @@ struct CorruptionSummary {
   int flipped_maps = 0;
   int64_t rows = 0;
   int64_t wrong_rows = 0;
+  int64_t wrong_patches = 0;  // with wrong_patch_rings > 0
   int64_t jittered_rows = 0;  // rows whose target actually moved
   std::string BriefReport() const;
 };

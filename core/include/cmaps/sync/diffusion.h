@@ -65,10 +65,12 @@
 
 namespace cmaps {
 
-// SharpeningOptions defaults, except start = kSelfLoop (see DiffusionOptions).
+// SharpeningOptions defaults, except start = kSelfLoop and prune_threshold = 0.01 (see
+// DiffusionOptions).
 inline SharpeningOptions DefaultDiffusionSharpening() {
   SharpeningOptions options;
   options.start = SharpeningStart::kSelfLoop;
+  options.prune_threshold = 0.01;
   return options;
 }
 
@@ -83,15 +85,20 @@ struct DiffusionOptions {
   // exact map between two 200-point clouds (k = 18), the spread start ends with 75 of
   // 200 rows' argmax wrong and F at 1050 of the input's own 1200, the self-loop start
   // keeps every row and F = 1200; diffusion applies S at every step, so a sharpening
-  // that loses good rows would lose them k_max times.
+  // that loses good rows would lose them k_max times. Its prune_threshold is 0.01 as
+  // the diffusion's own (below).
   SharpeningOptions sharpening = DefaultDiffusionSharpening();
   double sigma = 0.0;  // sharpening kernel width; 0: CollectionSigma(shapes)
   // Sparsity of the walks: after every product, entries below prune_threshold times
   // their row's mass are dropped, then only the max_row_nonzeros largest are kept
   // (0: no cap), and the row is rescaled to its mass before pruning (so weights are
-  // unaffected). The cap matters only without sharpening, where walks spread.
-  double prune_threshold = 1e-4;  // in [0, 1)
-  int max_row_nonzeros = 64;      // >= 0
+  // unaffected). 1% of a row is far below what the joint optimisation looks at (its
+  // candidates need C > delta = 0.05 of a normalised row, eq 8). Measured on 10 faust5k
+  // shapes (M = 256, G = 4, 30% of every initial map wrong in patches, base 0,
+  // sharpening throughout): 1e-4 / 64 gave a mean argmax error of 0.162, 45 entries
+  // per row and 60 s; 0.01 / 32 gave 0.160, 12.6 entries per row and 20 s.
+  double prune_threshold = 0.01;  // in [0, 1)
+  int max_row_nonzeros = 32;      // >= 0
   int num_threads = 0;            // OpenMP threads over target shapes; 0: default
   absl::Status Validate() const;
 };
