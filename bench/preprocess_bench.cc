@@ -3,12 +3,12 @@
 // farthest-point sampling with pruned solves). Shapes: a generated lumpy sphere of
 // 4842 vertices, and FAUST tr_reg_000 (~5k vertices) when ../shared/data is present.
 // Goal: PreprocessShape under 1 s on one core.
+#include <benchmark/benchmark.h>
+#include <omp.h>
+
 #include <filesystem>
 #include <string>
 #include <vector>
-
-#include <benchmark/benchmark.h>
-#include <omp.h>
 
 #include "cmaps/mesh/mesh_io.h"
 #include "cmaps/shape/farthest_point_sampling.h"

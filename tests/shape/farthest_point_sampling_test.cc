@@ -3,14 +3,14 @@
 // the Voronoi by-product, candidates, and the Euclidean variant.
 #include "cmaps/shape/farthest_point_sampling.h"
 
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
 #include <algorithm>
 #include <limits>
 #include <random>
 #include <set>
 #include <vector>
-
-#include <gmock/gmock.h>
-#include <gtest/gtest.h>
 
 #include "shape/test_meshes.h"
 
@@ -150,14 +150,16 @@ TEST(FarthestPointSamplingTest, EuclideanMatchesBruteForceAndCovers) {
   std::mt19937 rng(11);
   std::normal_distribution<double> normal;
   Eigen::MatrixX3d points(400, 3);
-  for (int i = 0; i < 400; ++i) points.row(i) << normal(rng), normal(rng), 0.3 * normal(rng);
+  for (int i = 0; i < 400; ++i)
+    points.row(i) << normal(rng), normal(rng), 0.3 * normal(rng);
   std::vector<Eigen::VectorXd> dist;
   for (int i = 0; i < 400; ++i) {
     dist.push_back((points.rowwise() - points.row(i)).rowwise().norm());
   }
   const int m = 50;
   const FarthestPointSamples fps =
-      EuclideanFarthestPointSampling(points, AllVertices(400), {.num_samples = m}).value();
+      EuclideanFarthestPointSampling(points, AllVertices(400), {.num_samples = m})
+          .value();
   EXPECT_EQ(fps.samples, BruteForceFps(dist, m));
   double covering = 0.0, spacing = kInf;
   for (int v = 0; v < 400; ++v) {

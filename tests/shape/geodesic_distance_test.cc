@@ -3,15 +3,15 @@
 // triangle soups (components, unreferenced vertices, degenerate and non-manifold faces).
 #include "cmaps/shape/geodesic_distance.h"
 
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <cstdio>
 #include <limits>
 #include <numbers>
 #include <queue>
 #include <vector>
-
-#include <gmock/gmock.h>
-#include <gtest/gtest.h>
 
 #include "shape/test_meshes.h"
 
@@ -125,8 +125,8 @@ ErrorStats Measure(const char* surface, const TriangleMesh& mesh,
                    const std::vector<int>& sources, Exact exact) {
   ErrorStats result;
   for (const Variant& variant : kVariants) {
-    const GeodesicDistance g = Build(mesh, {.update = variant.update,
-                                            .split_obtuse = variant.split});
+    const GeodesicDistance g =
+        Build(mesh, {.update = variant.update, .split_obtuse = variant.split});
     ErrorStats sum;
     for (int s : sources) {
       const int src[1] = {s};
@@ -177,7 +177,6 @@ TEST(GeodesicDistanceTest, CylinderMatchesUnrolledDistance) {
   EXPECT_LT(e.mean, 0.005);
   EXPECT_LT(e.max, 0.05);
 }
-
 
 // A flat, convex mesh: the exact geodesic distance is the Euclidean one. The
 // point-source update reproduces it up to rounding wherever the front is causal: on a
@@ -332,8 +331,8 @@ TEST(GeodesicDistanceTest, DegenerateAndNonManifoldFacesGiveNoNaN) {
   }
   const int src[1] = {3};
   const Eigen::VectorXd d = g.DistancesFrom(src);
-  EXPECT_NEAR(d[1], std::sqrt(2.0), 1e-12);  // across the square
-  EXPECT_NEAR(d[6], 1.0, 1e-12);             // coincident with vertex 2
+  EXPECT_NEAR(d[1], std::sqrt(2.0), 1e-12);         // across the square
+  EXPECT_NEAR(d[6], 1.0, 1e-12);                    // coincident with vertex 2
   EXPECT_NEAR(d[5], std::sqrt(0.25 + 4.0), 1e-12);  // straight on, unfolding the fin
 }
 

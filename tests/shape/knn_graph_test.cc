@@ -1,14 +1,14 @@
 // KnnGraph against a brute-force full sort of every row.
 #include "cmaps/shape/knn_graph.h"
 
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
 #include <algorithm>
 #include <limits>
 #include <numeric>
 #include <random>
 #include <vector>
-
-#include <gmock/gmock.h>
-#include <gtest/gtest.h>
 
 namespace cmaps {
 namespace {
@@ -18,7 +18,8 @@ std::vector<int> BruteForceNeighbors(const Eigen::MatrixXf& d, int s, int k) {
   for (int t = 0; t < d.rows(); ++t) {
     if (t != s) ids.push_back(t);
   }
-  std::stable_sort(ids.begin(), ids.end(), [&](int a, int b) { return d(s, a) < d(s, b); });
+  std::stable_sort(ids.begin(), ids.end(),
+                   [&](int a, int b) { return d(s, a) < d(s, b); });
   ids.resize(k);
   return ids;
 }

@@ -3,16 +3,16 @@
 // meshes with several components, unreferenced vertices and degenerate faces.
 #include "cmaps/shape/shape.h"
 
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <omp.h>
+
 #include <cmath>
 #include <filesystem>
 #include <limits>
 #include <numbers>
 #include <set>
 #include <vector>
-
-#include <gmock/gmock.h>
-#include <gtest/gtest.h>
-#include <omp.h>
 
 #include "cmaps/mesh/mesh_io.h"
 #include "cmaps/shape/geodesic_distance.h"
@@ -165,7 +165,8 @@ TEST(PreprocessShapeTest, EuclideanModeUsesStraightLines) {
     for (int j = 0; j < 50; ++j) {
       const double d =
           (mesh.vertices.row(shape.samples[i]) - mesh.vertices.row(shape.samples[j]))
-              .norm() / shape.scale;
+              .norm() /
+          shape.scale;
       EXPECT_NEAR(shape.distances(i, j), d, 1e-6);
     }
   }
@@ -174,7 +175,8 @@ TEST(PreprocessShapeTest, EuclideanModeUsesStraightLines) {
     double best = kInf;
     int best_i = -1;
     for (int i = 0; i < 50; ++i) {
-      const double d = (mesh.vertices.row(v) - mesh.vertices.row(shape.samples[i])).norm();
+      const double d =
+          (mesh.vertices.row(v) - mesh.vertices.row(shape.samples[i])).norm();
       if (d < best) {
         best = d;
         best_i = i;
@@ -188,9 +190,9 @@ TEST(PreprocessShapeTest, EuclideanModeUsesStraightLines) {
 // large one; the others take the sample of their nearest large-sphere vertex.
 TEST(PreprocessShapeTest, SamplesTheMainComponentOnly) {
   const TriangleMesh big = testing::GeodesicSphere(6, 0.1);
-  const TriangleMesh small = testing::Transformed(testing::GeodesicSphere(3),
-                                                  Eigen::Matrix3d::Identity(),
-                                                  Eigen::Vector3d::Zero(), 0.3);
+  const TriangleMesh small =
+      testing::Transformed(testing::GeodesicSphere(3), Eigen::Matrix3d::Identity(),
+                           Eigen::Vector3d::Zero(), 0.3);
   TriangleMesh mesh = Concatenate(small, big, Eigen::RowVector3d(0, 0, 0));
   // Move the small sphere out to x = 3 and add an unreferenced vertex at (0, 0, -5).
   for (int v = 0; v < small.num_vertices(); ++v) mesh.vertices(v, 0) += 3.0;
@@ -229,8 +231,8 @@ TEST(PreprocessShapeTest, DegenerateFacesDoNotHurt) {
   // A repeated-vertex face, and a zero-area face on a vertex placed on an edge's
   // midpoint (a "T" on a new vertex).
   mesh.vertices.conservativeResize(n + 1, 3);
-  mesh.vertices.row(n) = 0.5 * (mesh.vertices.row(mesh.faces(0, 0)) +
-                                mesh.vertices.row(mesh.faces(0, 1)));
+  mesh.vertices.row(n) =
+      0.5 * (mesh.vertices.row(mesh.faces(0, 0)) + mesh.vertices.row(mesh.faces(0, 1)));
   mesh.faces.conservativeResize(mesh.num_faces() + 2, 3);
   mesh.faces.row(mesh.num_faces() - 2) << 3, 3, 5;
   mesh.faces.row(mesh.num_faces() - 1) << mesh.faces(0, 0), n, mesh.faces(0, 1);
@@ -257,20 +259,20 @@ TEST(PreprocessShapeTest, RejectsUnusableMeshes) {
   const TriangleMesh no_faces = testing::FromLists({{0, 0, 0}, {1, 0, 0}, {0, 1, 0}}, {});
   EXPECT_EQ(PreprocessShape(no_faces, {}).status().code(),
             absl::StatusCode::kInvalidArgument);
-  const TriangleMesh flat = testing::FromLists({{0, 0, 0}, {1, 0, 0}, {2, 0, 0}},
-                                               {{0, 1, 2}});
+  const TriangleMesh flat =
+      testing::FromLists({{0, 0, 0}, {1, 0, 0}, {2, 0, 0}}, {{0, 1, 2}});
   EXPECT_EQ(PreprocessShape(flat, {}).status().code(),
             absl::StatusCode::kInvalidArgument);
-  TriangleMesh bad_index = testing::FromLists({{0, 0, 0}, {1, 0, 0}, {0, 1, 0}},
-                                              {{0, 1, 3}});
+  TriangleMesh bad_index =
+      testing::FromLists({{0, 0, 0}, {1, 0, 0}, {0, 1, 0}}, {{0, 1, 3}});
   EXPECT_EQ(PreprocessShape(bad_index, {}).status().code(),
             absl::StatusCode::kInvalidArgument);
   TriangleMesh nan = testing::FromLists({{0, 0, 0}, {1, 0, 0}, {0, 1, 0}}, {{0, 1, 2}});
   nan.vertices(2, 2) = std::numeric_limits<double>::quiet_NaN();
-  EXPECT_EQ(PreprocessShape(nan, {}).status().code(),
-            absl::StatusCode::kInvalidArgument);
-  EXPECT_EQ(PreprocessShape(testing::GeodesicSphere(2), {.num_samples = 1}).status().code(),
-            absl::StatusCode::kInvalidArgument);
+  EXPECT_EQ(PreprocessShape(nan, {}).status().code(), absl::StatusCode::kInvalidArgument);
+  EXPECT_EQ(
+      PreprocessShape(testing::GeodesicSphere(2), {.num_samples = 1}).status().code(),
+      absl::StatusCode::kInvalidArgument);
 }
 
 TEST(CollectionSigmaTest, FivePercentOfTheMeanMaximum) {
@@ -290,9 +292,9 @@ TEST(PreprocessShapeTest, FaustShape) {
   const TriangleMesh mesh = LoadMesh(path).value();
   const Shape a = Preprocess(mesh, {.num_samples = 64});
   ExpectValidMatrix(a);
-  const Shape b = Preprocess(testing::Transformed(mesh, testing::SomeRotation(),
-                                                  Eigen::Vector3d(1, 2, 3), 0.01),
-                             {.num_samples = 64});
+  const Shape b = Preprocess(
+      testing::Transformed(mesh, testing::SomeRotation(), Eigen::Vector3d(1, 2, 3), 0.01),
+      {.num_samples = 64});
   EXPECT_EQ(a.samples, b.samples);
   EXPECT_LT((a.distances - b.distances).cwiseAbs().maxCoeff(), 1e-5f);
   // A human body: the largest geodesic extent is about 1.3 x sqrt(area) or so

@@ -4,6 +4,8 @@
 #ifndef CMAPS_TESTS_SHAPE_TEST_MESHES_H_
 #define CMAPS_TESTS_SHAPE_TEST_MESHES_H_
 
+#include <Eigen/Core>
+#include <Eigen/Geometry>
 #include <array>
 #include <cmath>
 #include <map>
@@ -11,9 +13,6 @@
 #include <random>
 #include <tuple>
 #include <vector>
-
-#include <Eigen/Core>
-#include <Eigen/Geometry>
 
 #include "cmaps/mesh/triangle_mesh.h"
 
@@ -36,13 +35,14 @@ inline TriangleMesh FromLists(const std::vector<Eigen::Vector3d>& v,
 // `jitter` times the mean edge length.
 inline TriangleMesh GeodesicSphere(int frequency, double jitter = 0.0, int seed = 1) {
   const double phi = (1.0 + std::sqrt(5.0)) / 2.0;
-  const std::vector<Eigen::Vector3d> ico = {
-      {-1, phi, 0}, {1, phi, 0},  {-1, -phi, 0}, {1, -phi, 0}, {0, -1, phi}, {0, 1, phi},
-      {0, -1, -phi}, {0, 1, -phi}, {phi, 0, -1}, {phi, 0, 1},  {-phi, 0, -1}, {-phi, 0, 1}};
-  const int ico_faces[20][3] = {{0, 11, 5}, {0, 5, 1},  {0, 1, 7},   {0, 7, 10}, {0, 10, 11},
-                                {1, 5, 9},  {5, 11, 4}, {11, 10, 2}, {10, 7, 6}, {7, 1, 8},
-                                {3, 9, 4},  {3, 4, 2},  {3, 2, 6},   {3, 6, 8},  {3, 8, 9},
-                                {4, 9, 5},  {2, 4, 11}, {6, 2, 10},  {8, 6, 7},  {9, 8, 1}};
+  const std::vector<Eigen::Vector3d> ico = {{-1, phi, 0},  {1, phi, 0},   {-1, -phi, 0},
+                                            {1, -phi, 0},  {0, -1, phi},  {0, 1, phi},
+                                            {0, -1, -phi}, {0, 1, -phi},  {phi, 0, -1},
+                                            {phi, 0, 1},   {-phi, 0, -1}, {-phi, 0, 1}};
+  const int ico_faces[20][3] = {
+      {0, 11, 5},  {0, 5, 1},  {0, 1, 7},  {0, 7, 10}, {0, 10, 11}, {1, 5, 9}, {5, 11, 4},
+      {11, 10, 2}, {10, 7, 6}, {7, 1, 8},  {3, 9, 4},  {3, 4, 2},   {3, 2, 6}, {3, 6, 8},
+      {3, 8, 9},   {4, 9, 5},  {2, 4, 11}, {6, 2, 10}, {8, 6, 7},   {9, 8, 1}};
   std::vector<Eigen::Vector3d> verts;
   std::vector<std::array<int, 3>> faces;
   std::map<std::tuple<long long, long long, long long>, int> index;
@@ -66,14 +66,16 @@ inline TriangleMesh GeodesicSphere(int frequency, double jitter = 0.0, int seed 
     for (int i = 0; i < n; ++i) {
       for (int j = 0; j < n - i; ++j) {
         faces.push_back({id[i][j], id[i + 1][j], id[i][j + 1]});
-        if (j + 1 < n - i) faces.push_back({id[i + 1][j], id[i + 1][j + 1], id[i][j + 1]});
+        if (j + 1 < n - i)
+          faces.push_back({id[i + 1][j], id[i + 1][j + 1], id[i][j + 1]});
       }
     }
   }
   if (jitter > 0.0) {
     std::mt19937 rng(seed);
     std::uniform_real_distribution<double> uni(-1.0, 1.0);
-    const double edge = std::sqrt(16.0 * std::numbers::pi / (std::sqrt(3.0) * faces.size()));
+    const double edge =
+        std::sqrt(16.0 * std::numbers::pi / (std::sqrt(3.0) * faces.size()));
     for (Eigen::Vector3d& p : verts) {
       const Eigen::Vector3d r(uni(rng), uni(rng), uni(rng));
       p = (p + jitter * edge * (r - r.dot(p) * p)).normalized();
@@ -157,7 +159,8 @@ inline TriangleMesh DeformedSphere(int frequency, int seed = 1) {
     const Eigen::Vector3d p = mesh.vertices.row(v);
     const double bump = 1.0 + 0.25 * std::sin(3.0 * p.x() + 1.0) * std::cos(2.0 * p.y()) +
                         0.15 * std::sin(5.0 * p.z() + 0.5 * p.x());
-    mesh.vertices.row(v) = (bump * p).transpose().cwiseProduct(Eigen::RowVector3d(1.0, 0.7, 1.3));
+    mesh.vertices.row(v) =
+        (bump * p).transpose().cwiseProduct(Eigen::RowVector3d(1.0, 0.7, 1.3));
   }
   return mesh;
 }

@@ -37,8 +37,8 @@ absl::StatusOr<std::vector<int>> SortedCandidates(std::span<const int> candidate
   std::vector<int> sorted(candidates.begin(), candidates.end());
   for (int v : sorted) {
     if (v < 0 || v >= num_vertices) {
-      return absl::InvalidArgumentError(absl::StrFormat(
-          "candidate vertex %d outside [0, %d)", v, num_vertices));
+      return absl::InvalidArgumentError(
+          absl::StrFormat("candidate vertex %d outside [0, %d)", v, num_vertices));
     }
   }
   std::sort(sorted.begin(), sorted.end());

@@ -1,11 +1,10 @@
 // Fast marching on triangle meshes (Kimmel & Sethian 1998); see geodesic_distance.h.
 #include "cmaps/shape/geodesic_distance.h"
 
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
 #include <optional>
-
-#include <Eigen/Geometry>
 
 #include "absl/strings/str_format.h"
 #include "shape/internal/indexed_heap.h"
@@ -57,7 +56,8 @@ bool IsDegenerate(const Eigen::MatrixX3d& vertices, int a, int b, int c) {
   const Eigen::Vector3d ab = vertices.row(b) - vertices.row(a);
   const Eigen::Vector3d ac = vertices.row(c) - vertices.row(a);
   const Eigen::Vector3d bc = vertices.row(c) - vertices.row(b);
-  const double longest2 = std::max({ab.squaredNorm(), ac.squaredNorm(), bc.squaredNorm()});
+  const double longest2 =
+      std::max({ab.squaredNorm(), ac.squaredNorm(), bc.squaredNorm()});
   return !(ab.cross(ac).norm() > kDegenerateRatio * longest2);
 }
 
@@ -79,8 +79,8 @@ std::string GeodesicSummary::BriefReport() const {
       num_obtuse_split, num_triangle_updates);
 }
 
-absl::StatusOr<GeodesicDistance> GeodesicDistance::Create(const TriangleMesh& mesh,
-                                                          const GeodesicOptions& options) {
+absl::StatusOr<GeodesicDistance> GeodesicDistance::Create(
+    const TriangleMesh& mesh, const GeodesicOptions& options) {
   if (absl::Status s = options.Validate(); !s.ok()) return s;
   const int nv = mesh.num_vertices();
   const int nf = mesh.num_faces();
@@ -91,8 +91,8 @@ absl::StatusOr<GeodesicDistance> GeodesicDistance::Create(const TriangleMesh& me
     for (int k = 0; k < 3; ++k) {
       const int v = mesh.faces(f, k);
       if (v < 0 || v >= nv) {
-        return absl::InvalidArgumentError(absl::StrFormat(
-            "face %d refers to vertex %d, outside [0, %d)", f, v, nv));
+        return absl::InvalidArgumentError(
+            absl::StrFormat("face %d refers to vertex %d, outside [0, %d)", f, v, nv));
       }
     }
   }
@@ -149,11 +149,13 @@ absl::StatusOr<GeodesicDistance> GeodesicDistance::Create(const TriangleMesh& me
       if (tp.dot(tq) < 0.0) {
         ++g.summary_.num_obtuse_angles;
         if (edge_faces.has_value()) {
-          const std::optional<internal::VirtualVertex> split = internal::FindVirtualVertex(
-              mesh.vertices, mesh.faces, *edge_faces, f, k, options.max_unfoldings);
+          const std::optional<internal::VirtualVertex> split =
+              internal::FindVirtualVertex(mesh.vertices, mesh.faces, *edge_faces, f, k,
+                                          options.max_unfoldings);
           if (split.has_value()) {
             const size_t before = owned.size();
-            const bool left = AddStencil(t, p, split->vertex, p2, split->position, &owned);
+            const bool left =
+                AddStencil(t, p, split->vertex, p2, split->position, &owned);
             const bool right =
                 AddStencil(t, split->vertex, q, split->position, q2, &owned);
             if (left && right) {

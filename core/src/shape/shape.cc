@@ -11,11 +11,11 @@
 // so the result does not depend on the number of threads.
 #include "cmaps/shape/shape.h"
 
+#include <omp.h>
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
-
-#include <omp.h>
 
 #include "absl/strings/str_format.h"
 #include "cmaps/mesh/mesh_validation.h"
@@ -70,7 +70,8 @@ GeodesicResult GeodesicMatrix(const GeodesicDistance& geodesic,
     }
 #pragma omp critical(cmaps_shape_voronoi_merge)
     for (int v = 0; v < nv; ++v) {
-      if (my_i[v] >= 0 && Closer(my_d[v], my_i[v], best_d[v], result.vertex_to_sample[v])) {
+      if (my_i[v] >= 0 &&
+          Closer(my_d[v], my_i[v], best_d[v], result.vertex_to_sample[v])) {
         best_d[v] = my_d[v];
         result.vertex_to_sample[v] = my_i[v];
       }
@@ -101,9 +102,9 @@ absl::Status CheckMesh(const TriangleMesh& mesh) {
     for (int k = 0; k < 3; ++k) {
       const int v = mesh.faces(f, k);
       if (v < 0 || v >= mesh.num_vertices()) {
-        return absl::InvalidArgumentError(absl::StrFormat(
-            "%s: face %d refers to vertex %d, outside [0, %d)", mesh.name, f, v,
-            mesh.num_vertices()));
+        return absl::InvalidArgumentError(
+            absl::StrFormat("%s: face %d refers to vertex %d, outside [0, %d)", mesh.name,
+                            f, v, mesh.num_vertices()));
       }
     }
   }
@@ -123,7 +124,8 @@ absl::Status PreprocessOptions::Validate() const {
   return absl::OkStatus();
 }
 
-absl::StatusOr<Shape> PreprocessShape(TriangleMesh mesh, const PreprocessOptions& options) {
+absl::StatusOr<Shape> PreprocessShape(TriangleMesh mesh,
+                                      const PreprocessOptions& options) {
   if (absl::Status s = options.Validate(); !s.ok()) return s;
   if (absl::Status s = CheckMesh(mesh); !s.ok()) return s;
 
@@ -133,9 +135,9 @@ absl::StatusOr<Shape> PreprocessShape(TriangleMesh mesh, const PreprocessOptions
     if (component[v] == 0) main.push_back(v);
   }
   if (main.size() < 2) {
-    return absl::InvalidArgumentError(absl::StrFormat(
-        "%s: the main component has %d vertices, at least 2 are needed", mesh.name,
-        main.size()));
+    return absl::InvalidArgumentError(
+        absl::StrFormat("%s: the main component has %d vertices, at least 2 are needed",
+                        mesh.name, main.size()));
   }
   const double area = ComponentAreas(mesh, component)[0];
   if (!(area > 0.0) || !std::isfinite(area)) {

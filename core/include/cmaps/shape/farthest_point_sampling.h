@@ -15,10 +15,9 @@
 #ifndef CMAPS_SHAPE_FARTHEST_POINT_SAMPLING_H_
 #define CMAPS_SHAPE_FARTHEST_POINT_SAMPLING_H_
 
+#include <Eigen/Core>
 #include <span>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "absl/status/status.h"
 #include "absl/status/statusor.h"

@@ -24,13 +24,12 @@
 #ifndef CMAPS_SHAPE_GEODESIC_DISTANCE_H_
 #define CMAPS_SHAPE_GEODESIC_DISTANCE_H_
 
+#include <Eigen/Core>
 #include <cstdint>
 #include <span>
 #include <string>
 #include <utility>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "absl/status/status.h"
 #include "absl/status/statusor.h"
@@ -50,19 +49,19 @@ enum class TriangleUpdate {
 
 struct GeodesicOptions {
   TriangleUpdate update = TriangleUpdate::kPointSource;
-  bool split_obtuse = true;   // split obtuse angles by unfolding (see above)
-  int max_unfoldings = 10;    // faces unfolded per obtuse angle before giving up
+  bool split_obtuse = true;  // split obtuse angles by unfolding (see above)
+  int max_unfoldings = 10;   // faces unfolded per obtuse angle before giving up
   absl::Status Validate() const;
 };
 
 struct GeodesicSummary {
   int64_t num_vertices = 0;
   int64_t num_faces = 0;
-  int64_t num_edges = 0;              // undirected, deduplicated
-  int64_t num_degenerate_faces = 0;   // repeated vertex or (near) zero area: edges only
+  int64_t num_edges = 0;             // undirected, deduplicated
+  int64_t num_degenerate_faces = 0;  // repeated vertex or (near) zero area: edges only
   int64_t num_obtuse_angles = 0;
-  int64_t num_obtuse_split = 0;       // obtuse angles split through a virtual vertex
-  int64_t num_triangle_updates = 0;   // directed stencils (vertex, other, target)
+  int64_t num_obtuse_split = 0;      // obtuse angles split through a virtual vertex
+  int64_t num_triangle_updates = 0;  // directed stencils (vertex, other, target)
   std::string BriefReport() const;
 };
 
@@ -80,7 +79,7 @@ class GeodesicDistance {
     friend class GeodesicDistance;
     std::vector<std::pair<double, int>> heap;  // (distance, vertex), 4-ary
     std::vector<int> heap_position;            // -1 when not in the heap
-    std::vector<uint8_t> accepted;  // per-vertex march state
+    std::vector<uint8_t> accepted;             // per-vertex march state
     std::vector<int> owner;         // several sources: the source that reached a vertex
     std::vector<double> tentative;  // used by RelaxNearest only; kept at +inf
     std::vector<int> touched;
@@ -138,17 +137,17 @@ class GeodesicDistance {
 
   int num_vertices_ = 0;
   TriangleUpdate update_ = TriangleUpdate::kPointSource;
-  std::vector<int> edge_offsets_;  // #V + 1
-  std::vector<Neighbor> edges_;    // both directions
+  std::vector<int> edge_offsets_;     // #V + 1
+  std::vector<Neighbor> edges_;       // both directions
   std::vector<int> stencil_offsets_;  // #V + 1
   std::vector<Stencil> stencils_;
   GeodesicSummary summary_;
 };
 
 // One-off convenience: builds a GeodesicDistance and queries it once.
-absl::StatusOr<Eigen::VectorXd> GeodesicDistancesFrom(const TriangleMesh& mesh,
-                                                      std::span<const int> sources,
-                                                      const GeodesicOptions& options = {});
+absl::StatusOr<Eigen::VectorXd> GeodesicDistancesFrom(
+    const TriangleMesh& mesh, std::span<const int> sources,
+    const GeodesicOptions& options = {});
 
 }  // namespace cmaps
 

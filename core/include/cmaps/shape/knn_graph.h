@@ -4,10 +4,9 @@
 #ifndef CMAPS_SHAPE_KNN_GRAPH_H_
 #define CMAPS_SHAPE_KNN_GRAPH_H_
 
+#include <Eigen/Core>
 #include <span>
 #include <vector>
-
-#include <Eigen/Core>
 
 namespace cmaps {
 

@@ -3,11 +3,10 @@
 #ifndef CMAPS_SHAPE_SHAPE_H_
 #define CMAPS_SHAPE_SHAPE_H_
 
+#include <Eigen/Core>
 #include <span>
 #include <string>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "absl/status/status.h"
 #include "absl/status/statusor.h"
@@ -21,29 +20,29 @@ enum class Metric {
 };
 
 struct PreprocessOptions {
-  int num_samples = 512;             // M; clamped to the vertices of the main component
+  int num_samples = 512;  // M; clamped to the vertices of the main component
   Metric metric = Metric::kGeodesic;
   absl::Status Validate() const;
 };
 
 struct Shape {
   std::string name;
-  TriangleMesh mesh;                 // as loaded: vertex ids are the input file's ids
+  TriangleMesh mesh;  // as loaded: vertex ids are the input file's ids
   Metric metric = Metric::kGeodesic;
-  double area = 0.0;                 // surface area in the file's units (of the main
-                                     // component: the whole surface when connected)
-  double scale = 1.0;                // sqrt(area): every distance below is divided by it,
-                                     // so results do not depend on the shape's size
-  std::vector<int> samples;          // M vertex ids, in farthest-point order
-  Eigen::MatrixXf distances;         // M by M, symmetric, zero diagonal, units of scale
-  double max_distance = 0.0;         // max entry of `distances`
-  std::vector<int> vertex_to_sample; // #V: nearest sample (geodesic Voronoi cell) of
-                                     // every vertex; see docs/INPUT.md for vertices off
-                                     // the main component and unreferenced vertices
-                                     // (index into `samples`; vertices off the main
-                                     // component take the sample of their nearest main
-                                     // component vertex in space, so every entry is a
-                                     // valid index)
+  double area = 0.0;          // surface area in the file's units (of the main
+                              // component: the whole surface when connected)
+  double scale = 1.0;         // sqrt(area): every distance below is divided by it,
+                              // so results do not depend on the shape's size
+  std::vector<int> samples;   // M vertex ids, in farthest-point order
+  Eigen::MatrixXf distances;  // M by M, symmetric, zero diagonal, units of scale
+  double max_distance = 0.0;  // max entry of `distances`
+  std::vector<int> vertex_to_sample;  // #V: nearest sample (geodesic Voronoi cell) of
+                                      // every vertex; see docs/INPUT.md for vertices off
+                                      // the main component and unreferenced vertices
+                                      // (index into `samples`; vertices off the main
+                                      // component take the sample of their nearest main
+                                      // component vertex in space, so every entry is a
+                                      // valid index)
 
   int num_samples() const { return static_cast<int>(samples.size()); }
 };
@@ -57,7 +56,8 @@ struct Shape {
 // parallel with OpenMP (omp_get_max_threads() threads). Also fails (InvalidArgument) on
 // a non-finite coordinate, a face index out of range, or a main component of zero
 // area.
-absl::StatusOr<Shape> PreprocessShape(TriangleMesh mesh, const PreprocessOptions& options);
+absl::StatusOr<Shape> PreprocessShape(TriangleMesh mesh,
+                                      const PreprocessOptions& options);
 
 // sigma of the paper (Sec. 3.2, eq 6): 0.05 times the mean over shapes of the
 // maximum inter-sample distance, in the normalized units of Shape::distances.

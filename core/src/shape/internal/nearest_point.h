@@ -4,10 +4,9 @@
 #ifndef CMAPS_SHAPE_INTERNAL_NEAREST_POINT_H_
 #define CMAPS_SHAPE_INTERNAL_NEAREST_POINT_H_
 
+#include <Eigen/Core>
 #include <span>
 #include <vector>
-
-#include <Eigen/Core>
 
 namespace cmaps::internal {
 

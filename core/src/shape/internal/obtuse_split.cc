@@ -25,11 +25,11 @@ EdgeFaces::EdgeFaces(const Eigen::MatrixX3i& faces) {
 
 int EdgeFaces::Across(int a, int b, int face) const {
   const uint64_t key = Key(a, b);
-  const auto lo = std::lower_bound(entries_.begin(), entries_.end(),
-                                   std::make_pair(key, -1));
+  const auto lo =
+      std::lower_bound(entries_.begin(), entries_.end(), std::make_pair(key, -1));
   if (lo == entries_.end() || lo->first != key) return -1;
   const auto next = lo + 1;
-  if (next == entries_.end() || next->first != key) return -1;  // boundary edge
+  if (next == entries_.end() || next->first != key) return -1;            // boundary edge
   if (next + 1 != entries_.end() && (next + 1)->first == key) return -1;  // non-manifold
   if (lo->second == face) return next->second;
   if (next->second == face) return lo->second;

@@ -5,13 +5,12 @@
 #ifndef CMAPS_SHAPE_INTERNAL_OBTUSE_SPLIT_H_
 #define CMAPS_SHAPE_INTERNAL_OBTUSE_SPLIT_H_
 
+#include <Eigen/Core>
+#include <Eigen/Geometry>
 #include <cstdint>
 #include <optional>
 #include <utility>
 #include <vector>
-
-#include <Eigen/Core>
-#include <Eigen/Geometry>
 
 namespace cmaps::internal {
 

@@ -17,8 +17,7 @@ namespace cmaps::internal {
 
 inline constexpr double kInfinity = std::numeric_limits<double>::infinity();
 
-inline double ThroughVertexUpdate(double d0, double d1, double c, double tx,
-                                  double ty) {
+inline double ThroughVertexUpdate(double d0, double d1, double c, double tx, double ty) {
   return std::min(d0 + std::sqrt(tx * tx + ty * ty),
                   d1 + std::sqrt((c - tx) * (c - tx) + ty * ty));
 }
