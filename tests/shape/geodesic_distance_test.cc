@@ -119,7 +119,8 @@ constexpr Variant kVariants[] = {
 };
 
 // Mean and max relative error over a few sources, for every variant; returns the
-// default variant's figures.
+// default variant's figures. Tolerances of the tests below: measured figures (see
+// geodesic_distance.h) with a margin of about 1.5 to 2.
 template <typename Exact>
 ErrorStats Measure(const char* surface, const TriangleMesh& mesh,
                    const std::vector<int>& sources, Exact exact) {
@@ -157,16 +158,16 @@ TEST(GeodesicDistanceTest, SphereMatchesGreatCircle) {
   ASSERT_EQ(sphere.num_vertices(), 4842);
   const ErrorStats e = Measure("sphere", sphere, {0, 1234, 3000},
                                [&](int s) { return GreatCircle(sphere, s); });
-  EXPECT_LT(e.mean, 0.005);
-  EXPECT_LT(e.max, 0.05);
+  EXPECT_LT(e.mean, 0.003);
+  EXPECT_LT(e.max, 0.02);
 }
 
 TEST(GeodesicDistanceTest, IrregularPlaneMatchesEuclidean) {
   const TriangleMesh plane = testing::JitteredPlane(71, 1.0, 0.3);
   const ErrorStats e = Measure("plane", plane, {35 * 71 + 35, 0, 10 * 71 + 50},
                                [&](int s) { return Euclidean(plane, s); });
-  EXPECT_LT(e.mean, 0.005);
-  EXPECT_LT(e.max, 0.05);
+  EXPECT_LT(e.mean, 0.0005);
+  EXPECT_LT(e.max, 0.03);
 }
 
 TEST(GeodesicDistanceTest, CylinderMatchesUnrolledDistance) {
@@ -174,8 +175,8 @@ TEST(GeodesicDistanceTest, CylinderMatchesUnrolledDistance) {
   const TriangleMesh cylinder = testing::JitteredCylinder(100, 50, radius, 3.0, 0.3);
   const ErrorStats e = Measure("cylinder", cylinder, {25 * 100 + 7, 3, 49 * 100 + 60},
                                [&](int s) { return Unrolled(cylinder, radius, s); });
-  EXPECT_LT(e.mean, 0.005);
-  EXPECT_LT(e.max, 0.05);
+  EXPECT_LT(e.mean, 0.0005);
+  EXPECT_LT(e.max, 0.01);
 }
 
 // A flat, convex mesh: the exact geodesic distance is the Euclidean one. The

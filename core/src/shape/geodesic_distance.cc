@@ -64,6 +64,9 @@ bool IsDegenerate(const Eigen::MatrixX3d& vertices, int a, int b, int c) {
 }  // namespace
 
 absl::Status GeodesicOptions::Validate() const {
+  if (update != TriangleUpdate::kPointSource && update != TriangleUpdate::kPlanarFront) {
+    return absl::InvalidArgumentError("unknown triangle update");
+  }
   if (max_unfoldings < 0 || max_unfoldings > 1000) {
     return absl::InvalidArgumentError(
         absl::StrFormat("max_unfoldings must be in [0, 1000], got %d", max_unfoldings));

@@ -4,19 +4,29 @@
 // Why fast marching and not the edge graph: Dijkstra on the edges over-estimates
 // geodesic distances by several percent (a path along edges zig-zags). Fast marching
 // updates a vertex from a whole triangle whose two other vertices are known, so the
-// front may cross faces. Two local updates are offered (see TriangleUpdate); the
-// default one, the point-source update, is exact on flat meshes and measured to be
-// several times more accurate than the planar-front update of the original paper on
-// curved ones (tests/shape/geodesic_distance_test.cc prints the figures).
+// front may cross faces. Two local updates are offered (see TriangleUpdate). Measured
+// at ~5k vertices (tests/shape/geodesic_distance_test.cc prints the figures), mean /
+// max relative error over all vertices, 3 sources each:
+//   surface                      point source    planar front    edge Dijkstra
+//   unit sphere (great circle)   0.20% / 0.9%    1.2% / 25%      5.8% / 42%
+//   irregular plane (Euclidean)  0.007% / 1.7%   0.95% / 15%     6.1% / 74%
+//   cylinder (unrolled)          0.010% / 0.17%  1.0% / 12%      6.0% / 48%
+// so the point-source update is the default. Its one weakness is a front that bends
+// around a vertex (a boundary corner or a saddle): there the true front is a circle
+// with an offset, which it approximates to about 1% behind the vertex. One solve on a
+// 5k-vertex mesh takes about 1 ms.
 //
 // Obtuse triangles break the causality the marching relies on (the vertex at the
 // obtuse angle can be reached before both others are known). As Kimmel & Sethian
-// (Sec. 4) do, each obtuse angle is split: faces are unfolded into the plane across
-// the opposite edge until a mesh vertex V appears in the section of directions that
-// makes both halves acute, and the vertex is updated from the two virtual triangles
-// (T, P, V) and (T, V, Q). When no such V exists within a few unfoldings (a boundary
-// or a non-manifold edge is met), the obtuse triangle itself is kept and counted in
-// the summary.
+// do, each obtuse angle is split: faces are unfolded into the plane across the
+// opposite edge until a mesh vertex V appears in the section of directions that makes
+// both halves non-obtuse, and the vertex is updated from the two virtual triangles
+// (T, P, V) and (T, V, Q) instead of the face. When no such V exists within a few
+// unfoldings (a boundary or a non-manifold edge is met), the obtuse face itself is
+// kept; the summary counts both cases.
+//
+// With several sources, a triangle update only combines two vertices reached from the
+// same source (between two sources the point-source model would invent a bogus one).
 //
 // Triangle soups are fine: non-manifold edges stop the unfolding only, degenerate
 // (zero-area) faces contribute their edges but no triangle update (no NaN), several

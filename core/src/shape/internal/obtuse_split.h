@@ -1,4 +1,4 @@
-// Splitting an obtuse angle for fast marching (Kimmel & Sethian 1998, Sec. 4): the
+// Splitting an obtuse angle for fast marching (Kimmel & Sethian 1998): the
 // faces beyond the edge opposite the obtuse vertex T are unfolded into T's plane until
 // a mesh vertex V falls inside the section of directions that splits the angle at T
 // into two non-obtuse ones. The caller then updates T from (P, V) and (V, Q).
