@@ -18,9 +18,8 @@ class GroundTruthTest : public ::testing::Test {
  protected:
   void SetUp() override {
     dir_ = std::filesystem::path(::testing::TempDir()) /
-           ("cmaps_gt_" + std::string(::testing::UnitTest::GetInstance()
-                                          ->current_test_info()
-                                          ->name()));
+           ("cmaps_gt_" +
+            std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
     std::filesystem::remove_all(dir_);
     std::filesystem::create_directories(dir_ / "corres");
   }
@@ -85,7 +84,8 @@ TEST_F(GroundTruthTest, RejectsEmptyMissingAndBadVertexCount) {
             absl::StatusCode::kInvalidArgument);
   EXPECT_EQ(ReadVts(Write("blank.vts", "\n \n"), 4).status().code(),
             absl::StatusCode::kInvalidArgument);
-  EXPECT_EQ(ReadVts(dir_ / "missing.vts", 4).status().code(), absl::StatusCode::kNotFound);
+  EXPECT_EQ(ReadVts(dir_ / "missing.vts", 4).status().code(),
+            absl::StatusCode::kNotFound);
   EXPECT_EQ(ReadVts(Write("a.vts", "1\n"), 0).status().code(),
             absl::StatusCode::kInvalidArgument);
 }
@@ -101,7 +101,8 @@ TEST_F(GroundTruthTest, WriteVtsRoundTripsAndIsOneBased) {
   EXPECT_EQ(*back, ids);
   EXPECT_FALSE(std::filesystem::exists(dir_ / "w.vts.tmp"));
   const std::vector<int> negative = {3, -1};
-  EXPECT_EQ(WriteVts(negative, dir_ / "n.vts").code(), absl::StatusCode::kInvalidArgument);
+  EXPECT_EQ(WriteVts(negative, dir_ / "n.vts").code(),
+            absl::StatusCode::kInvalidArgument);
 }
 
 TEST_F(GroundTruthTest, ReadsTemplateGroundTruthWithAndWithoutMirror) {
@@ -149,7 +150,8 @@ int OffVertexCount(const std::filesystem::path& path) {
 }
 
 TEST(FaustGroundTruthTest, ReadsFaust5kTemplateFiles) {
-  const std::filesystem::path dir = std::filesystem::path(CMAPS_SHARED_DATA_DIR) / "faust5k";
+  const std::filesystem::path dir =
+      std::filesystem::path(CMAPS_SHARED_DATA_DIR) / "faust5k";
   if (!std::filesystem::exists(dir / "corres" / "tr_reg_000.vts")) {
     GTEST_SKIP() << "no benchmark data at " << dir;
   }

@@ -67,9 +67,7 @@ class FlatGridTest : public ::testing::Test {
   std::set<int> called_;
 };
 
-TEST_F(FlatGridTest, AreaIsTheSquare) {
-  EXPECT_NEAR(sqrt_area_, (kN - 1) * kH, 1e-12);
-}
+TEST_F(FlatGridTest, AreaIsTheSquare) { EXPECT_NEAR(sqrt_area_, (kN - 1) * kH, 1e-12); }
 
 TEST_F(FlatGridTest, ShiftedMapHasErrorOfOneStep) {
   // T moves every vertex one column right (the last column stays).
@@ -101,7 +99,8 @@ TEST_F(FlatGridTest, DifferentSourceAndTargetTemplates) {
   for (int v = 0; v < num; ++v) map[v] = num - 1 - v;  // exact map into the target ids
   ShapeGroundTruth source, target;
   source.template_to_vertex = {Id(2, 2), Id(6, 3), Id(9, 9)};
-  for (int v : source.template_to_vertex) target.template_to_vertex.push_back(num - 1 - v);
+  for (int v : source.template_to_vertex)
+    target.template_to_vertex.push_back(num - 1 - v);
   map[Id(6, 3)] = num - 1 - Id(5, 5);
   // Distances on the reversed target: vertex u of the target is grid vertex num-1-u.
   TargetDistanceFn reversed = [&](int u) {
@@ -179,8 +178,10 @@ TEST_F(FlatGridTest, RejectsInconsistentInput) {
   EXPECT_FALSE(EvaluateVertexMap(map, truth, truth, n, sqrt_area_, nullptr).ok());
   ShapeGroundTruth out_of_range;
   out_of_range.template_to_vertex = {0, n};
-  EXPECT_FALSE(EvaluateVertexMap(map, out_of_range, truth, n, sqrt_area_, distances_).ok());
-  EXPECT_FALSE(EvaluateVertexMap(map, truth, out_of_range, n, sqrt_area_, distances_).ok());
+  EXPECT_FALSE(
+      EvaluateVertexMap(map, out_of_range, truth, n, sqrt_area_, distances_).ok());
+  EXPECT_FALSE(
+      EvaluateVertexMap(map, truth, out_of_range, n, sqrt_area_, distances_).ok());
   map[1] = n;  // image out of range
   absl::StatusOr<MapErrors> bad_image =
       EvaluateVertexMap(map, truth, truth, n, sqrt_area_, distances_);

@@ -23,11 +23,21 @@ std::string EscapeXml(absl::string_view text) {
   out.reserve(text.size());
   for (const char c : text) {
     switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      case '\'': out += "&apos;"; break;
+      case '&':
+        out += "&amp;";
+        break;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      case '\'':
+        out += "&apos;";
+        break;
       default:
         // Control characters other than tab / newline are not allowed in XML 1.0.
         if (static_cast<unsigned char>(c) < 0x20 && c != '\t' && c != '\n') {
@@ -62,8 +72,8 @@ absl::Status CheckSeries(const CurveSeries& s, int index) {
   }
   for (size_t i = 0; i < s.thresholds.size(); ++i) {
     if (!std::isfinite(s.thresholds[i]) || !std::isfinite(s.fractions[i])) {
-      return absl::InvalidArgumentError(absl::StrCat(
-          "series ", index, " (", s.label, "): non-finite value at point ", i));
+      return absl::InvalidArgumentError(absl::StrCat("series ", index, " (", s.label,
+                                                     "): non-finite value at point ", i));
     }
   }
   return absl::OkStatus();
@@ -77,8 +87,8 @@ CurveSeries CurveFromSummary(std::string label, const ErrorSummary& summary) {
 
 absl::Status CurvePlotOptions::Validate() const {
   if (width < 200 || width > 10000 || height < 200 || height > 10000) {
-    return absl::InvalidArgumentError(
-        absl::StrCat("plot size must be within 200..10000 pixels, got ", width, "x", height));
+    return absl::InvalidArgumentError(absl::StrCat(
+        "plot size must be within 200..10000 pixels, got ", width, "x", height));
   }
   if (!(max_error > 0.0) || !std::isfinite(max_error)) {
     return absl::InvalidArgumentError(
@@ -146,10 +156,11 @@ absl::StatusOr<std::string> RenderCurvesSvg(std::span<const CurveSeries> series,
                         "<rect x=\"%.1f\" y=\"%.1f\" width=\"%.1f\" height=\"%.1f\" "
                         "fill=\"none\"/>\n</g>\n",
                         left, top, plot_w, plot_h);
-  absl::StrAppendFormat(&svg,
-                        "<text x=\"%.1f\" y=\"%.1f\" text-anchor=\"middle\">geodesic error "
-                        "/ sqrt(area)</text>\n",
-                        left + plot_w / 2, options.height - 14.0);
+  absl::StrAppendFormat(
+      &svg,
+      "<text x=\"%.1f\" y=\"%.1f\" text-anchor=\"middle\">geodesic error "
+      "/ sqrt(area)</text>\n",
+      left + plot_w / 2, options.height - 14.0);
   absl::StrAppendFormat(&svg,
                         "<text x=\"18\" y=\"%.1f\" text-anchor=\"middle\" "
                         "transform=\"rotate(-90 18 %.1f)\">%% correspondences</text>\n",
@@ -186,11 +197,12 @@ absl::StatusOr<std::string> RenderCurvesSvg(std::span<const CurveSeries> series,
     const double box_h = row * series.size() + 8;
     const double x0 = left + plot_w - box_w - 8;
     const double y0 = top + plot_h - box_h - 8;
-    absl::StrAppendFormat(&svg,
-                          "<g class=\"legend\">\n<rect x=\"%.1f\" y=\"%.1f\" width=\"%.1f\" "
-                          "height=\"%.1f\" fill=\"white\" fill-opacity=\"0.9\" "
-                          "stroke=\"#888\"/>\n",
-                          x0, y0, box_w, box_h);
+    absl::StrAppendFormat(
+        &svg,
+        "<g class=\"legend\">\n<rect x=\"%.1f\" y=\"%.1f\" width=\"%.1f\" "
+        "height=\"%.1f\" fill=\"white\" fill-opacity=\"0.9\" "
+        "stroke=\"#888\"/>\n",
+        x0, y0, box_w, box_h);
     for (size_t i = 0; i < series.size(); ++i) {
       const double y = y0 + 4 + row * (i + 0.5);
       const char* dash = kDashes[(i / kNumColors) % kNumDashes];

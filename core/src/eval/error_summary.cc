@@ -77,8 +77,10 @@ std::string ErrorSummary::BriefReport() const {
       "%d pairs: mean %.4f, <=0.05 %.1f%%, <=0.10 %.1f%%, <=0.25 %.1f%%", count, mean,
       100.0 * fraction_under_005, 100.0 * fraction_under_010, 100.0 * fraction_under_025);
   if (num_infinite > 0) {
-    absl::StrAppendFormat(&report, " (%d unmapped or unreachable, counted as failures, "
-                          "not in the mean)", num_infinite);
+    absl::StrAppendFormat(&report,
+                          " (%d unmapped or unreachable, counted as failures, "
+                          "not in the mean)",
+                          num_infinite);
   }
   return report;
 }

@@ -12,8 +12,9 @@ namespace cmaps {
 absl::StatusOr<std::vector<int>> ReadVts(const std::filesystem::path& path,
                                          int num_vertices) {
   if (num_vertices < 1) {
-    return absl::InvalidArgumentError(absl::StrCat(
-        "reading ", path.string(), ": num_vertices must be positive, got ", num_vertices));
+    return absl::InvalidArgumentError(
+        absl::StrCat("reading ", path.string(), ": num_vertices must be positive, got ",
+                     num_vertices));
   }
   absl::StatusOr<std::string> text = eval_internal::ReadTextFile(path);
   if (!text.ok()) return text.status();
@@ -28,22 +29,24 @@ absl::StatusOr<std::vector<int>> ReadVts(const std::filesystem::path& path,
     const long long id = (*values)[k];
     // Entries are one per line with no gaps, so entry k is on line k + 1.
     if (id < 1 || id > num_vertices) {
-      return absl::InvalidArgumentError(absl::StrCat(
-          path.string(), ":", k + 1, ": vertex id ", id, " outside [1, ", num_vertices,
-          "] (.vts ids are 1-based)"));
+      return absl::InvalidArgumentError(
+          absl::StrCat(path.string(), ":", k + 1, ": vertex id ", id, " outside [1, ",
+                       num_vertices, "] (.vts ids are 1-based)"));
     }
     ids[k] = static_cast<int>(id - 1);
   }
   return ids;
 }
 
-absl::Status WriteVts(std::span<const int> vertex_ids, const std::filesystem::path& path) {
+absl::Status WriteVts(std::span<const int> vertex_ids,
+                      const std::filesystem::path& path) {
   std::string contents;
   contents.reserve(vertex_ids.size() * 6);
   for (size_t k = 0; k < vertex_ids.size(); ++k) {
     if (vertex_ids[k] < 0) {
-      return absl::InvalidArgumentError(absl::StrCat(
-          "writing ", path.string(), ": negative vertex id ", vertex_ids[k], " at entry ", k));
+      return absl::InvalidArgumentError(absl::StrCat("writing ", path.string(),
+                                                     ": negative vertex id ",
+                                                     vertex_ids[k], " at entry ", k));
     }
     absl::StrAppend(&contents, static_cast<long long>(vertex_ids[k]) + 1, "\n");
   }

@@ -17,9 +17,9 @@ constexpr double kInfinity = std::numeric_limits<double>::infinity();
 absl::Status CheckIds(std::span<const int> ids, int num_vertices, const char* what) {
   for (size_t k = 0; k < ids.size(); ++k) {
     if (ids[k] < 0 || ids[k] >= num_vertices) {
-      return absl::InvalidArgumentError(absl::StrCat(what, " ground truth: template point ", k,
-                                                     " -> vertex ", ids[k], " outside [0, ",
-                                                     num_vertices, ")"));
+      return absl::InvalidArgumentError(
+          absl::StrCat(what, " ground truth: template point ", k, " -> vertex ", ids[k],
+                       " outside [0, ", num_vertices, ")"));
     }
   }
   return absl::OkStatus();
@@ -27,12 +27,10 @@ absl::Status CheckIds(std::span<const int> ids, int num_vertices, const char* wh
 
 }  // namespace
 
-absl::StatusOr<MapErrors> EvaluateVertexMap(std::span<const int> source_to_target,
-                                            const ShapeGroundTruth& source_gt,
-                                            const ShapeGroundTruth& target_gt,
-                                            int target_num_vertices,
-                                            double target_sqrt_area,
-                                            const TargetDistanceFn& target_distances_from) {
+absl::StatusOr<MapErrors> EvaluateVertexMap(
+    std::span<const int> source_to_target, const ShapeGroundTruth& source_gt,
+    const ShapeGroundTruth& target_gt, int target_num_vertices, double target_sqrt_area,
+    const TargetDistanceFn& target_distances_from) {
   const std::vector<int>& source_ids = source_gt.template_to_vertex;
   const std::vector<int>& target_ids = target_gt.template_to_vertex;
   const size_t num_points = source_ids.size();
@@ -42,8 +40,8 @@ absl::StatusOr<MapErrors> EvaluateVertexMap(std::span<const int> source_to_targe
                                                    target_ids.size()));
   }
   if (!(target_sqrt_area > 0.0) || !std::isfinite(target_sqrt_area)) {
-    return absl::InvalidArgumentError(
-        absl::StrCat("target sqrt(area) must be positive and finite, got ", target_sqrt_area));
+    return absl::InvalidArgumentError(absl::StrCat(
+        "target sqrt(area) must be positive and finite, got ", target_sqrt_area));
   }
   if (target_num_vertices < 1) {
     return absl::InvalidArgumentError("target has no vertices");
@@ -60,9 +58,9 @@ absl::StatusOr<MapErrors> EvaluateVertexMap(std::span<const int> source_to_targe
   if (target_gt.template_to_vertex_mirrored.has_value()) {
     mirrored = &*target_gt.template_to_vertex_mirrored;
     if (mirrored->size() != num_points) {
-      return absl::InvalidArgumentError(absl::StrCat("target mirrored ground truth has ",
-                                                     mirrored->size(), " template points, ",
-                                                     "expected ", num_points));
+      return absl::InvalidArgumentError(
+          absl::StrCat("target mirrored ground truth has ", mirrored->size(),
+                       " template points, ", "expected ", num_points));
     }
     if (absl::Status s = CheckIds(*mirrored, target_num_vertices, "target mirrored");
         !s.ok()) {
@@ -101,14 +99,15 @@ absl::StatusOr<MapErrors> EvaluateVertexMap(std::span<const int> source_to_targe
     ++result.num_distance_solves;
     if (distances.size() != target_num_vertices) {
       return absl::InvalidArgumentError(
-          absl::StrCat("distance field from target vertex ", image, " has ", distances.size(),
-                       " entries, expected ", target_num_vertices));
+          absl::StrCat("distance field from target vertex ", image, " has ",
+                       distances.size(), " entries, expected ", target_num_vertices));
     }
     auto read = [&](int vertex) -> absl::StatusOr<double> {
       const double d = distances[vertex];
       if (std::isnan(d) || d < 0.0) {
-        return absl::InvalidArgumentError(absl::StrCat(
-            "distance field from target vertex ", image, " has ", d, " at vertex ", vertex));
+        return absl::InvalidArgumentError(
+            absl::StrCat("distance field from target vertex ", image, " has ", d,
+                         " at vertex ", vertex));
       }
       return d * inverse_scale;
     };
@@ -126,22 +125,22 @@ absl::StatusOr<MapErrors> EvaluateVertexMap(std::span<const int> source_to_targe
   return result;
 }
 
-absl::StatusOr<std::vector<int>> SampleMapToVertexMap(std::span<const int> vertex_to_sample,
-                                                      std::span<const int> sample_map,
-                                                      std::span<const int> target_samples) {
+absl::StatusOr<std::vector<int>> SampleMapToVertexMap(
+    std::span<const int> vertex_to_sample, std::span<const int> sample_map,
+    std::span<const int> target_samples) {
   const int num_source_samples = static_cast<int>(sample_map.size());
   const int num_target_samples = static_cast<int>(target_samples.size());
   for (int t = 0; t < num_target_samples; ++t) {
     if (target_samples[t] < 0) {
-      return absl::InvalidArgumentError(
-          absl::StrCat("target sample ", t, " has negative vertex id ", target_samples[t]));
+      return absl::InvalidArgumentError(absl::StrCat(
+          "target sample ", t, " has negative vertex id ", target_samples[t]));
     }
   }
   for (int s = 0; s < num_source_samples; ++s) {
     if (sample_map[s] >= num_target_samples) {
-      return absl::InvalidArgumentError(absl::StrCat("source sample ", s, " maps to sample ",
-                                                     sample_map[s], ", outside [0, ",
-                                                     num_target_samples, ")"));
+      return absl::InvalidArgumentError(
+          absl::StrCat("source sample ", s, " maps to sample ", sample_map[s],
+                       ", outside [0, ", num_target_samples, ")"));
     }
   }
   std::vector<int> vertex_map(vertex_to_sample.size(), -1);
@@ -149,9 +148,8 @@ absl::StatusOr<std::vector<int>> SampleMapToVertexMap(std::span<const int> verte
     const int s = vertex_to_sample[v];
     if (s < 0) continue;
     if (s >= num_source_samples) {
-      return absl::InvalidArgumentError(absl::StrCat("vertex ", v, " has sample ", s,
-                                                     ", outside [0, ", num_source_samples,
-                                                     ")"));
+      return absl::InvalidArgumentError(absl::StrCat(
+          "vertex ", v, " has sample ", s, ", outside [0, ", num_source_samples, ")"));
     }
     const int t = sample_map[s];
     if (t >= 0) vertex_map[v] = target_samples[t];

@@ -25,10 +25,10 @@ struct CurveSeries {
 CurveSeries CurveFromSummary(std::string label, const ErrorSummary& summary);
 
 struct CurvePlotOptions {
-  int width = 640;                 // pixels, 200..10000
-  int height = 480;                // pixels, 200..10000
+  int width = 640;                    // pixels, 200..10000
+  int height = 480;                   // pixels, 200..10000
   double max_error = kCurveMaxError;  // right end of the x axis (> 0)
-  std::string title;               // drawn above the plot when not empty
+  std::string title;                  // drawn above the plot when not empty
   absl::Status Validate() const;
 };
 

@@ -17,10 +17,13 @@
 namespace cmaps {
 
 struct ShapeGroundTruth {
-  std::vector<int> template_to_vertex;                 // 0-based vertex ids
-  std::optional<std::vector<int>> template_to_vertex_mirrored;  // left-right flip:
-      // entry k is the vertex of this shape at the MIRROR image of template point k,
-      // so A(template_to_vertex_A[k]) <-> B(mirrored_B[k]) is the flipped ground truth.
+  std::vector<int> template_to_vertex;  // 0-based vertex ids
+  std::optional<std::vector<int>>
+      template_to_vertex_mirrored;  // left-right flip:
+                                    // entry k is the vertex of this shape at the MIRROR
+                                    // image of template point k, so
+                                    // A(template_to_vertex_A[k]) <-> B(mirrored_B[k]) is
+                                    // the flipped ground truth.
 
   int num_template_points() const { return static_cast<int>(template_to_vertex.size()); }
 };

@@ -6,11 +6,10 @@
 #ifndef CMAPS_EVAL_MAP_EVALUATION_H_
 #define CMAPS_EVAL_MAP_EVALUATION_H_
 
+#include <Eigen/Core>
 #include <functional>
 #include <span>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "absl/status/statusor.h"
 #include "cmaps/eval/ground_truth.h"
@@ -41,12 +40,10 @@ struct MapErrors {
 // images are M samples costs at most M solves whatever K is.
 // Fails (InvalidArgument) on ids out of range, K mismatch, a bad area, or a distance
 // vector of the wrong size or with negative / NaN entries.
-absl::StatusOr<MapErrors> EvaluateVertexMap(std::span<const int> source_to_target,
-                                            const ShapeGroundTruth& source_gt,
-                                            const ShapeGroundTruth& target_gt,
-                                            int target_num_vertices,
-                                            double target_sqrt_area,
-                                            const TargetDistanceFn& target_distances_from);
+absl::StatusOr<MapErrors> EvaluateVertexMap(
+    std::span<const int> source_to_target, const ShapeGroundTruth& source_gt,
+    const ShapeGroundTruth& target_gt, int target_num_vertices, double target_sqrt_area,
+    const TargetDistanceFn& target_distances_from);
 
 // Turns a map defined on samples into a vertex map, the paper's protocol (Sec. 6: "If
 // f_1 does not lie on a sample point, we snap f_1 into its closest sample"): source
@@ -56,9 +53,9 @@ absl::StatusOr<MapErrors> EvaluateVertexMap(std::span<const int> source_to_targe
 // sample, left unmapped); `sample_map`: M_S entries, indices in [0, M_T) into
 // `target_samples` (negative: unmapped); `target_samples`: M_T target vertex ids.
 // Unmapped entries come out as -1. Fails (InvalidArgument) on an index out of range.
-absl::StatusOr<std::vector<int>> SampleMapToVertexMap(std::span<const int> vertex_to_sample,
-                                                      std::span<const int> sample_map,
-                                                      std::span<const int> target_samples);
+absl::StatusOr<std::vector<int>> SampleMapToVertexMap(
+    std::span<const int> vertex_to_sample, std::span<const int> sample_map,
+    std::span<const int> target_samples);
 
 }  // namespace cmaps
 

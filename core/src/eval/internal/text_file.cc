@@ -30,7 +30,8 @@ absl::StatusOr<std::string> ReadTextFile(const std::filesystem::path& path) {
   std::string text(static_cast<size_t>(size), '\0');
   in.read(text.data(), static_cast<std::streamsize>(size));
   text.resize(static_cast<size_t>(in.gcount()));
-  if (in.bad()) return absl::DataLossError(absl::StrCat("failed reading ", path.string()));
+  if (in.bad())
+    return absl::DataLossError(absl::StrCat("failed reading ", path.string()));
   return text;
 }
 
@@ -43,7 +44,8 @@ absl::StatusOr<std::vector<long long>> ParseIntegerLines(
   while (begin < text.size()) {
     size_t end = text.find('\n', begin);
     if (end == absl::string_view::npos) end = text.size();
-    const absl::string_view line = absl::StripAsciiWhitespace(text.substr(begin, end - begin));
+    const absl::string_view line =
+        absl::StripAsciiWhitespace(text.substr(begin, end - begin));
     begin = end + 1;
     ++line_number;
     if (line.empty()) {
