@@ -9,3 +9,7 @@ cmaps_cc_bench(NAME preprocess_bench SRCS preprocess_bench.cc
   DEPS cmaps::shape cmaps::mesh benchmark::benchmark OpenMP::OpenMP_CXX)
 target_include_directories(preprocess_bench PRIVATE ${PROJECT_SOURCE_DIR}/tests)
 cmaps_cc_bench(NAME joint_optimization_bench SRCS joint_optimization_bench.cc DEPS cmaps::sync benchmark::benchmark)
+# Soft maps by diffusion (Sec. 3) on faust5k with corrupted ground-truth initial maps:
+# argmax error, entries per row and time for the three strategies of Fig. 5.
+cmaps_cc_bench(NAME diffusion_bench SRCS diffusion_bench.cc
+  DEPS cmaps::sync cmaps::maps cmaps::eval cmaps::shape cmaps::mesh OpenMP::OpenMP_CXX)
