@@ -7,3 +7,5 @@ cmaps_cc_test(NAME collection_pose_test SRCS pose_test.cc DEPS cmaps::collection
 cmaps_cc_test(NAME collection_random_test SRCS random_test.cc DEPS cmaps::collection)
 cmaps_cc_test(NAME collection_sphere_remesher_test SRCS sphere_remesher_test.cc
   DEPS cmaps::collection)
+cmaps_cc_test(NAME collection_evaluation_on_collection_test
+  SRCS evaluation_on_collection_test.cc DEPS cmaps::collection cmaps::eval cmaps::mesh)
