@@ -1,1 +1,2 @@
 cmaps_cc_test(NAME pipeline_shape_files_test SRCS shape_files_test.cc DEPS cmaps::pipeline)
+cmaps_cc_test(NAME pipeline_build_pipeline_test SRCS build_pipeline_test.cc DEPS cmaps::pipeline)

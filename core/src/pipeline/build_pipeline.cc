@@ -77,6 +77,7 @@ absl::Status BuildOptions::Validate() const {
   CMAPS_RETURN_IF_ERROR(preprocess.Validate());
   CMAPS_RETURN_IF_ERROR(load.Validate());
   CMAPS_RETURN_IF_ERROR(maps.Validate());
+  CMAPS_RETURN_IF_ERROR(initial.Validate());
   if (min_shapes < 1) return absl::InvalidArgumentError("min_shapes must be >= 1");
   return absl::OkStatus();
 }
@@ -137,14 +138,21 @@ absl::StatusOr<BuiltCollection> BuildCollection(
     summary->num_samples = std::max(summary->num_samples, shape.num_samples());
   }
   summary->sigma = collection.sigma;
-  if (!options.initial_maps_csv) return collection;
+  if (options.stop_after_preprocess) return collection;
 
   ModelGraph initial;
   {
     StageTimer timer("initial_maps", summary);
-    progress.BeginStage("initial_maps", 0);
-    CMAPS_ASSIGN_OR_RETURN(initial,
-                           ReadModelGraphCsv(*options.initial_maps_csv, collection.shapes));
+    if (options.initial_maps_csv) {
+      progress.BeginStage("initial_maps", 0);
+      summary->initial_maps_source = "csv";
+      CMAPS_ASSIGN_OR_RETURN(initial,
+                             ReadModelGraphCsv(*options.initial_maps_csv, collection.shapes));
+    } else {
+      summary->initial_maps_source = "matcher";
+      CMAPS_ASSIGN_OR_RETURN(initial, ComputeInitialMaps(collection.shapes, options.initial,
+                                                         &progress, &summary->matcher));
+    }
   }
   CMAPS_RETURN_IF_ERROR(
       BuildMaps(collection, std::move(initial), options.maps, progress, summary));

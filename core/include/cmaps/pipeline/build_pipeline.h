@@ -3,7 +3,8 @@
 //
 //   load         read and validate meshes (mesh/mesh_io.h)
 //   preprocess   samples, distances (shape/shape.h)
-//   initial_maps the model graph M_init: imported from CSV (maps/initial_map_csv.h)
+//   initial_maps the model graph M_init: imported from CSV (maps/initial_map_csv.h), or
+//                computed from the meshes alone (initial/initial_maps.h)
 //   soft_maps    diffusion-and-sharpening from each base shape (Sec. 3)
 //   joint_maps   joint point-to-point optimisation (Sec. 4)
 //   network      M_seed and the correspondence network G (Sec. 5)
@@ -22,6 +23,7 @@
 
 #include "absl/status/status.h"
 #include "absl/status/statusor.h"
+#include "cmaps/initial/initial_maps.h"
 #include "cmaps/maps/model_graph.h"
 #include "cmaps/mesh/mesh_io.h"
 #include "cmaps/pipeline/consistent_maps.h"
@@ -36,9 +38,11 @@ struct BuildOptions {
   PreprocessOptions preprocess;
   bool skip_invalid = false;  // leave malformed shapes out (and list them) instead of failing
   int min_shapes = 2;         // a collection needs at least two shapes
-  // The user's initial maps (CSV, maps/initial_map_csv.h). Without them the build stops
-  // after preprocessing until the built-in matcher lands.
+  // The user's initial maps (CSV, maps/initial_map_csv.h); without them the built-in
+  // pairwise matcher computes M_init from the meshes.
   std::optional<std::filesystem::path> initial_maps_csv;
+  InitialMapOptions initial;
+  bool stop_after_preprocess = false;  // only load and preprocess
   ConsistentMapsOptions maps;
   absl::Status Validate() const;
 };
@@ -56,6 +60,8 @@ struct BuildSummary {
   int num_samples = 0;     // M actually used (the largest over shapes)
   double sigma = 0.0;      // CollectionSigma, normalised units
   int initial_maps = 0;    // maps in M_init
+  std::string initial_maps_source;  // "csv" or "matcher"
+  InitialMapSummary matcher;        // when the matcher computed M_init
   std::string completed_stage;
   ConsistentMapsSummary maps;  // when the maps were computed
   std::string BriefReport() const;

@@ -1,0 +1,124 @@
+// `cmaps build`: the whole pipeline from meshes to a snapshot file.
+#include <cstdio>
+#include <filesystem>
+
+#include "absl/strings/str_cat.h"
+#include "cmaps/pipeline/build_pipeline.h"
+#include "cmaps/pipeline/shape_files.h"
+#include "cmaps/pipeline/summary_json.h"
+#include "cmaps/store/snapshot_file.h"
+#include "command_line.h"
+#include "commands.h"
+#include "stderr_progress.h"
+
+namespace cmaps::cli {
+
+const char kBuildHelp[] =
+    R"(usage: cmaps build --shapes DIR|FILE... --out FILE [options]
+
+Builds the consistent-map network of a shape collection and writes it to FILE.
+
+  --shapes DIR|FILE...   meshes (.off .obj .ply .stl); a folder gives all its meshes
+  --out FILE             snapshot to write (written atomically; nothing on failure)
+  --initial-maps FILE    the user's initial maps, CSV with header
+                         source_shape,target_shape,source_vertex,target_vertex[,weight]
+                         (0-based vertex ids of the input meshes)
+  --samples N            samples per shape, M (default 512)
+  --metric geodesic|euclidean
+                         geodesic for organic shapes (default), euclidean for man-made
+  --max-bases N          at most N base shapes (default 8)
+  --skip-invalid         leave malformed shapes out and list them, instead of failing
+  --summary FILE         write a JSON summary: stage_seconds, base_shapes, quality
+  --quiet                no progress display on stderr
+
+Without --initial-maps the build stops after preprocessing (the built-in pairwise
+matcher has not landed yet) and says so.
+Exit status: 0 success, 1 bad input or failed work, 2 usage error.
+)";
+
+namespace {
+
+const std::vector<FlagSpec> kBuildFlags = {
+    {"shapes", true, true}, {"out", true},       {"initial-maps", true},
+    {"samples", true},      {"metric", true},    {"max-bases", true},
+    {"skip-invalid", false}, {"summary", true},  {"quiet", false},
+    {"help", false},
+};
+
+// Fills `options` from the flags; an error is a usage error.
+absl::Status ReadOptions(const ParsedFlags& flags, BuildOptions* options) {
+  const absl::StatusOr<int> samples = flags.GetInt("samples", 512, 2, 100000);
+  if (!samples.ok()) return samples.status();
+  options->preprocess.num_samples = *samples;
+  const absl::StatusOr<int> max_bases = flags.GetInt("max-bases", 8, 1, 1000);
+  if (!max_bases.ok()) return max_bases.status();
+  options->maps.max_bases = *max_bases;
+  const std::string metric = flags.Get("metric").value_or("geodesic");
+  if (metric == "geodesic") {
+    options->preprocess.metric = Metric::kGeodesic;
+  } else if (metric == "euclidean") {
+    options->preprocess.metric = Metric::kEuclidean;
+  } else {
+    return absl::InvalidArgumentError(
+        absl::StrCat("--metric must be geodesic or euclidean, got '", metric, "'"));
+  }
+  options->skip_invalid = flags.Has("skip-invalid");
+  if (const std::optional<std::string> csv = flags.Get("initial-maps")) {
+    options->initial_maps_csv = *csv;
+  }
+  return absl::OkStatus();
+}
+
+}  // namespace
+
+int RunBuild(const std::vector<std::string>& args) {
+  const absl::StatusOr<ParsedFlags> flags = ParseFlags(args, kBuildFlags);
+  if (!flags.ok()) return UsageError("build", std::string(flags.status().message()), kBuildHelp);
+  if (flags->Has("help")) {
+    std::fputs(kBuildHelp, stdout);
+    return kExitOk;
+  }
+  if (!flags->Has("shapes")) return UsageError("build", "--shapes is required", kBuildHelp);
+  const std::optional<std::string> out = flags->Get("out");
+  if (!out) return UsageError("build", "--out is required", kBuildHelp);
+  BuildOptions options;
+  if (const absl::Status status = ReadOptions(*flags, &options); !status.ok()) {
+    return UsageError("build", std::string(status.message()), kBuildHelp);
+  }
+
+  const absl::StatusOr<std::vector<std::filesystem::path>> files =
+      ExpandShapePaths(flags->GetAll("shapes"));
+  if (!files.ok()) return Failure("build", files.status().message());
+  StderrProgress progress(flags->Has("quiet"));
+  BuildSummary summary;
+  const absl::StatusOr<BuiltCollection> collection =
+      BuildCollection(*files, options, progress, &summary);
+  if (!collection.ok()) return Failure("build", collection.status().message());
+  for (const SkippedInput& skipped : summary.skipped) {
+    std::printf("skipped %s: %s\n", skipped.file.c_str(), skipped.reason.c_str());
+  }
+  for (const std::string& note : summary.input_notes) std::printf("note: %s\n", note.c_str());
+
+  if (const absl::Status written = ToSnapshot(*collection).WriteAtomically(*out);
+      !written.ok()) {
+    return Failure("build", written.message());
+  }
+  if (const std::optional<std::string> path = flags->Get("summary")) {
+    const absl::Status written =
+        WriteFileAtomically(*path, BuildSummaryJson(summary, *collection));
+    if (!written.ok()) return Failure("build", written.message());
+  }
+  std::printf("%s\n", summary.BriefReport().c_str());
+  if (collection->maps) {
+    std::printf("%s\n", summary.maps.BriefReport().c_str());
+  } else {
+    std::printf(
+        "stopped after '%s': no initial maps given (--initial-maps), and the built-in "
+        "matcher has not landed yet\n",
+        summary.completed_stage.c_str());
+  }
+  std::printf("wrote %s\n", out->c_str());
+  return kExitOk;
+}
+
+}  // namespace cmaps::cli

@@ -1,0 +1,164 @@
+// `cmaps export`: writes maps of a built network as CSV rows
+// source_shape,target_shape,source_vertex,target_vertex.
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+
+#include "absl/strings/str_cat.h"
+#include "absl/strings/str_split.h"
+#include "absl/strings/strip.h"
+#include "cmaps/base/status_macros.h"
+#include "cmaps/pipeline/build_pipeline.h"
+#include "cmaps/store/snapshot_file.h"
+#include "command_line.h"
+#include "commands.h"
+
+namespace cmaps::cli {
+
+const char kExportHelp[] =
+    R"(usage: cmaps export --network FILE --level samples|vertices [--initial]
+                    [--pairs FILE] --out CSV
+
+Writes maps with the header source_shape,target_shape,source_vertex,target_vertex
+(0-based vertex ids of the input meshes) for every ordered pair of shapes, or for the
+pairs listed in --pairs (one "source,target" pair of shape names per line).
+
+  --level samples    one row per sample of the source: the sample's vertex and the
+                     vertex of its image sample phi_ij(s) (eq 15)
+  --level vertices   one row per vertex of the source. For now a vertex takes the image
+                     of its nearest sample (its geodesic Voronoi cell), so images are
+                     sample vertices; dense vertex-to-vertex maps come later.
+  --initial          the initial maps of the model graph instead (samples level; only
+                     the pairs with an initial map, only their mapped samples)
+  --out CSV          written to CSV.tmp-<pid> and renamed, so readers never see half
+)";
+
+namespace {
+
+const std::vector<FlagSpec> kExportFlags = {
+    {"network", true}, {"level", true}, {"initial", false}, {"pairs", true},
+    {"out", true},     {"help", false},
+};
+
+absl::StatusOr<std::vector<std::pair<int, int>>> ReadPairs(const std::string& path,
+                                                           const BuiltCollection& collection) {
+  std::ifstream in(path);
+  if (!in) return absl::NotFoundError(absl::StrCat("cannot open ", path));
+  std::vector<std::pair<int, int>> pairs;
+  std::string line;
+  for (int number = 1; std::getline(in, line); ++number) {
+    const absl::string_view text = absl::StripAsciiWhitespace(line);
+    if (text.empty() || text == "source_shape,target_shape") continue;
+    const std::vector<absl::string_view> names = absl::StrSplit(text, ',');
+    if (names.size() != 2) {
+      return absl::InvalidArgumentError(
+          absl::StrCat(path, ":", number, ": expected source,target"));
+    }
+    const int i = collection.FindShape(std::string(absl::StripAsciiWhitespace(names[0])));
+    const int j = collection.FindShape(std::string(absl::StripAsciiWhitespace(names[1])));
+    if (i < 0 || j < 0) {
+      return absl::InvalidArgumentError(
+          absl::StrCat(path, ":", number, ": unknown shape '", i < 0 ? names[0] : names[1],
+                       "'"));
+    }
+    pairs.emplace_back(i, j);
+  }
+  return pairs;
+}
+
+absl::Status Export(const ParsedFlags& flags) {
+  CMAPS_ASSIGN_OR_RETURN(const SnapshotFile file, SnapshotFile::Read(*flags.Get("network")));
+  CMAPS_ASSIGN_OR_RETURN(const BuiltCollection collection, FromSnapshot(file));
+  const std::string level = flags.Get("level").value_or("samples");
+  if (level != "samples" && level != "vertices") {
+    return absl::InvalidArgumentError("--level must be samples or vertices");
+  }
+  const bool initial = flags.Has("initial");
+  if (initial && !collection.initial) {
+    return absl::FailedPreconditionError("the snapshot holds no initial maps");
+  }
+  if (!initial && !collection.maps) {
+    return absl::FailedPreconditionError(
+        "the snapshot holds no network (the build stopped after preprocessing)");
+  }
+  const int n = static_cast<int>(collection.shapes.size());
+  std::vector<std::pair<int, int>> pairs;
+  if (const std::optional<std::string> path = flags.Get("pairs")) {
+    CMAPS_ASSIGN_OR_RETURN(pairs, ReadPairs(*path, collection));
+  } else if (initial) {
+    for (const InitialMap& map : collection.initial->maps()) pairs.emplace_back(map.source, map.target);
+  } else {
+    for (int i = 0; i < n; ++i) {
+      for (int j = 0; j < n; ++j) {
+        if (i != j) pairs.emplace_back(i, j);
+      }
+    }
+  }
+
+  const std::string out_path = *flags.Get("out");
+  const std::string temp = absl::StrCat(out_path, ".tmp-", ::getpid());
+  std::FILE* out = std::fopen(temp.c_str(), "w");
+  if (out == nullptr) return absl::UnavailableError(absl::StrCat("cannot write ", out_path));
+  std::fputs("source_shape,target_shape,source_vertex,target_vertex\n", out);
+  int64_t rows = 0;
+  for (const auto& [i, j] : pairs) {
+    const Shape& source = collection.shapes[i];
+    const Shape& target = collection.shapes[j];
+    PointMap map;
+    if (initial) {
+      const InitialMap* found = collection.initial->Find(i, j);
+      if (found == nullptr) continue;  // a listed pair without an initial map
+      map = found->map;
+    } else if (i == j) {
+      map.resize(source.num_samples());
+      for (int s = 0; s < source.num_samples(); ++s) map[s] = s;
+    } else {
+      absl::StatusOr<PointMap> computed = collection.maps->network.MapSamples(i, j);
+      if (!computed.ok()) {
+        std::fclose(out);
+        std::remove(temp.c_str());
+        return computed.status();
+      }
+      map = *std::move(computed);
+    }
+    const auto write_row = [&](int source_vertex, int image_sample) {
+      if (image_sample == kUnmapped) return;
+      std::fprintf(out, "%s,%s,%d,%d\n", source.name.c_str(), target.name.c_str(),
+                   source_vertex, target.samples[image_sample]);
+      ++rows;
+    };
+    if (level == "samples" || initial) {
+      for (int s = 0; s < source.num_samples(); ++s) write_row(source.samples[s], map[s]);
+    } else {
+      for (int v = 0; v < source.mesh.num_vertices(); ++v) {
+        write_row(v, map[source.vertex_to_sample[v]]);
+      }
+    }
+  }
+  const bool ok = std::ferror(out) == 0;
+  if (std::fclose(out) != 0 || !ok || std::rename(temp.c_str(), out_path.c_str()) != 0) {
+    std::remove(temp.c_str());
+    return absl::DataLossError(absl::StrCat("failed writing ", out_path));
+  }
+  std::printf("wrote %lld rows for %zu pairs to %s\n", static_cast<long long>(rows),
+              pairs.size(), out_path.c_str());
+  return absl::OkStatus();
+}
+
+}  // namespace
+
+int RunExport(const std::vector<std::string>& args) {
+  const absl::StatusOr<ParsedFlags> flags = ParseFlags(args, kExportFlags);
+  if (!flags.ok()) return UsageError("export", std::string(flags.status().message()), kExportHelp);
+  if (flags->Has("help")) {
+    std::fputs(kExportHelp, stdout);
+    return kExitOk;
+  }
+  if (!flags->Has("network") || !flags->Has("out")) {
+    return UsageError("export", "--network and --out are required", kExportHelp);
+  }
+  const absl::Status status = Export(*flags);
+  return status.ok() ? kExitOk : Failure("export", status.message());
+}
+
+}  // namespace cmaps::cli

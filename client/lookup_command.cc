@@ -1,0 +1,96 @@
+// `cmaps lookup`: point lookups phi_ij(s) with their distance and route (eq 15).
+#include <cstdio>
+
+#include "absl/strings/numbers.h"
+#include "absl/strings/str_cat.h"
+#include "absl/strings/str_join.h"
+#include "cmaps/base/status_macros.h"
+#include "cmaps/pipeline/build_pipeline.h"
+#include "command_line.h"
+#include "commands.h"
+
+namespace cmaps::cli {
+
+const char kLookupHelp[] =
+    R"(usage: cmaps lookup --network FILE --source SHAPE --target SHAPE
+                    (--vertex V... | --sample S...)
+
+For each source point prints its image on the target (sample id and mesh vertex), the
+network distance dist_G and the route: the shapes the correspondence passes through.
+A vertex is looked up through its nearest sample.
+)";
+
+namespace {
+
+const std::vector<FlagSpec> kLookupFlags = {
+    {"network", true}, {"source", true}, {"target", true}, {"vertex", true, true},
+    {"sample", true, true}, {"help", false},
+};
+
+absl::Status Lookup(const ParsedFlags& flags) {
+  CMAPS_ASSIGN_OR_RETURN(const SnapshotFile file, SnapshotFile::Read(*flags.Get("network")));
+  CMAPS_ASSIGN_OR_RETURN(const BuiltCollection collection, FromSnapshot(file));
+  if (!collection.maps) {
+    return absl::FailedPreconditionError(
+        "the snapshot holds no network (the build stopped after preprocessing)");
+  }
+  const int i = collection.FindShape(flags.Get("source").value_or(""));
+  const int j = collection.FindShape(flags.Get("target").value_or(""));
+  if (i < 0 || j < 0) {
+    return absl::NotFoundError(absl::StrCat("unknown shape '",
+                                            flags.Get(i < 0 ? "source" : "target").value_or(""),
+                                            "'"));
+  }
+  const Shape& source = collection.shapes[i];
+  const Shape& target = collection.shapes[j];
+  std::printf("source_vertex,source_sample,target_sample,target_vertex,distance,route\n");
+  const auto lookup = [&](int vertex, int sample) -> absl::Status {
+    CMAPS_ASSIGN_OR_RETURN(const PointLookup found,
+                           collection.maps->network.Lookup(i, sample, j));
+    std::vector<std::string> route;
+    for (const int shape : found.route) route.push_back(collection.shapes[shape].name);
+    std::printf("%d,%d,%d,%d,%.6g,%s\n", vertex, sample, found.image,
+                found.image == kUnmapped ? -1 : target.samples[found.image], found.distance,
+                absl::StrJoin(route, ">").c_str());
+    return absl::OkStatus();
+  };
+  for (const std::string& text : flags.GetAll("vertex")) {
+    int v = -1;
+    if (!absl::SimpleAtoi(text, &v) || v < 0 || v >= source.mesh.num_vertices()) {
+      return absl::InvalidArgumentError(absl::StrCat("--vertex ", text, " is not a vertex of ",
+                                                     source.name, " (0..",
+                                                     source.mesh.num_vertices() - 1, ")"));
+    }
+    CMAPS_RETURN_IF_ERROR(lookup(v, source.vertex_to_sample[v]));
+  }
+  for (const std::string& text : flags.GetAll("sample")) {
+    int s = -1;
+    if (!absl::SimpleAtoi(text, &s) || s < 0 || s >= source.num_samples()) {
+      return absl::InvalidArgumentError(absl::StrCat("--sample ", text, " is not a sample of ",
+                                                     source.name, " (0..",
+                                                     source.num_samples() - 1, ")"));
+    }
+    CMAPS_RETURN_IF_ERROR(lookup(source.samples[s], s));
+  }
+  return absl::OkStatus();
+}
+
+}  // namespace
+
+int RunLookup(const std::vector<std::string>& args) {
+  const absl::StatusOr<ParsedFlags> flags = ParseFlags(args, kLookupFlags);
+  if (!flags.ok()) return UsageError("lookup", std::string(flags.status().message()), kLookupHelp);
+  if (flags->Has("help")) {
+    std::fputs(kLookupHelp, stdout);
+    return kExitOk;
+  }
+  if (!flags->Has("network") || !flags->Has("source") || !flags->Has("target") ||
+      (!flags->Has("vertex") && !flags->Has("sample"))) {
+    return UsageError("lookup", "--network, --source, --target and a point are required",
+                      kLookupHelp);
+  }
+  const absl::Status status = Lookup(*flags);
+  return status.ok() ? kExitOk : Failure("lookup", status.message());
+}
+
+}  // namespace cmaps::cli

@@ -1,0 +1,181 @@
+// End-to-end tests of the `cmaps` binary on a small default collection: exit status,
+// messages, output files, and the query commands on the snapshot it writes.
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "cmaps/collection/default_collection.h"
+
+namespace cmaps {
+namespace {
+
+namespace fs = std::filesystem;
+using ::testing::HasSubstr;
+
+struct CommandResult {
+  int exit_status;
+  std::string output;  // stdout and stderr together
+};
+
+CommandResult RunCmaps(const std::string& args) {
+  const std::string command = std::string(CMAPS_BINARY) + " " + args + " 2>&1";
+  FILE* pipe = popen(command.c_str(), "r");
+  std::string output;
+  char buffer[4096];
+  while (pipe != nullptr && fgets(buffer, sizeof buffer, pipe) != nullptr) output += buffer;
+  const int status = pipe == nullptr ? -1 : pclose(pipe);
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, output};
+}
+
+std::string ReadFile(const fs::path& path) {
+  std::ifstream in(path);
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+// One small collection and one build, shared by the suite.
+class CliTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    root_ = new fs::path(fs::path(testing::TempDir()) / "cli_test");
+    fs::remove_all(*root_);
+    DefaultCollectionOptions options;
+    options.num_shapes = 8;
+    options.min_vertices = 400;
+    options.max_vertices = 600;
+    const absl::StatusOr<GeneratedCollection> collection = GenerateDefaultCollection(options);
+    ASSERT_TRUE(collection.ok()) << collection.status();
+    ASSERT_TRUE(WriteCollection(*collection, shapes()).ok());
+    build_ = new CommandResult(RunCmaps("build --quiet --samples 64 --shapes " + shapes().string() +
+                              " --out " + snapshot().string() + " --summary " +
+                              (*root_ / "summary.json").string()));
+  }
+  static void TearDownTestSuite() {
+    delete build_;
+    delete root_;
+  }
+  static fs::path shapes() { return *root_ / "shapes"; }
+  static fs::path snapshot() { return *root_ / "built.cmaps"; }
+  // A copy of the collection plus one extra file.
+  static fs::path WithExtraFile(const std::string& name, const std::string& bytes) {
+    const fs::path dir = *root_ / ("extra_" + name);
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+    for (const auto& entry : fs::directory_iterator(shapes())) {
+      if (entry.is_regular_file()) fs::copy_file(entry.path(), dir / entry.path().filename());
+    }
+    std::ofstream(dir / name) << bytes;
+    return dir;
+  }
+  static fs::path* root_;
+  static CommandResult* build_;
+};
+fs::path* CliTest::root_ = nullptr;
+CommandResult* CliTest::build_ = nullptr;
+
+TEST_F(CliTest, BuildRunsThePipelineAndWritesSnapshotAndSummary) {
+  EXPECT_EQ(build_->exit_status, 0) << build_->output;
+  EXPECT_THAT(build_->output, HasSubstr("8 shapes"));
+  EXPECT_TRUE(fs::exists(snapshot()));
+  const std::string summary = ReadFile(*root_ / "summary.json");
+  for (const char* key : {"\"load\"", "\"preprocess\"", "\"initial_maps\"", "\"soft_maps\"",
+                          "\"joint_maps\"", "\"network\"", "\"index\"", "\"base_shapes\"",
+                          "\"quality\"", "\"neighbor_mean\"", "\"cycle_mean\""}) {
+    EXPECT_THAT(summary, HasSubstr(key));
+  }
+}
+
+TEST_F(CliTest, MalformedInputFailsNamingTheFileAndWritesNothing) {
+  const fs::path dir = WithExtraFile("broken.off", "OFF\n5000 10 0\n0 0 0\n1 1 1\n");
+  const fs::path out = dir / "out.cmaps";
+  const CommandResult run = RunCmaps("build --quiet --samples 64 --shapes " + dir.string() + " --out " +
+                           out.string());
+  EXPECT_EQ(run.exit_status, 1) << run.output;
+  EXPECT_THAT(run.output, HasSubstr("broken.off"));
+  EXPECT_FALSE(fs::exists(out));
+}
+
+TEST_F(CliTest, SkipInvalidLeavesBadShapesOutAndListsThem) {
+  const fs::path dir = WithExtraFile("broken.ply", "this is not a mesh");
+  const fs::path out = dir / "out.cmaps";
+  const CommandResult run = RunCmaps("build --quiet --skip-invalid --samples 32 --max-bases 1 --shapes " +
+                           dir.string() + " --out " + out.string());
+  EXPECT_EQ(run.exit_status, 0) << run.output;
+  EXPECT_THAT(run.output, HasSubstr("skipped"));
+  EXPECT_THAT(run.output, HasSubstr("broken.ply"));
+  EXPECT_THAT(run.output, HasSubstr("8 shapes"));
+  EXPECT_TRUE(fs::exists(out));
+}
+
+TEST_F(CliTest, ExportWritesEveryOrderedPair) {
+  ASSERT_EQ(build_->exit_status, 0) << build_->output;
+  const fs::path csv = *root_ / "maps.csv";
+  const CommandResult run = RunCmaps("export --network " + snapshot().string() +
+                           " --level samples --out " + csv.string());
+  ASSERT_EQ(run.exit_status, 0) << run.output;
+  std::ifstream in(csv);
+  std::string line;
+  std::getline(in, line);
+  EXPECT_EQ(line, "source_shape,target_shape,source_vertex,target_vertex");
+  int rows = 0;
+  while (std::getline(in, line)) ++rows;
+  EXPECT_EQ(rows, 8 * 7 * 64);  // every ordered pair, every sample
+  const fs::path initial = *root_ / "initial.csv";
+  EXPECT_EQ(RunCmaps("export --network " + snapshot().string() + " --initial --out " +
+                     initial.string())
+                .exit_status,
+            0);
+  EXPECT_TRUE(fs::exists(initial));
+}
+
+TEST_F(CliTest, StatsAndLookup) {
+  ASSERT_EQ(build_->exit_status, 0) << build_->output;
+  const CommandResult stats = RunCmaps("stats --network " + snapshot().string());
+  EXPECT_EQ(stats.exit_status, 0) << stats.output;
+  EXPECT_THAT(stats.output, HasSubstr("(base)"));
+  const CommandResult json = RunCmaps("stats --json --network " + snapshot().string());
+  EXPECT_THAT(json.output, HasSubstr("\"per_shape\""));
+  const CommandResult lookup = RunCmaps("lookup --network " + snapshot().string() +
+                              " --source figure_00 --target figure_01 --vertex 0 5 --sample 3");
+  EXPECT_EQ(lookup.exit_status, 0) << lookup.output;
+  EXPECT_THAT(lookup.output, HasSubstr("figure_00>"));
+  const CommandResult bad = RunCmaps("lookup --network " + snapshot().string() +
+                           " --source figure_00 --target figure_01 --vertex 999999");
+  EXPECT_EQ(bad.exit_status, 1);
+  EXPECT_THAT(bad.output, HasSubstr("not a vertex"));
+}
+
+TEST_F(CliTest, CorruptSnapshotIsRefusedClearly) {
+  ASSERT_EQ(build_->exit_status, 0) << build_->output;
+  const fs::path corrupt = *root_ / "corrupt.cmaps";
+  std::string bytes = ReadFile(snapshot());
+  bytes.resize(bytes.size() / 2);
+  std::ofstream(corrupt, std::ios::binary) << bytes;
+  const CommandResult run = RunCmaps("stats --network " + corrupt.string());
+  EXPECT_EQ(run.exit_status, 1);
+  EXPECT_THAT(run.output, HasSubstr("corrupt.cmaps"));
+}
+
+TEST_F(CliTest, UsageErrorsExitWithTwo) {
+  EXPECT_EQ(RunCmaps("build --shapes x").exit_status, 2);
+  EXPECT_EQ(RunCmaps("build --out y --bogus").exit_status, 2);
+  EXPECT_EQ(RunCmaps("export --network x").exit_status, 2);
+  EXPECT_EQ(RunCmaps("frobnicate").exit_status, 2);
+  EXPECT_EQ(RunCmaps("help").exit_status, 0);
+}
+
+TEST_F(CliTest, MissingInputFailsWithOne) {
+  const CommandResult run = RunCmaps("build --shapes /nonexistent/q.off --out " +
+                           (*root_ / "o.cmaps").string());
+  EXPECT_EQ(run.exit_status, 1);
+  EXPECT_THAT(run.output, HasSubstr("/nonexistent/q.off"));
+}
+
+}  // namespace
+}  // namespace cmaps
