@@ -13,3 +13,8 @@ cmaps_cc_bench(NAME joint_optimization_bench SRCS joint_optimization_bench.cc DE
 # argmax error, entries per row and time for the three strategies of Fig. 5.
 cmaps_cc_bench(NAME diffusion_bench SRCS diffusion_bench.cc
   DEPS cmaps::sync cmaps::maps cmaps::eval cmaps::shape cmaps::mesh OpenMP::OpenMP_CXX)
+# Initial maps from meshes alone on faust5k / tosca5k subsets (a driver printing figures).
+cmaps_cc_bench(NAME initial_maps_bench SRCS initial_maps_bench.cc
+  DEPS cmaps::initial cmaps::eval cmaps::shape cmaps::mesh)
+# Point lookups, whole maps, network + index build time and memory on synthetic networks.
+cmaps_cc_bench(NAME network_bench SRCS network_bench.cc DEPS cmaps::network benchmark::benchmark)

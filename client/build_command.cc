@@ -47,7 +47,7 @@ const std::vector<FlagSpec> kBuildFlags = {
 
 // Fills `options` from the flags; an error is a usage error.
 absl::Status ReadOptions(const ParsedFlags& flags, BuildOptions* options) {
-  const absl::StatusOr<int> samples = flags.GetInt("samples", 512, 2, 100000);
+  const absl::StatusOr<int> samples = flags.GetInt("samples", 512, 2, 8192);
   if (!samples.ok()) return samples.status();
   options->preprocess.num_samples = *samples;
   const absl::StatusOr<int> max_bases = flags.GetInt("max-bases", 8, 1, 1000);

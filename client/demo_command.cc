@@ -45,7 +45,7 @@ int RunDemo(const std::vector<std::string>& args) {
   DefaultCollectionOptions generator;
   const absl::StatusOr<int> shapes = flags->GetInt("shapes", generator.num_shapes, 8, 20);
   const absl::StatusOr<int> seed = flags->GetInt("seed", 2012, 0, 1 << 30);
-  const absl::StatusOr<int> samples = flags->GetInt("samples", 512, 16, 100000);
+  const absl::StatusOr<int> samples = flags->GetInt("samples", 512, 16, 8192);
   for (const absl::Status& status : {shapes.status(), seed.status(), samples.status()}) {
     if (!status.ok()) return UsageError("demo", std::string(status.message()), kDemoHelp);
   }

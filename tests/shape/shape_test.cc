@@ -65,7 +65,8 @@ void ExpectValidMatrix(const Shape& shape) {
 TEST(PreprocessOptionsTest, Validate) {
   EXPECT_TRUE(PreprocessOptions{}.Validate().ok());
   EXPECT_TRUE(PreprocessOptions{.num_samples = 2}.Validate().ok());
-  EXPECT_TRUE(PreprocessOptions{.num_samples = 100000}.Validate().ok());
+  EXPECT_TRUE(PreprocessOptions{.num_samples = 8192}.Validate().ok());
+  EXPECT_FALSE(PreprocessOptions{.num_samples = 8193}.Validate().ok());
   EXPECT_FALSE(PreprocessOptions{.num_samples = 1}.Validate().ok());
   EXPECT_FALSE(PreprocessOptions{.num_samples = 100001}.Validate().ok());
   EXPECT_FALSE(PreprocessOptions{.metric = static_cast<Metric>(7)}.Validate().ok());

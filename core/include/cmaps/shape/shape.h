@@ -20,7 +20,7 @@ enum class Metric {
 };
 
 struct PreprocessOptions {
-  int num_samples = 512;  // M; clamped to the vertices of the main component
+  int num_samples = 512;  // M in [2, 8192]; clamped to the main component's vertices
   Metric metric = Metric::kGeodesic;
   absl::Status Validate() const;
 };
