@@ -90,6 +90,13 @@ TEST_F(GroundTruthTest, RejectsEmptyMissingAndBadVertexCount) {
             absl::StatusCode::kInvalidArgument);
 }
 
+TEST_F(GroundTruthTest, RefusesHugeFilesBeforeReadingThem) {
+  // A sparse file just over the 64 MiB limit: refused from its size alone.
+  const std::filesystem::path path = Write("huge.vts", "1\n");
+  std::filesystem::resize_file(path, (std::uintmax_t{64} << 20) + 1);
+  EXPECT_EQ(ReadVts(path, 4).status().code(), absl::StatusCode::kResourceExhausted);
+}
+
 TEST_F(GroundTruthTest, WriteVtsRoundTripsAndIsOneBased) {
   const std::vector<int> ids = {0, 41, 7, 7};
   ASSERT_TRUE(WriteVts(ids, dir_ / "w.vts").ok());

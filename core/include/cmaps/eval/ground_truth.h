@@ -34,7 +34,7 @@ struct ShapeGroundTruth {
 // 1-based line on a non-integer, more than one value on a line, an id < 1, an id >
 // num_vertices, or a blank line between entries (line k is template point k, so a gap
 // would silently shift every later entry). An empty file is InvalidArgument, a
-// missing one NotFound; files over 1 GiB are refused (ResourceExhausted).
+// missing one NotFound; files over 64 MiB are refused (ResourceExhausted).
 absl::StatusOr<std::vector<int>> ReadVts(const std::filesystem::path& path,
                                          int num_vertices);
 

@@ -15,8 +15,9 @@
 
 namespace cmaps::eval_internal {
 
-// Refuse text files larger than this: a 5000-line .vts is 25 KB.
-inline constexpr std::uintmax_t kMaxTextFileBytes = std::uintmax_t{1} << 30;
+// Refuse text files larger than this (64 MiB; a 5000-line .vts is 25 KB), which also
+// bounds the parsed values to 256 MB.
+inline constexpr std::uintmax_t kMaxTextFileBytes = std::uintmax_t{64} << 20;
 
 // The whole file; NotFound when missing, ResourceExhausted when over the limit.
 absl::StatusOr<std::string> ReadTextFile(const std::filesystem::path& path);
