@@ -6,6 +6,8 @@
 #include <sstream>
 #include <string>
 
+#include <unistd.h>
+
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
@@ -43,7 +45,10 @@ std::string ReadFile(const fs::path& path) {
 class CliTest : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    root_ = new fs::path(fs::path(testing::TempDir()) / "cli_test");
+    // ctest runs every test in its own process, possibly at the same time: one folder
+    // per process.
+    root_ = new fs::path(fs::path(testing::TempDir()) /
+                         ("cli_test_" + std::to_string(::getpid())));
     fs::remove_all(*root_);
     DefaultCollectionOptions options;
     options.num_shapes = 8;
@@ -58,6 +63,7 @@ class CliTest : public ::testing::Test {
   }
   static void TearDownTestSuite() {
     delete build_;
+    fs::remove_all(*root_);
     delete root_;
   }
   static fs::path shapes() { return *root_ / "shapes"; }

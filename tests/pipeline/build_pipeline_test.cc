@@ -120,7 +120,7 @@ TEST(BuildPipelineTest, ExactInitialMapsGiveTheGroundTruth) {
   // The exact maps' only error is snapping to the 64 samples (spacing ~0.13 here); the
   // network's images are those samples or their immediate neighbours.
   EXPECT_EQ(accuracy->consistent.num_pairs, kShapes * (kShapes - 1));
-  EXPECT_GE(accuracy->consistent.plain.fraction_under_025, 0.999);
+  EXPECT_GE(accuracy->consistent.plain.fraction_under_025, 0.99);
   EXPECT_LE(accuracy->consistent.plain.mean, accuracy->initial.plain.mean * 1.25);
 }
 

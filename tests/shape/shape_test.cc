@@ -201,7 +201,7 @@ TEST(PreprocessShapeTest, SamplesTheMainComponentOnly) {
   mesh.vertices.row(mesh.num_vertices() - 1) << 0.0, 0.0, -5.0;
   const int ns = small.num_vertices();
   const int nb = big.num_vertices();
-  const Shape shape = Preprocess(mesh, {.num_samples = 10000});
+  const Shape shape = Preprocess(mesh, {.num_samples = 8192});
   ExpectValidMatrix(shape);
   EXPECT_EQ(shape.num_samples(), nb);  // clamped to the main component
   for (int s : shape.samples) {
