@@ -1,5 +1,6 @@
 # The cmaps core library: one static library per area, each with alias cmaps::<area>.
 # No gRPC or protobuf here: core is shared by the CLI and the server.
+add_subdirectory(src/base)
 add_subdirectory(src/mesh)
 add_subdirectory(src/shape)
 add_subdirectory(src/collection)

@@ -7,5 +7,5 @@ cmaps_cc_library(NAME eval
     error_summary.cc
     curve_plot.cc
     internal/text_file.cc
-  DEPS Eigen3::Eigen absl::status absl::statusor absl::strings absl::str_format
+  DEPS cmaps::base Eigen3::Eigen absl::status absl::statusor absl::strings absl::str_format
        absl::flat_hash_map)

@@ -12,5 +12,5 @@ cmaps_cc_library(NAME mesh
     internal/ply_reader.cc
     internal/obj_reader.cc
     internal/stl_reader.cc
-  DEPS Eigen3::Eigen absl::status absl::statusor absl::strings absl::str_format
+  DEPS cmaps::base Eigen3::Eigen absl::status absl::statusor absl::strings absl::str_format
     absl::span absl::flat_hash_map)

@@ -1,4 +1,4 @@
 # cmaps::store: the snapshot container and the encodings of shapes and the model graph.
 cmaps_cc_library(NAME store
   SRCS snapshot_file.cc shape_codec.cc model_graph_codec.cc
-  DEPS cmaps::shape cmaps::maps absl::status absl::statusor absl::strings)
+  DEPS cmaps::base cmaps::shape cmaps::maps absl::status absl::statusor absl::strings)

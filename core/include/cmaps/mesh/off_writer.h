@@ -9,7 +9,7 @@
 
 namespace cmaps {
 
-// Full precision (%.17g); written to a temporary file and renamed, so a reader never
+// Full precision (%.17g); written atomically (base/atomic_file.h), so a reader never
 // sees half a file.
 absl::Status WriteOff(const TriangleMesh& mesh, const std::filesystem::path& path);
 

@@ -17,6 +17,7 @@
 
 #include "absl/status/status.h"
 #include "absl/status/statusor.h"
+#include "cmaps/base/atomic_file.h"
 
 namespace cmaps {
 
@@ -49,8 +50,6 @@ class SnapshotFile {
   std::map<std::string, std::string, std::less<>> sections_;
 };
 
-// Writes `bytes` to `path` via `path`.tmp-<pid>, fsync, rename and directory fsync.
-absl::Status WriteFileAtomically(const std::filesystem::path& path, std::string_view bytes);
 
 }  // namespace cmaps
 

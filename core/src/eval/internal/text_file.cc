@@ -8,6 +8,7 @@
 #include "absl/strings/escaping.h"
 #include "absl/strings/numbers.h"
 #include "absl/strings/str_cat.h"
+#include "cmaps/base/atomic_file.h"
 
 namespace cmaps::eval_internal {
 
@@ -70,24 +71,7 @@ absl::StatusOr<std::vector<long long>> ParseIntegerLines(
 
 absl::Status WriteTextFileAtomically(const std::filesystem::path& path,
                                      absl::string_view contents) {
-  const std::filesystem::path temp = path.string() + ".tmp";
-  std::FILE* file = std::fopen(temp.c_str(), "wb");
-  if (file == nullptr) {
-    return absl::UnavailableError(absl::StrCat("cannot write ", temp.string()));
-  }
-  const size_t written = std::fwrite(contents.data(), 1, contents.size(), file);
-  const bool ok = written == contents.size() && std::ferror(file) == 0;
-  if (std::fclose(file) != 0 || !ok) {
-    std::filesystem::remove(temp);
-    return absl::DataLossError(absl::StrCat("failed writing ", path.string()));
-  }
-  std::error_code error;
-  std::filesystem::rename(temp, path, error);
-  if (error) {
-    return absl::UnavailableError(
-        absl::StrCat("cannot rename into ", path.string(), ": ", error.message()));
-  }
-  return absl::OkStatus();
+  return WriteFileAtomically(path, std::string_view(contents.data(), contents.size()));
 }
 
 }  // namespace cmaps::eval_internal
