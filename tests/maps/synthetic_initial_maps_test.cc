@@ -40,7 +40,9 @@ class SyntheticInitialMapsTest : public ::testing::Test {
  protected:
   static constexpr int kW = 5, kH = 4;
   void SetUp() override {
-    dir_ = std::filesystem::path(::testing::TempDir()) / "synthetic_initial_maps_test";
+    // One folder per test: ctest runs the tests of this fixture in parallel processes.
+    dir_ = std::filesystem::path(::testing::TempDir()) / "synthetic_initial_maps_test" /
+           ::testing::UnitTest::GetInstance()->current_test_info()->name();
     std::filesystem::remove_all(dir_);
     std::filesystem::create_directories(dir_ / "corres");
     for (int i = 0; i < 3; ++i) {
