@@ -18,3 +18,7 @@ cmaps_cc_bench(NAME initial_maps_bench SRCS initial_maps_bench.cc
   DEPS cmaps::initial cmaps::eval cmaps::shape cmaps::mesh)
 # Point lookups, whole maps, network + index build time and memory on synthetic networks.
 cmaps_cc_bench(NAME network_bench SRCS network_bench.cc DEPS cmaps::network benchmark::benchmark)
+# The whole build pipeline on a benchmark collection (FAUST-20 by default, from
+# corrupted ground-truth maps or the built-in matcher): stage times, memory, accuracy.
+cmaps_cc_bench(NAME collection_bench SRCS collection_bench.cc
+  DEPS cmaps::pipeline cmaps::maps cmaps::eval)

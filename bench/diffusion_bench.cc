@@ -10,7 +10,8 @@
 //
 //   diffusion_bench [--collection DIR] [--shapes N] [--samples M] [--pairs knn:K|all]
 //       [--wrong F] [--patch R] [--jitter F] [--flip F] [--seed S] [--base B]
-//       [--variants none,after,throughout] [--iterations I]
+//       [--variants none,after,throughout] [--iterations I] [--row-cap R]
+//       [--active A] [--exponent P]
 // Defaults: faust5k, 10 shapes (every tenth), M = 256, knn:4, 30% wrong in patches of
 // 4 rings, base 0, all three strategies. Exits 0 with a message when the data is absent.
 #include <omp.h>
@@ -81,7 +82,8 @@ int Fail(const absl::Status& status) {
 int main(int argc, char** argv) {
   std::filesystem::path collection =
       std::filesystem::path(CMAPS_SHARED_DATA_DIR) / "faust5k";
-  int num_shapes = 10, samples = 256, base = 0, iterations = -1;
+  int num_shapes = 10, samples = 256, base = 0, iterations = -1, row_cap = -1;
+  double active_threshold = -1.0, exponent = 1.0;
   cmaps::SyntheticMapsOptions synthetic;
   synthetic.pairs.degree = 4;
   synthetic.corruption.wrong_fraction = 0.3;
@@ -118,6 +120,12 @@ int main(int argc, char** argv) {
       ok = absl::SimpleAtoi(value, &base);
     } else if (flag == "--iterations") {
       ok = absl::SimpleAtoi(value, &iterations);
+    } else if (flag == "--row-cap") {
+      ok = absl::SimpleAtoi(value, &row_cap);
+    } else if (flag == "--exponent") {
+      ok = absl::SimpleAtod(value, &exponent);
+    } else if (flag == "--active") {
+      ok = absl::SimpleAtod(value, &active_threshold);
     } else if (flag == "--variants") {
       variants = absl::StrSplit(value, ',');
     } else {
@@ -215,6 +223,9 @@ int main(int argc, char** argv) {
     options.sharpen_during = variant == "throughout";
     options.sharpen_after = variant != "none";
     if (iterations >= 0) options.sharpening.max_iterations = iterations;
+    if (row_cap >= 0) options.max_row_nonzeros = row_cap;
+    options.sharpening.climb_exponent = exponent;
+    if (active_threshold >= 0) options.sharpening.active_threshold = active_threshold;
     absl::StatusOr<cmaps::DiffusionResult> result =
         cmaps::DiffuseFromBase(graph, shapes, base, options);
     if (!result.ok()) return Fail(result.status());

@@ -224,12 +224,20 @@ void RunSharpening(benchmark::State& state, const Pair& pair, const SoftMap& map
   state.counters["err_in"] = in.mean_error;
   state.counters["err_out"] = out.mean_error;
   state.counters["rejected"] = summary.rejected_prunings;
+  state.counters["rejected_p"] = summary.rejected_accelerations;
 }
 
 const Pair* PairFor(int which) { return which == 0 ? SpherePair() : FaustPair(); }
 
+// The climb of argument `climb`: 0 the plain Baum-Eagon climb (exponent 1, 30
+// iterations), 1 the accelerated one (exponent 4, 8 iterations).
+void SetClimb(int climb, SharpeningOptions& options) {
+  options.climb_exponent = climb == 0 ? 1.0 : 4.0;
+  options.max_iterations = climb == 0 ? 30 : 8;
+}
+
 // Arguments: {pair (0 spheres, 1 FAUST), non-zeros per row, active set (0 off,
-// 1 default), threads}.
+// 1 default), threads, climb}.
 void BM_SharpenBlurred(benchmark::State& state) {
   const Pair* pair = PairFor(static_cast<int>(state.range(0)));
   if (pair == nullptr) {
@@ -241,10 +249,11 @@ void BM_SharpenBlurred(benchmark::State& state) {
   SharpeningOptions options;
   if (state.range(2) == 0) options.active_threshold = 0.0;
   options.num_threads = static_cast<int>(state.range(3));
+  SetClimb(static_cast<int>(state.range(4)), options);
   RunSharpening(state, *pair, map, options);
 }
 
-// Arguments: {pair (0 spheres, 1 FAUST), percentage of wrong rows, threads}.
+// Arguments: {pair (0 spheres, 1 FAUST), percentage of wrong rows, threads, climb}.
 void BM_SharpenPointMap(benchmark::State& state) {
   const Pair* pair = PairFor(static_cast<int>(state.range(0)));
   if (pair == nullptr) {
@@ -255,18 +264,19 @@ void BM_SharpenPointMap(benchmark::State& state) {
   const SoftMap map = NoisyPointMap(*pair, state.range(1) / 100.0, rng);
   SharpeningOptions options;
   options.num_threads = static_cast<int>(state.range(2));
+  SetClimb(static_cast<int>(state.range(3)), options);
   RunSharpening(state, *pair, map, options);
 }
 
 BENCHMARK(BM_SharpenBlurred)
-    ->ArgNames({"faust", "nnz", "active", "threads"})
-    ->ArgsProduct({{0}, {10, 20, 30}, {0, 1}, {1, 2}})
-    ->ArgsProduct({{1}, {10, 20}, {1}, {1, 2}})
+    ->ArgNames({"faust", "nnz", "active", "threads", "climb"})
+    ->ArgsProduct({{0}, {10, 20, 30}, {0, 1}, {1, 2}, {0, 1}})
+    ->ArgsProduct({{1}, {10, 20}, {1}, {1, 2}, {0, 1}})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 BENCHMARK(BM_SharpenPointMap)
-    ->ArgNames({"faust", "wrong_percent", "threads"})
-    ->ArgsProduct({{0, 1}, {0, 20}, {1, 2}})
+    ->ArgNames({"faust", "wrong_percent", "threads", "climb"})
+    ->ArgsProduct({{0, 1}, {0, 20}, {1, 2}, {0, 1}})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 

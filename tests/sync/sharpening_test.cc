@@ -264,38 +264,51 @@ TEST(ClimbingTest, BaumEagonStepKeepsMassAndIgnoresZeroGradient) {
 TEST(SharpenTest, ObjectiveTraceNeverDecreases) {
   std::mt19937 rng(3);
   int rejected = 0;
+  int rejected_accelerations = 0;
   for (int trial = 0; trial < 12; ++trial) {
     const Shape source = PointShape(RandomPoints(30, rng));
     const Shape target = PointShape(RandomPoints(35, rng));
     const double sigma = 0.05 + 0.03 * (trial % 4);
     const SharpeningContext context = ContextFor(source, target, sigma, 6, 8);
     const SoftMap c = RandomSoftMap(30, 35, 6, trial % 3 == 0, rng);
-    SharpeningOptions options;
-    options.max_iterations = 60;
-    options.relative_tolerance = 0.0;
-    // Plain climb, mild and default active-set pruning, and a pruning so aggressive
-    // (every flow under 60% of its simplex) that some steps must be rejected.
-    const double thresholds[] = {0.0, 1e-3, 1e-2, 0.6};
-    options.active_threshold = thresholds[trial % 4];
-    options.start = trial < 6 ? SharpeningStart::kUniform : SharpeningStart::kSelfLoop;
-    SharpeningSummary summary;
-    Sharpen(c, context, options, &summary);
-    ASSERT_TRUE(summary.status.ok());
-    ASSERT_EQ(summary.objective_trace.size(), summary.iterations + 1u);
-    for (size_t i = 1; i < summary.objective_trace.size(); ++i) {
-      EXPECT_GE(summary.objective_trace[i],
-                summary.objective_trace[i - 1] * (1.0 - 1e-13))
-          << "trial " << trial << " step " << i;
+    // The plain climb, the default acceleration and one so strong (exponent 16) that
+    // some of its steps must be undone.
+    for (const double exponent : {1.0, 4.0, 16.0}) {
+      SharpeningOptions options;
+      options.max_iterations = 60;
+      options.relative_tolerance = 0.0;
+      options.climb_exponent = exponent;
+      // No, mild and default active-set pruning, and a pruning so aggressive (every
+      // flow under 60% of its simplex) that some steps must be rejected.
+      const double thresholds[] = {0.0, 1e-3, 1e-2, 0.6};
+      options.active_threshold = thresholds[trial % 4];
+      options.start = trial < 6 ? SharpeningStart::kUniform : SharpeningStart::kSelfLoop;
+      SharpeningSummary summary;
+      Sharpen(c, context, options, &summary);
+      ASSERT_TRUE(summary.status.ok());
+      ASSERT_EQ(summary.objective_trace.size(), summary.iterations + 1u);
+      for (size_t i = 1; i < summary.objective_trace.size(); ++i) {
+        EXPECT_GE(summary.objective_trace[i],
+                  summary.objective_trace[i - 1] * (1.0 - 1e-13))
+            << "trial " << trial << " exponent " << exponent << " step " << i;
+      }
+      EXPECT_GE(summary.final_objective, summary.initial_objective);
+      EXPECT_GT(summary.final_objective, summary.initial_objective * 1.01)
+          << "the climb should make real progress, trial " << trial;
+      if (options.active_threshold == 0.0) {
+        EXPECT_EQ(summary.rejected_prunings, 0);
+      }
+      if (exponent == 1.0) {
+        EXPECT_EQ(summary.rejected_accelerations, 0);
+        rejected += summary.rejected_prunings;
+      }
+      EXPECT_LE(summary.rejected_accelerations, 1);
+      if (exponent == 16.0) rejected_accelerations += summary.rejected_accelerations;
     }
-    EXPECT_GE(summary.final_objective, summary.initial_objective);
-    EXPECT_GT(summary.final_objective, summary.initial_objective * 1.01)
-        << "the climb should make real progress, trial " << trial;
-    if (options.active_threshold == 0.0) {
-      EXPECT_EQ(summary.rejected_prunings, 0);
-    }
-    rejected += summary.rejected_prunings;
   }
-  EXPECT_GT(rejected, 0) << "the rejection path was not exercised";
+  EXPECT_GT(rejected, 0) << "the pruning's rejection path was not exercised";
+  EXPECT_GT(rejected_accelerations, 0)
+      << "the acceleration's rejection path was not exercised";
 }
 
 // Row sums (eq 5), non-negativity, and the support of S(C)(s, .) inside the 1-ring of
@@ -462,18 +475,21 @@ TEST(SharpenTest, ReachesTheGlobalMaximumOnADesignedInstance) {
 }
 
 // Random tiny instances: the climb (a local method) never beats the best vertex (a
-// check of the vertex argument and of F) and usually reaches it. Measured on these 20
-// seeds: from the uniform start 14 reach the best vertex within 0.1% (worst 75%, mean
-// 97.9%); from the default start (half the mass on the self loop) 8 do (worst 75%,
-// mean 94.7%). On these random, geometry-free maps spreading everything helps; on the
-// realistic maps of the benchmark the default start is better (see SharpeningStart).
-// Asserted with some margin below the measured figures.
+// check of the vertex argument and of F) and usually reaches it. Variants: the uniform
+// or the default start (half the mass on the self loop), each with the plain climb
+// (exponent 1) and the default accelerated one. Measured on these 20 seeds (reached
+// the best vertex within 0.1% / worst ratio / mean ratio): uniform plain 12 / 0.74 /
+// 0.976, uniform accelerated 10 / 0.74 / 0.968, default plain 7 / 0.75 / 0.946, default
+// accelerated 7 / 0.75 / 0.944. On these random, geometry-free maps spreading everything
+// helps; on the realistic maps of the benchmark the default start is better (see
+// SharpeningStart). Asserted with some margin below the measured figures.
 TEST(SharpenTest, ComparesWithExhaustiveSearchOnRandomTinyInstances) {
   std::mt19937 rng(21);
   const int trials = 20;
-  int at_global[2] = {0, 0};
-  double worst_ratio[2] = {1.0, 1.0};
-  double mean_ratio[2] = {0.0, 0.0};
+  constexpr int kVariants = 4;  // {uniform, default start} x {plain, accelerated}
+  int at_global[kVariants] = {};
+  double worst_ratio[kVariants] = {1.0, 1.0, 1.0, 1.0};
+  double mean_ratio[kVariants] = {};
   for (int trial = 0; trial < trials; ++trial) {
     const Shape source = PointShape(RandomPoints(5, rng));
     const Shape target = PointShape(RandomPoints(5, rng));
@@ -481,13 +497,14 @@ TEST(SharpenTest, ComparesWithExhaustiveSearchOnRandomTinyInstances) {
     const SharpeningContext context = ContextFor(source, target, sigma, 2, 2);
     const SoftMap c = RandomSoftMap(5, 5, 2, false, rng);
     const VertexSearch search = BestVertex(c, source, target, 2, 2, sigma);
-    for (int variant = 0; variant < 2; ++variant) {
+    for (int variant = 0; variant < kVariants; ++variant) {
       SharpeningOptions options;
       options.source_neighbors = 2;
       options.target_neighbors = 2;
       options.max_iterations = 300;
       options.relative_tolerance = 1e-12;
-      if (variant == 0) options.start = SharpeningStart::kUniform;
+      if (variant < 2) options.start = SharpeningStart::kUniform;
+      if (variant % 2 == 0) options.climb_exponent = 1.0;
       SharpeningSummary summary;
       Sharpen(c, context, options, &summary);
       // 1e-6: the climb's kernel is single precision, the search's double.
@@ -499,14 +516,19 @@ TEST(SharpenTest, ComparesWithExhaustiveSearchOnRandomTinyInstances) {
       if (ratio > 1.0 - 1e-3) ++at_global[variant];
     }
   }
-  EXPECT_GE(at_global[0], 12);
+  EXPECT_GE(at_global[0], 10);
   EXPECT_GE(worst_ratio[0], 0.7);
   EXPECT_GE(mean_ratio[0], 0.95);
-  EXPECT_GE(at_global[1], 6);
+  EXPECT_GE(at_global[1], 8);
   EXPECT_GE(worst_ratio[1], 0.7);
-  EXPECT_GE(mean_ratio[1], 0.92);
+  EXPECT_GE(mean_ratio[1], 0.94);
+  for (int v = 2; v < kVariants; ++v) {
+    EXPECT_GE(at_global[v], 5);
+    EXPECT_GE(worst_ratio[v], 0.7);
+    EXPECT_GE(mean_ratio[v], 0.92);
+  }
   RecordProperty("uniform_at_global", at_global[0]);
-  RecordProperty("default_at_global", at_global[1]);
+  RecordProperty("default_at_global", at_global[3]);
 }
 
 // A blurred identity on 64 points along a circle gets sharper and keeps its peaks.

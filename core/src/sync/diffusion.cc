@@ -341,26 +341,40 @@ absl::StatusOr<DiffusionResult> DiffuseFromBase(const ModelGraph& graph,
         work += previous[graph.maps()[index].source].nonZeros();
       }
     }
-    const bool parallel_step =
-        threads > 1 && (options.sharpen_during || work > kSerialWork);
-#pragma omp parallel for schedule(dynamic) num_threads(threads) \
-    reduction(+ : sharpen_calls) if (parallel_step)
+    const bool parallel_step = threads > 1 && work > kSerialWork;
+#pragma omp parallel for schedule(dynamic) num_threads(threads) if (parallel_step)
     for (int i = 0; i < n; ++i) {
       const int mi = shapes[i].num_samples();
-      norms[i] = 0.0;
       masses[i] = 0.0;
       if (!reachable[i]) {
         walks[i].resize(mb, mi);
-        current[i].resize(mb, mi);
         continue;
       }
       walks[i] = WalkStep(previous, graph, i, mb, mi, options);
       masses[i] = Mass(walks[i]);
+    }
+    // S preserves row masses, so alpha_k ||S(C^(k))||_1 / M_b = alpha_k for every
+    // reached shape and whether this step is k_max is known before sharpening. The
+    // last term then enters eq 2 unsharpened: its share of the sum is below the k_max
+    // threshold, no later step builds on it, and the outer S sharpens it with the rest
+    // (saving one of the k_max rounds of sharpening calls).
+    bool all_reached = true;
+    for (int i = 0; i < n; ++i) {
+      if (i != base && reachable[i] && !reached_ever[i] && !(masses[i] > 0.0)) {
+        all_reached = false;
+      }
+    }
+    const bool last_step = all_reached && alpha < options.kmax_threshold;
+    const bool sharpen_now = options.sharpen_during && !last_step;
+#pragma omp parallel for schedule(dynamic) num_threads(threads) \
+    reduction(+ : sharpen_calls) if (threads > 1 && sharpen_now)
+    for (int i = 0; i < n; ++i) {
+      norms[i] = 0.0;
       if (!(masses[i] > 0.0)) {
         current[i] = walks[i];
         continue;
       }
-      if (options.sharpen_during) {
+      if (sharpen_now) {
         absl::StatusOr<SoftMap> sharpened =
             ScaledSharpen(walks[i], mb, *contexts[i], options.sharpening);
         ++sharpen_calls;
@@ -412,10 +426,6 @@ absl::StatusOr<DiffusionResult> DiffuseFromBase(const ModelGraph& graph,
     result.steps = k;
     std::swap(previous, current);
 
-    bool all_reached = true;
-    for (int i = 0; i < n; ++i) {
-      if (i != base && reachable[i] && !reached_ever[i]) all_reached = false;
-    }
     if (all_reached && stats.max_norm < options.kmax_threshold) break;
     if (k == options.max_steps) result.hit_max_steps = true;
   }

@@ -49,6 +49,9 @@ absl::Status SharpeningOptions::Validate() const {
   if (!(prune_threshold >= 0.0 && prune_threshold < 1.0)) {
     return absl::InvalidArgumentError("prune_threshold must be in [0, 1)");
   }
+  if (!(climb_exponent >= 1.0 && climb_exponent <= 16.0)) {
+    return absl::InvalidArgumentError("climb_exponent must be in [1, 16]");
+  }
   if (!(active_threshold >= 0.0 && active_threshold < 1.0)) {
     return absl::InvalidArgumentError("active_threshold must be in [0, 1)");
   }
@@ -460,18 +463,30 @@ SoftMap Sharpen(const SoftMap& soft_map, const SharpeningContext& context,
   out.objective_trace.push_back(objective);
 
   bool pruning = options.active_threshold > 0.0;
+  double exponent = options.climb_exponent;
   std::vector<double> previous_flow;
+  std::vector<double> powered;
   for (int iteration = 0; iteration < options.max_iterations; ++iteration) {
-    if (pruning) previous_flow = problem.flow;
-    const int64_t zeroed =
-        ClimbStep(problem, gradient, pruning ? options.active_threshold : 0.0, threads);
+    if (pruning || exponent != 1.0) previous_flow = problem.flow;
+    const std::vector<double>* step_gradient = &gradient;
+    if (exponent != 1.0) {
+      powered.resize(gradient.size());
+      for (size_t i = 0; i < gradient.size(); ++i) {
+        powered[i] = std::pow(gradient[i], exponent);
+      }
+      step_gradient = &powered;
+    }
+    const int64_t zeroed = ClimbStep(problem, *step_gradient,
+                                     pruning ? options.active_threshold : 0.0, threads);
     std::vector<double> next_gradient;
     double next = EvaluateAtFlows(problem, edges, context, threads, next_gradient);
-    if (zeroed > 0 && next < objective) {
-      // The pruning lowered F: redo this step as a plain Baum-Eagon step (monotone)
-      // and climb without pruning from here on.
-      ++out.rejected_prunings;
+    if ((zeroed > 0 || exponent != 1.0) && next < objective) {
+      // The pruning or the accelerated step lowered F: redo this step as a plain
+      // Baum-Eagon step (monotone) and climb plainly from here on.
+      if (zeroed > 0) ++out.rejected_prunings;
+      if (exponent != 1.0) ++out.rejected_accelerations;
       pruning = false;
+      exponent = 1.0;
       problem.flow = previous_flow;
       ClimbStep(problem, gradient, 0.0, threads);
       next = EvaluateAtFlows(problem, edges, context, threads, next_gradient);

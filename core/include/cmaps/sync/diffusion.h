@@ -42,7 +42,10 @@
 // reachable from the base (directed) has been reached at some step (otherwise a shape
 // at graph distance > k_max would get nothing). The term k = k_max is included in the
 // sum. Stops early when no walk of length k exists (M_init has no cycle through the
-// reached part), and never after max_steps.
+// reached part), and never after max_steps. Because S preserves row masses, step k_max
+// is known before its sharpening: its term enters the sum unsharpened (its share is
+// below the threshold, no later step builds on it, and the outer S sharpens it with
+// the rest), which saves one of the k_max rounds of sharpening calls.
 //
 // The three strategies of the paper's Fig. 5:
 //   (i)   no sharpening:             sharpen_during = false, sharpen_after = false;
@@ -96,9 +99,14 @@ struct DiffusionOptions {
   // candidates need C > delta = 0.05 of a normalised row, eq 8). Measured on 10 faust5k
   // shapes (M = 256, G = 4, 30% of every initial map wrong in patches, base 0,
   // sharpening throughout): 1e-4 / 64 gave a mean argmax error of 0.162, 45 entries
-  // per row and 60 s; 0.01 / 32 gave 0.160, 12.6 entries per row and 20 s.
+  // per row and 60 s; 0.01 / 32 gave 0.160, 12.6 entries per row and 20 s. A cap of 8
+  // both sharpens and speeds up further: on 20 faust5k shapes (M = 512, G = 6, 20%
+  // wrong in patches, bench/collection_bench with 2 bases) the consistent maps' mean
+  // error was 0.0390 with 32 and 0.0375 with 8, and the soft maps took half the time
+  // (the sharpening's cost grows with the square of the support per row; the joint
+  // optimisation's candidates are the entries above delta = 0.05, at most 20 per row).
   double prune_threshold = 0.01;  // in [0, 1)
-  int max_row_nonzeros = 32;      // >= 0
+  int max_row_nonzeros = 8;       // >= 0
   int num_threads = 0;            // OpenMP threads over target shapes; 0: default
   absl::Status Validate() const;
 };

@@ -41,7 +41,7 @@ enum class SharpeningStart {
 struct SharpeningOptions {
   int source_neighbors = 6;          // k of A_S (used by MakeSharpeningContext)
   int target_neighbors = 18;         // k of A_T (used by MakeSharpeningContext)
-  int max_iterations = 30;           // climbing iterations (Baum-Eagon steps)
+  int max_iterations = 8;            // climbing steps (see climb_exponent)
   double relative_tolerance = 1e-4;  // stop when F grows by less than this, relatively
   double prune_threshold = 1e-4;     // entries below this fraction of their row's mass
                                      // are dropped from the result (keeps it sparse)
@@ -56,6 +56,19 @@ struct SharpeningOptions {
   // the same or a higher F, the same peaks, fewer non-zeros, 2.5-5x less time, no
   // rejected step.
   double active_threshold = 1e-2;
+  // Accelerated climb: each step uses the gradient raised to this power,
+  //   g <- C(s,t) g (dF/dg)^p / sum over the simplex of g (dF/dg)^p,
+  // which moves mass towards the best t' as p plain steps would with a fixed gradient.
+  // Not covered by the Baum-Eagon guarantee, so a step that lowers F is redone as a
+  // plain step and the climb continues plainly (p = 1 is the plain, monotone climb).
+  // The kernel is wide (sigma is about two sample spacings at M = 512), so plain steps
+  // move mass slowly and 30 of them rarely converge. Measured by
+  // bench/sharpening_bench (512 samples, blurred maps and point maps with 20% wrong
+  // rows, spheres and FAUST): p = 4 with 8 steps ends within 1% of the F of 30 plain
+  // steps (above it on FAUST), with the same share of correct peaks, 2-4x faster, and
+  // no step was undone; in the diffusion of 20 faust5k shapes (bench/diffusion_bench,
+  // M = 512, 20% wrong) it gave the same argmax error (0.037) in 2.8 s instead of 6.5 s.
+  double climb_exponent = 4.0;  // in [1, 16]
   // The input C is itself feasible (every flow on its self loop). When the climb ends
   // below F(C) (a map that is already sharp and consistent), return C unchanged, so
   // that F(S(C)) >= F(C) always holds.
@@ -76,6 +89,7 @@ struct SharpeningSummary {
   std::vector<double> objective_trace;  // F at the start and after every step;
                                         // non-decreasing
   int rejected_prunings = 0;            // climb steps whose active-set pruning was undone
+  int rejected_accelerations = 0;       // accelerated steps undone (at most 1)
   double pruned_mass = 0.0;  // total mass dropped by the final pruning (before the
                              // rows were renormalised to their input mass); 0 when
                              // the input came back

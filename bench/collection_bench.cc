@@ -1,0 +1,213 @@
+// collection_bench: the whole `cmaps build` pipeline (pipeline/build_pipeline.h) on a
+// benchmark collection, with the stage times, the base shapes, the peak memory and the
+// accuracy of the initial maps, the consistent maps (phi_ij, eq 15) and the simple
+// alternative (composition through the single best base), plain and flip-tolerant
+// (pipeline/collection_evaluation.h).
+//
+//   collection_bench [--collection DIR] [--shapes N | --class PREFIX] [--samples M]
+//       [--initial matcher | --wrong F] [--pairs knn:K|all] [--patch R] [--seed S]
+//       [--max-bases B] [--iterations I] [--row-cap R]
+//
+// Shapes: every (count / N)-th mesh of the folder in name order (FAUST-20 is
+// `--shapes 20` on faust5k), or every mesh whose name starts with PREFIX followed by
+// a digit (a TOSCA class: `--class cat`). Initial maps: from the ground truth with a
+// fraction F of the rows of every map wrong (in patches of R rings, as the paper's
+// Fig. 5; maps/synthetic_initial_maps.h) over a seeded K-regular pair graph, passed
+// through the CSV importer like a user's maps; or computed from the meshes alone by
+// the built-in matcher (`--initial matcher`). Defaults: faust5k, 20 shapes, M = 512,
+// 20% wrong, knn:6, patches of 4 rings, seed 1. Exits 0 with a message when the data
+// is absent. --iterations and --row-cap override the diffusion's sharpening
+// iterations and its cap on entries per row (sync/diffusion.h), for experiments.
+#include <sys/resource.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "absl/strings/ascii.h"
+#include "absl/strings/match.h"
+#include "absl/strings/numbers.h"
+#include "absl/strings/string_view.h"
+#include "cmaps/eval/ground_truth.h"
+#include "cmaps/maps/initial_map_csv.h"
+#include "cmaps/maps/synthetic_initial_maps.h"
+#include "cmaps/pipeline/build_pipeline.h"
+#include "cmaps/pipeline/collection_evaluation.h"
+#include "cmaps/pipeline/progress.h"
+
+namespace {
+
+int Fail(const absl::Status& status) {
+  std::fprintf(stderr, "collection_bench: %s\n", status.ToString().c_str());
+  return 1;
+}
+
+// One line per stage on stderr, so a long run shows where it is.
+class StageLog final : public cmaps::ProgressSink {
+ public:
+  void BeginStage(std::string_view stage, int total) override {
+    std::fprintf(stderr, "[%7.1f s] %.*s (%d)\n", Elapsed(), static_cast<int>(stage.size()),
+                 stage.data(), total);
+  }
+  void Advance(int) override {}
+  void Note(std::string_view message) override {
+    std::fprintf(stderr, "[%7.1f s]   %.*s\n", Elapsed(), static_cast<int>(message.size()),
+                 message.data());
+  }
+
+ private:
+  double Elapsed() const {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+  }
+  std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
+};
+
+bool HasMeshExtension(const std::filesystem::path& path) {
+  const std::string ext = absl::AsciiStrToLower(path.extension().string());
+  return ext == ".off" || ext == ".ply" || ext == ".obj" || ext == ".stl";
+}
+
+// PREFIX followed by a digit: "cat" selects cat0..cat10, not "centaur0".
+bool InClass(const std::string& name, const std::string& prefix) {
+  return name.size() > prefix.size() && absl::StartsWith(name, prefix) &&
+         absl::ascii_isdigit(static_cast<unsigned char>(name[prefix.size()]));
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::filesystem::path collection =
+      std::filesystem::path(CMAPS_SHARED_DATA_DIR) / "faust5k";
+  int num_shapes = 20;
+  std::string class_prefix;
+  bool matcher = false;
+  cmaps::BuildOptions options;
+  options.preprocess.num_samples = 512;
+  cmaps::SyntheticMapsOptions synthetic;
+  synthetic.pairs.degree = 6;
+  synthetic.corruption.wrong_fraction = 0.2;
+  synthetic.corruption.wrong_patch_rings = 4;
+  for (int a = 1; a + 1 < argc; a += 2) {
+    const absl::string_view flag = argv[a], value = argv[a + 1];
+    bool ok = true;
+    if (flag == "--collection") {
+      collection = std::string(value);
+    } else if (flag == "--shapes") {
+      ok = absl::SimpleAtoi(value, &num_shapes) && num_shapes >= 2;
+    } else if (flag == "--class") {
+      class_prefix = std::string(value);
+    } else if (flag == "--samples") {
+      ok = absl::SimpleAtoi(value, &options.preprocess.num_samples);
+    } else if (flag == "--initial") {
+      ok = value == "matcher";
+      matcher = true;
+    } else if (flag == "--wrong") {
+      ok = absl::SimpleAtod(value, &synthetic.corruption.wrong_fraction);
+    } else if (flag == "--patch") {
+      ok = absl::SimpleAtoi(value, &synthetic.corruption.wrong_patch_rings);
+    } else if (flag == "--pairs") {
+      synthetic.pairs.degree = 0;
+      if (value != "all") {
+        ok = absl::StartsWith(value, "knn:") &&
+             absl::SimpleAtoi(value.substr(4), &synthetic.pairs.degree);
+      }
+    } else if (flag == "--seed") {
+      uint64_t seed = 0;
+      ok = absl::SimpleAtoi(value, &seed);
+      synthetic.pairs.seed = synthetic.corruption.seed = seed;
+    } else if (flag == "--max-bases") {
+      ok = absl::SimpleAtoi(value, &options.maps.max_bases);
+    } else if (flag == "--iterations") {
+      ok = absl::SimpleAtoi(value, &options.maps.diffusion.sharpening.max_iterations);
+    } else if (flag == "--row-cap") {
+      ok = absl::SimpleAtoi(value, &options.maps.diffusion.max_row_nonzeros);
+    } else {
+      ok = false;
+    }
+    if (!ok) {
+      std::fprintf(stderr, "collection_bench: bad flag %s %s\n", argv[a], argv[a + 1]);
+      return 2;
+    }
+  }
+  std::error_code error;
+  if (!std::filesystem::is_directory(collection, error)) {
+    std::printf("collection_bench: %s is absent, nothing to measure\n",
+                collection.string().c_str());
+    return 0;
+  }
+
+  std::vector<std::filesystem::path> all;
+  for (const auto& entry : std::filesystem::directory_iterator(collection, error)) {
+    if (entry.is_regular_file() && HasMeshExtension(entry.path())) all.push_back(entry.path());
+  }
+  std::sort(all.begin(), all.end());
+  std::vector<std::filesystem::path> files;
+  if (!class_prefix.empty()) {
+    for (const auto& path : all) {
+      if (InClass(path.stem().string(), class_prefix)) files.push_back(path);
+    }
+  } else if (static_cast<int>(all.size()) >= num_shapes) {
+    for (int i = 0; i < num_shapes; ++i) files.push_back(all[i * (all.size() / num_shapes)]);
+  }
+  if (files.size() < 2) {
+    return Fail(absl::InvalidArgumentError("fewer than 2 meshes selected"));
+  }
+  for (const auto& path : files) synthetic.shapes.push_back(path.stem().string());
+
+  const std::filesystem::path csv =
+      std::filesystem::temp_directory_path() /
+      ("collection_bench_" + std::to_string(::getpid()) + ".csv");
+  if (!matcher) {
+    absl::StatusOr<cmaps::SyntheticMaps> initial =
+        cmaps::MakeSyntheticInitialMaps(collection, synthetic);
+    if (!initial.ok()) return Fail(initial.status());
+    if (absl::Status s = cmaps::WriteInitialMapsCsv(initial->maps, initial->shape_names, csv);
+        !s.ok()) {
+      return Fail(s);
+    }
+    std::printf("initial maps from the ground truth: %s\n",
+                initial->summary.BriefReport().c_str());
+    options.initial_maps_csv = csv;
+  }
+
+  StageLog progress;
+  cmaps::BuildSummary summary;
+  absl::StatusOr<cmaps::BuiltCollection> built =
+      cmaps::BuildCollection(files, options, progress, &summary);
+  std::filesystem::remove(csv, error);
+  if (!built.ok()) return Fail(built.status());
+
+  std::vector<cmaps::ShapeGroundTruth> truth;
+  for (size_t i = 0; i < files.size(); ++i) {
+    absl::StatusOr<cmaps::ShapeGroundTruth> gt = cmaps::ReadTemplateGroundTruth(
+        collection, built->shapes[i].name, built->shapes[i].mesh.num_vertices());
+    if (!gt.ok()) return Fail(gt.status());
+    truth.push_back(*std::move(gt));
+  }
+  absl::StatusOr<cmaps::CollectionAccuracy> accuracy =
+      cmaps::EvaluateCollection(*built, truth);
+  if (!accuracy.ok()) return Fail(accuracy.status());
+
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
+  std::printf("\n%s\n%s\n", summary.BriefReport().c_str(),
+              summary.maps.BriefReport().c_str());
+  double sync = 0.0;
+  std::printf("\nstage seconds:");
+  for (const auto& [stage, seconds] : summary.stage_seconds) {
+    std::printf(" %s %.2f", stage.c_str(), seconds);
+    if (stage == "soft_maps" || stage == "joint_maps" || stage == "network" ||
+        stage == "index") {
+      sync += seconds;
+    }
+  }
+  std::printf("\nsynchronisation (soft_maps + joint_maps + network + index): %.2f s\n",
+              sync);
+  std::printf("peak resident memory: %.0f MB\n", usage.ru_maxrss / 1024.0);
+  std::printf("\n%s\n", accuracy->Report(built->shapes).c_str());
+  return 0;
+}
