@@ -6,7 +6,8 @@
 //
 //   collection_bench [--collection DIR] [--shapes N | --class PREFIX] [--samples M]
 //       [--initial matcher | --wrong F] [--pairs knn:K|all] [--patch R] [--seed S]
-//       [--max-bases B] [--iterations I] [--row-cap R]
+//       [--max-bases B] [--iterations I] [--exponent P] [--row-cap R]
+//       [--joint-iterations J]
 //
 // Shapes: every (count / N)-th mesh of the folder in name order (FAUST-20 is
 // `--shapes 20` on faust5k), or every mesh whose name starts with PREFIX followed by
@@ -16,8 +17,10 @@
 // through the CSV importer like a user's maps; or computed from the meshes alone by
 // the built-in matcher (`--initial matcher`). Defaults: faust5k, 20 shapes, M = 512,
 // 20% wrong, knn:6, patches of 4 rings, seed 1. Exits 0 with a message when the data
-// is absent. --iterations and --row-cap override the diffusion's sharpening
-// iterations and its cap on entries per row (sync/diffusion.h), for experiments.
+// is absent. --iterations, --exponent and --row-cap override the diffusion's
+// sharpening steps and climb exponent and its cap on entries per row
+// (sync/diffusion.h, sync/sharpening.h), --joint-iterations the joint optimisation's
+// climbing iterations (sync/joint_optimization.h), for experiments.
 #include <sys/resource.h>
 #include <unistd.h>
 
@@ -123,6 +126,10 @@ int main(int argc, char** argv) {
       ok = absl::SimpleAtoi(value, &options.maps.max_bases);
     } else if (flag == "--iterations") {
       ok = absl::SimpleAtoi(value, &options.maps.diffusion.sharpening.max_iterations);
+    } else if (flag == "--joint-iterations") {
+      ok = absl::SimpleAtoi(value, &options.maps.joint.max_iterations);
+    } else if (flag == "--exponent") {
+      ok = absl::SimpleAtod(value, &options.maps.diffusion.sharpening.climb_exponent);
     } else if (flag == "--row-cap") {
       ok = absl::SimpleAtoi(value, &options.maps.diffusion.max_row_nonzeros);
     } else {

@@ -83,7 +83,7 @@ int main(int argc, char** argv) {
   std::filesystem::path collection =
       std::filesystem::path(CMAPS_SHARED_DATA_DIR) / "faust5k";
   int num_shapes = 10, samples = 256, base = 0, iterations = -1, row_cap = -1;
-  double active_threshold = -1.0, exponent = 1.0;
+  double active_threshold = -1.0, exponent = -1.0;
   cmaps::SyntheticMapsOptions synthetic;
   synthetic.pairs.degree = 4;
   synthetic.corruption.wrong_fraction = 0.3;
@@ -224,7 +224,7 @@ int main(int argc, char** argv) {
     options.sharpen_after = variant != "none";
     if (iterations >= 0) options.sharpening.max_iterations = iterations;
     if (row_cap >= 0) options.max_row_nonzeros = row_cap;
-    options.sharpening.climb_exponent = exponent;
+    if (exponent >= 0) options.sharpening.climb_exponent = exponent;
     if (active_threshold >= 0) options.sharpening.active_threshold = active_threshold;
     absl::StatusOr<cmaps::DiffusionResult> result =
         cmaps::DiffuseFromBase(graph, shapes, base, options);

@@ -26,7 +26,7 @@ Builds the consistent-map network of a shape collection and writes it to FILE.
   --samples N            samples per shape, M (default 512)
   --metric geodesic|euclidean
                          geodesic for organic shapes (default), euclidean for man-made
-  --max-bases N          at most N base shapes (default 8)
+  --max-bases N          at most N base shapes (default 3)
   --skip-invalid         leave malformed shapes out and list them, instead of failing
   --summary FILE         write a JSON summary: stage_seconds, base_shapes, quality
   --quiet                no progress display on stderr
@@ -50,7 +50,7 @@ absl::Status ReadOptions(const ParsedFlags& flags, BuildOptions* options) {
   const absl::StatusOr<int> samples = flags.GetInt("samples", 512, 2, 8192);
   if (!samples.ok()) return samples.status();
   options->preprocess.num_samples = *samples;
-  const absl::StatusOr<int> max_bases = flags.GetInt("max-bases", 8, 1, 1000);
+  const absl::StatusOr<int> max_bases = flags.GetInt("max-bases", ConsistentMapsOptions().max_bases, 1, 1000);
   if (!max_bases.ok()) return max_bases.status();
   options->maps.max_bases = *max_bases;
   const std::string metric = flags.Get("metric").value_or("geodesic");

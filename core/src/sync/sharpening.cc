@@ -471,8 +471,15 @@ SoftMap Sharpen(const SoftMap& soft_map, const SharpeningContext& context,
     const std::vector<double>* step_gradient = &gradient;
     if (exponent != 1.0) {
       powered.resize(gradient.size());
-      for (size_t i = 0; i < gradient.size(); ++i) {
-        powered[i] = std::pow(gradient[i], exponent);
+      if (exponent == 4.0) {  // the default: two squarings instead of a pow call each
+        for (size_t i = 0; i < gradient.size(); ++i) {
+          const double square = gradient[i] * gradient[i];
+          powered[i] = square * square;
+        }
+      } else {
+        for (size_t i = 0; i < gradient.size(); ++i) {
+          powered[i] = std::pow(gradient[i], exponent);
+        }
       }
       step_gradient = &powered;
     }

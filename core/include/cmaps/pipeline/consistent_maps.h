@@ -38,7 +38,15 @@ struct ConsistentMapsOptions {
   JointOptimizationOptions joint;
   NetworkOptions network;
   QualityOptions quality;
-  int max_bases = 8;                   // hard cap on |B|
+  // Hard cap on |B|. The 1% rule alone rarely stops early on real collections: on
+  // FAUST-20 (M = 512, 20% wrong ground-truth maps, bench/collection_bench) each base
+  // still improved both means by 1.6-10%, and 1 / 2 / 4 / 8 bases gave a mean error
+  // of 0.0394 / 0.0374 / 0.0359 / 0.0345 in 2.9 / 6.0 / 11.5 / 27.6 s: every doubling
+  // buys about 4% at twice the cost. 3 is the median the paper's Table 1 reports for
+  // its 20-shape collections (1-4; 3 for SCAPE's 71 shapes), and keeps the build of
+  // 20 shapes under 10 s and of 100 under a minute; raise it for large, diverse
+  // collections (the paper used 7 and 9 for 86 and 111 man-made shapes).
+  int max_bases = 3;
   double stop_relative_change = 0.01;  // Sec. 2.3's 1%
   absl::Status Validate() const;
 };

@@ -64,7 +64,11 @@ struct JointOptimizationOptions {
   double delta = 0.05;                   // candidate threshold on C (eq 8), in [0, 1)
   double alignment_radius_sigmas = 2.0;  // r = this * sigma, for alpha, W^nb, identity
   int neighbors = 6;                     // k of the base's kNN graph A_b (eq 11)
-  int max_iterations = 50;               // climbing iterations on the relaxation
+  // Climbing iterations on the relaxation. The rounding and ICM that follow do most of
+  // the work: on FAUST-20 (bench/collection_bench, 4 bases) 15 iterations instead of
+  // 50 changed the final mean error from 0.0359 to 0.0362 and cut this stage from
+  // 1.65 s to 0.63 s.
+  int max_iterations = 20;
   double relative_tolerance = 1e-5;      // stop climbing when F grows by less than this
                                          // fraction of itself in one iteration
   int fallback_candidates = 3;           // kept for a row with no entry above delta
