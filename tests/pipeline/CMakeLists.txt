@@ -1,2 +1,3 @@
 cmaps_cc_test(NAME pipeline_shape_files_test SRCS shape_files_test.cc DEPS cmaps::pipeline)
 cmaps_cc_test(NAME pipeline_build_pipeline_test SRCS build_pipeline_test.cc DEPS cmaps::pipeline)
+cmaps_cc_test(NAME pipeline_dense_maps_test SRCS dense_maps_test.cc DEPS cmaps::pipeline cmaps::collection)

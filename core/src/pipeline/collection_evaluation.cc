@@ -1,7 +1,12 @@
+// Accuracy of a built collection against ground truth (see collection_evaluation.h).
 #include "cmaps/pipeline/collection_evaluation.h"
 
+#include <algorithm>
+#include <atomic>
 #include <limits>
+#include <utility>
 
+#include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
 #include "cmaps/base/status_macros.h"
 #include "cmaps/eval/map_evaluation.h"
@@ -71,7 +76,128 @@ PointMap Compose(const PointMap& first, const PointMap& second) {
   return composed;
 }
 
+// The dense row for one target j: every source's dense phi_ij read at the template
+// points, errors from geodesic fields solved at the ground-truth vertices of j (see the
+// header: one solve per distinct ground-truth vertex, shared by every source).
+absl::Status AddDenseMapsInto(const BuiltCollection& collection,
+                              std::span<const ShapeGroundTruth> ground_truth,
+                              const CollectionSpectra& spectra, int j,
+                              const CollectionEvaluationOptions& options,
+                              ProgressSink& progress, Accumulators* into) {
+  const std::vector<Shape>& shapes = collection.shapes;
+  const int n = static_cast<int>(shapes.size());
+  const Shape& target = shapes[j];
+  const ShapeGroundTruth& target_gt = ground_truth[j];
+  const int k_points = target_gt.num_template_points();
+  const int nt = target.mesh.num_vertices();
+  const auto check = [&](const std::vector<int>& ids, int num_vertices, int shape) {
+    if (static_cast<int>(ids.size()) != k_points) {
+      return absl::InvalidArgumentError(
+          absl::StrCat("ground truth of ", shapes[shape].name, " has ", ids.size(),
+                       " template points, expected ", k_points));
+    }
+    for (const int v : ids) {
+      if (v < 0 || v >= num_vertices) {
+        return absl::InvalidArgumentError(absl::StrCat(
+            "ground truth of ", shapes[shape].name, ": vertex ", v, " out of range"));
+      }
+    }
+    return absl::OkStatus();
+  };
+  CMAPS_RETURN_IF_ERROR(check(target_gt.template_to_vertex, nt, j));
+  const bool mirrored = target_gt.template_to_vertex_mirrored.has_value();
+  if (mirrored)
+    CMAPS_RETURN_IF_ERROR(check(*target_gt.template_to_vertex_mirrored, nt, j));
+
+  std::vector<std::pair<int, int>> pairs;
+  for (int i = 0; i < n; ++i) {
+    if (i == j) continue;
+    CMAPS_RETURN_IF_ERROR(
+        check(ground_truth[i].template_to_vertex, shapes[i].mesh.num_vertices(), i));
+    pairs.emplace_back(i, j);
+  }
+  // images[p][k]: the dense image of source p's template point k.
+  std::vector<std::vector<int>> images(pairs.size());
+  CMAPS_RETURN_IF_ERROR(
+      ForEachDenseNetworkMap(collection, spectra, pairs, options.dense, progress,
+                             [&](int p, const std::vector<int>& map) {
+                               const std::vector<int>& source_points =
+                                   ground_truth[pairs[p].first].template_to_vertex;
+                               images[p].resize(k_points);
+                               for (int k = 0; k < k_points; ++k)
+                                 images[p][k] = map[source_points[k]];
+                               return absl::OkStatus();
+                             }));
+
+  // Template points grouped by their ground-truth vertex (plain) and mirror vertex.
+  std::vector<int> field_of_vertex(nt, -1);
+  std::vector<int> field_vertices;
+  const auto field = [&](int v) {
+    if (field_of_vertex[v] < 0) {
+      field_of_vertex[v] = static_cast<int>(field_vertices.size());
+      field_vertices.push_back(v);
+    }
+    return field_of_vertex[v];
+  };
+  std::vector<std::vector<int>> plain_points,
+      mirror_points;  // per field: template points
+  const auto add_point = [&](std::vector<std::vector<int>>& lists, int f, int k) {
+    if (f >= static_cast<int>(lists.size())) lists.resize(f + 1);
+    lists[f].push_back(k);
+  };
+  for (int k = 0; k < k_points; ++k) {
+    add_point(plain_points, field(target_gt.template_to_vertex[k]), k);
+    if (mirrored)
+      add_point(mirror_points, field((*target_gt.template_to_vertex_mirrored)[k]), k);
+  }
+  const int num_fields = static_cast<int>(field_vertices.size());
+  plain_points.resize(num_fields);
+  mirror_points.resize(num_fields);
+
+  CMAPS_ASSIGN_OR_RETURN(const GeodesicDistance geodesics,
+                         GeodesicDistance::Create(target.mesh));
+  const double inf = std::numeric_limits<double>::infinity();
+  std::vector<std::vector<double>> plain(pairs.size(),
+                                         std::vector<double>(k_points, inf));
+  std::vector<std::vector<double>> mirror(mirrored ? pairs.size() : 0,
+                                          std::vector<double>(k_points, inf));
+  std::atomic<bool> cancelled{false};
+#pragma omp parallel for schedule(dynamic, 16) num_threads(options.dense.num_threads)
+  for (int f = 0; f < num_fields; ++f) {
+    if (cancelled.load() || progress.Cancelled()) {
+      cancelled.store(true);
+      continue;
+    }
+    const int v = field_vertices[f];
+    const Eigen::VectorXd d = geodesics.DistancesFrom(std::span<const int>(&v, 1));
+    // Each template point belongs to exactly one plain and one mirror field: no two
+    // threads write the same entry.
+    for (size_t p = 0; p < pairs.size(); ++p) {
+      for (const int k : plain_points[f]) plain[p][k] = d[images[p][k]] / target.scale;
+      if (mirrored) {
+        for (const int k : mirror_points[f])
+          mirror[p][k] = d[images[p][k]] / target.scale;
+      }
+    }
+  }
+  if (cancelled.load()) return absl::CancelledError("dense evaluation cancelled");
+  for (size_t p = 0; p < pairs.size(); ++p) {
+    into->plain.Add(plain[p]);
+    if (mirrored) {
+      for (int k = 0; k < k_points; ++k)
+        mirror[p][k] = std::min(mirror[p][k], plain[p][k]);
+      into->symmetric.Add(mirror[p]);
+    }
+    ++into->pairs;
+  }
+  return absl::OkStatus();
+}
+
 }  // namespace
+
+absl::Status CollectionEvaluationOptions::Validate() const {
+  return dense_vertex_maps ? dense.Validate() : absl::OkStatus();
+}
 
 std::string CollectionAccuracy::Report(std::span<const Shape> shapes) const {
   std::string report = absl::StrFormat("%-34s %6s %8s %8s %8s %8s %9s\n", "maps", "pairs",
@@ -89,11 +215,14 @@ std::string CollectionAccuracy::Report(std::span<const Shape> shapes) const {
           : std::string("composition through one base"),
       composition);
   row("consistent maps (network)", consistent);
+  row("consistent maps, dense vertices", consistent_dense);
   return report;
 }
 
 absl::StatusOr<CollectionAccuracy> EvaluateCollection(
-    const BuiltCollection& collection, std::span<const ShapeGroundTruth> ground_truth) {
+    const BuiltCollection& collection, std::span<const ShapeGroundTruth> ground_truth,
+    const CollectionEvaluationOptions& options, ProgressSink* progress) {
+  CMAPS_RETURN_IF_ERROR(options.Validate());
   const std::vector<Shape>& shapes = collection.shapes;
   const int n = static_cast<int>(shapes.size());
   if (static_cast<int>(ground_truth.size()) != n) {
@@ -141,6 +270,21 @@ absl::StatusOr<CollectionAccuracy> EvaluateCollection(
       accuracy.composition = candidate;
       accuracy.composition_base = maps.base_maps[b].base;
     }
+  }
+  if (options.dense_vertex_maps) {
+    NullProgress null_progress;
+    ProgressSink& sink = progress != nullptr ? *progress : null_progress;
+    std::vector<int> all(n);
+    for (int s = 0; s < n; ++s) all[s] = s;
+    CMAPS_ASSIGN_OR_RETURN(
+        const CollectionSpectra spectra,
+        ComputeCollectionSpectra(collection, all, options.dense, sink));
+    Accumulators dense;
+    for (int j = 0; j < n; ++j) {
+      CMAPS_RETURN_IF_ERROR(
+          AddDenseMapsInto(collection, ground_truth, spectra, j, options, sink, &dense));
+    }
+    accuracy.consistent_dense = dense.Result();
   }
   return accuracy;
 }

@@ -10,6 +10,15 @@
 //   composition  the simple alternative: X_bj o Y_ib through a single base b, for the
 //                base whose composed maps score best (an optimistic choice, made with
 //                the ground truth), every ordered pair
+// and, on request (CollectionEvaluationOptions::dense_vertex_maps), a fourth:
+//   consistent dense  phi_ij made dense on every vertex (pipeline/dense_maps.h) and
+//                evaluated at every template point's own vertex, no snapping
+//
+// The dense row's geodesic fields are solved from the ground-truth vertices b = gt_j[k]
+// (and their mirrors) rather than from the images T(a), so a target costs one solve per
+// distinct ground-truth vertex (K, shared by every source) instead of one per distinct
+// image (up to #V_j per source); fast-marching distances are symmetric up to the
+// discretisation (well under 1% at 5k vertices, shape/geodesic_distance.h).
 #ifndef CMAPS_PIPELINE_COLLECTION_EVALUATION_H_
 #define CMAPS_PIPELINE_COLLECTION_EVALUATION_H_
 
@@ -21,6 +30,8 @@
 #include "cmaps/eval/error_summary.h"
 #include "cmaps/eval/ground_truth.h"
 #include "cmaps/pipeline/build_pipeline.h"
+#include "cmaps/pipeline/dense_maps.h"
+#include "cmaps/pipeline/progress.h"
 
 namespace cmaps {
 
@@ -34,14 +45,26 @@ struct CollectionAccuracy {
   MapSetAccuracy initial;
   MapSetAccuracy consistent;
   MapSetAccuracy composition;
+  MapSetAccuracy consistent_dense;  // num_pairs 0 unless dense_vertex_maps
   int composition_base = -1;  // shape index of the best single base
   std::string Report(std::span<const Shape> shapes) const;  // a small table
 };
 
+struct CollectionEvaluationOptions {
+  // Also the consistent maps made dense (every shape's spectrum, then one dense map
+  // per ordered pair: about 0.1 s per pair and 0.5 s per shape at 5k vertices, plus K
+  // geodesic solves per shape).
+  bool dense_vertex_maps = false;
+  DenseMapsOptions dense;  // the matcher's spectra, ZoomOut to 100, 2 threads
+  absl::Status Validate() const;
+};
+
 // `ground_truth[i]` belongs to collection.shapes[i]. Needs collection.maps (with its
-// base_maps for the composition; without them `composition` stays empty).
+// base_maps for the composition; without them `composition` stays empty). `progress`
+// (may be null) sees the dense stages ("spectra", "dense maps") and may cancel them.
 absl::StatusOr<CollectionAccuracy> EvaluateCollection(
-    const BuiltCollection& collection, std::span<const ShapeGroundTruth> ground_truth);
+    const BuiltCollection& collection, std::span<const ShapeGroundTruth> ground_truth,
+    const CollectionEvaluationOptions& options = {}, ProgressSink* progress = nullptr);
 
 }  // namespace cmaps
 
