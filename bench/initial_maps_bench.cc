@@ -3,9 +3,12 @@
 // (a sample map is evaluated on vertices by snapping each source vertex to its nearest
 // sample; images are target samples). Prints figures; asserts nothing.
 //
-//   initial_maps_bench [faust5k|tosca5k] [count] [stride] [num_samples]
+//   initial_maps_bench [faust5k|tosca5k|DIR] [count] [stride] [num_samples]
 // faust5k: tr_reg_000, 005, ... (count shapes, every stride-th). tosca5k: classes cat,
-// dog, horse, michael (count shapes per class at most). Skips cleanly without data.
+// dog, horse, michael (count shapes per class at most). DIR: every .off mesh of a folder
+// with corres/ ground truth (e.g. the default collection written by `cmaps demo`).
+// Prints which maps are flipped (closer to the mirrored ground truth), source by
+// target. Skips cleanly without data.
 #include <omp.h>
 
 #include <algorithm>
@@ -66,13 +69,21 @@ absl::StatusOr<BenchShape> Prepare(TriangleMesh mesh, int num_samples) {
 }
 
 int Run(const std::string& dataset, int count, int stride, int num_samples) {
-  const fs::path root = fs::path(CMAPS_SHARED_DATA_DIR) / dataset;
+  const bool folder = dataset != "faust5k" && dataset != "tosca5k";
+  const fs::path root = folder ? fs::path(dataset) : fs::path(CMAPS_SHARED_DATA_DIR) / dataset;
   if (!fs::exists(root)) {
     std::printf("SKIP: %s not found (../shared/data is absent)\n", root.c_str());
     return 0;
   }
   std::vector<std::vector<std::string>> collections;
-  if (dataset == "faust5k") {
+  if (folder) {  // every .off mesh of the folder (with corres/ ground truth)
+    std::vector<std::string> names;
+    for (const auto& entry : fs::directory_iterator(root)) {
+      if (entry.path().extension() == ".off") names.push_back(entry.path().stem().string());
+    }
+    std::sort(names.begin(), names.end());
+    collections.push_back(names);
+  } else if (dataset == "faust5k") {
     std::vector<std::string> names;
     for (int i = 0; i < count; ++i) names.push_back(absl::StrFormat("tr_reg_%03d", i * stride));
     collections.push_back(names);
@@ -126,6 +137,7 @@ int Run(const std::string& dataset, int count, int stride, int num_samples) {
 
     ErrorAccumulator plain, sym;
     int flipped = 0;
+    std::vector<std::string> flip_rows(bench.size(), std::string(bench.size(), '.'));
     for (const InitialMap& map : graph->maps()) {
       const BenchShape& s = bench[map.source];
       const BenchShape& t = bench[map.target];
@@ -157,13 +169,19 @@ int Run(const std::string& dataset, int count, int stride, int num_samples) {
             SummarizeErrors(mirror_errors->errors).mean <
                 SummarizeErrors(errors->errors).mean) {
           ++flipped;
+          flip_rows[map.source][map.target] = 'F';
         }
       }
     }
     std::printf("plain:     %s\n", plain.Summary().BriefReport().c_str());
     std::printf("sym-tol.:  %s\n", sym.Summary().BriefReport().c_str());
-    std::printf("flipped maps: %d of %zu (%.1f%%)\n\n", flipped, graph->maps().size(),
+    std::printf("flipped maps: %d of %zu (%.1f%%)\n", flipped, graph->maps().size(),
                 100.0 * flipped / std::max<size_t>(1, graph->maps().size()));
+    // Row = source, column = target; F: the map is closer to the mirrored truth.
+    for (size_t i = 0; i < bench.size(); ++i) {
+      std::printf("  %-12s %s\n", names[i].c_str(), flip_rows[i].c_str());
+    }
+    std::printf("\n");
     all_plain.Merge(plain);
     all_sym.Merge(sym);
   }
@@ -182,8 +200,8 @@ int main(int argc, char** argv) {
   const int count = argc > 2 ? std::atoi(argv[2]) : 20;
   const int stride = argc > 3 ? std::atoi(argv[3]) : 5;
   const int samples = argc > 4 ? std::atoi(argv[4]) : 512;
-  if (dataset != "faust5k" && dataset != "tosca5k") {
-    std::printf("usage: initial_maps_bench [faust5k|tosca5k] [count] [stride] [samples]\n");
+  if (dataset != "faust5k" && dataset != "tosca5k" && !std::filesystem::is_directory(dataset)) {
+    std::printf("usage: initial_maps_bench [faust5k|tosca5k|DIR] [count] [stride] [samples]\n");
     return 2;
   }
   return cmaps::Run(dataset, count, stride, samples);

@@ -48,6 +48,11 @@ Figure::Figure(BodyPlan plan) : plan_(plan) {
                 LimbKind::kArmOrLeg);  // arms
     AddLimbPair(V(0.42, -0.91, 0), 0.42, V(0.1, -1, 0), 0.95, 0.09, false,
                 LimbKind::kArmOrLeg);  // legs
+    // Belly: 40 degrees of support around the front of the torso, more than 50
+    // degrees from every limb disk, so the limbs' blends never see it.
+    bump_center_ = V(0, 0.15, 1).normalized();
+    bump_radius_ = 0.7;
+    bump_height_ = 0.10;
   } else {
     // Four legs down (-y), head forward (+z), tail back. Body 1.2 long.
     axes_ = V(0.25, 0.25, 0.60);
@@ -172,9 +177,17 @@ void Figure::FinishLimb(Limb& limb) {
   limb.bend_start = max_axial + 0.02;
 }
 
+Eigen::Vector3d Figure::BodyBump(const Eigen::Vector3d& u) const {
+  if (!(bump_radius_ > 0.0)) return Eigen::Vector3d::Zero();
+  const double alpha = std::acos(std::clamp(u.dot(bump_center_), -1.0, 1.0));
+  // 1 at the centre, 0 with zero slope at the rim of the support.
+  const double profile = 1.0 - SmoothStep(alpha / bump_radius_);
+  return Eigen::Vector3d(0.0, 0.0, bump_height_ * profile);
+}
+
 FigurePoint Figure::Evaluate(const Eigen::Vector3d& u) const {
   FigurePoint point;
-  point.position = axes_.cwiseProduct(u);
+  point.position = axes_.cwiseProduct(u) + BodyBump(u);
   for (int l = 0; l < static_cast<int>(limbs_.size()); ++l) {
     const Limb& limb = limbs_[l];
     const double cos_alpha = u.dot(limb.center);

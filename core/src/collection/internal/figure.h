@@ -6,7 +6,12 @@
 // radial, angle about its axis), and the tube starts exactly on the rim, so a limb
 // leaving the body at a slant does not fold the surface. The figure is left-right
 // symmetric: Position(P u) = P Position(u) with P = diag(-1, 1, 1), the parameter-space
-// reflection that defines the mirrored ground truth.
+// reflection that defines the mirrored ground truth. The humanoid also carries a belly
+// (a smooth bump on the front of the torso, on the midline and away from every limb
+// disk): without it the rest shape is symmetric in z as well, hence under the half
+// turn about the vertical axis, an orientation-preserving isometry that no intrinsic or
+// orientation-aware matcher can tell from the identity (the demo's maps then came out
+// left-right "flipped" at random, 50% of them).
 #ifndef CMAPS_COLLECTION_INTERNAL_FIGURE_H_
 #define CMAPS_COLLECTION_INTERNAL_FIGURE_H_
 
@@ -67,8 +72,14 @@ class Figure {
                    bool on_midline, LimbKind kind);
   void FinishLimb(Limb& limb);
 
+  // Displacement of the body surface at parameter point u (the humanoid's belly).
+  Eigen::Vector3d BodyBump(const Eigen::Vector3d& u) const;
+
   BodyPlan plan_;
   Eigen::Vector3d axes_;
+  Eigen::Vector3d bump_center_ = Eigen::Vector3d::UnitZ();  // unit, on the midline
+  double bump_radius_ = 0.0;  // angle of its support (0: no bump)
+  double bump_height_ = 0.0;  // along +z at the centre
   std::vector<Limb> limbs_;
 };
 
