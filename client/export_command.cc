@@ -9,9 +9,11 @@
 #include "absl/strings/strip.h"
 #include "cmaps/base/status_macros.h"
 #include "cmaps/pipeline/build_pipeline.h"
+#include "cmaps/pipeline/dense_maps.h"
 #include "cmaps/store/snapshot_file.h"
 #include "command_line.h"
 #include "commands.h"
+#include "stderr_progress.h"
 
 namespace cmaps::cli {
 
@@ -25,11 +27,19 @@ pairs listed in --pairs (one "source,target" pair of shape names per line).
 
   --level samples    one row per sample of the source: the sample's vertex and the
                      vertex of its image sample phi_ij(s) (eq 15)
-  --level vertices   one row per vertex of the source. For now a vertex takes the image
-                     of its nearest sample (its geodesic Voronoi cell), so images are
-                     sample vertices; dense vertex-to-vertex maps come later.
-  --initial          the initial maps of the model graph instead (samples level; only
-                     the pairs with an initial map, only their mapped samples)
+  --level vertices   one row per vertex of the source, every vertex: phi_ij made dense.
+                     A functional map is fitted to the sample correspondences
+                     s -> phi_ij(s), refined by ZoomOut, and each vertex takes its
+                     nearest target vertex in the spectral embedding (images are any
+                     vertices, not only samples). Vertices off the main component take
+                     the image of their nearest sample. Cost: one spectrum per shape
+                     involved, then one ZoomOut per pair; the 132 pairs of the
+                     12-shape default collection (1.5k-5k vertices) took 2 s of spectra
+                     and 27 s of maps on 2 busy cores, 134 MB peak (samples: 0.5 s).
+                     Progress on stderr.
+  --initial          the initial maps of the model graph instead (always samples level,
+                     whatever --level says; only the pairs with an initial map, only
+                     their mapped samples)
   --out CSV          written to CSV.tmp-<pid> and renamed, so readers never see half
 )";
 
@@ -95,43 +105,68 @@ absl::Status Export(const ParsedFlags& flags) {
     }
   }
 
+  // Dense maps: the spectra first (the slow part), before any file is opened.
+  const bool dense = level == "vertices" && !initial;
+  StderrProgress progress;
+  DenseMapsOptions dense_options;
+  CollectionSpectra spectra;
+  if (dense) {
+    std::vector<std::pair<int, int>> off_diagonal;
+    for (const auto& pair : pairs) {
+      if (pair.first != pair.second) off_diagonal.push_back(pair);
+    }
+    CMAPS_ASSIGN_OR_RETURN(
+        spectra, ComputeCollectionSpectra(collection, ShapesOfPairs(off_diagonal),
+                                          dense_options, progress));
+  }
+
   const std::string out_path = *flags.Get("out");
   const std::string temp = absl::StrCat(out_path, ".tmp-", ::getpid());
   std::FILE* out = std::fopen(temp.c_str(), "w");
   if (out == nullptr) return absl::UnavailableError(absl::StrCat("cannot write ", out_path));
   std::fputs("source_shape,target_shape,source_vertex,target_vertex\n", out);
   int64_t rows = 0;
-  for (const auto& [i, j] : pairs) {
-    const Shape& source = collection.shapes[i];
-    const Shape& target = collection.shapes[j];
-    PointMap map;
-    if (initial) {
-      const InitialMap* found = collection.initial->Find(i, j);
-      if (found == nullptr) continue;  // a listed pair without an initial map
-      map = found->map;
-    } else if (i == j) {
-      map.resize(source.num_samples());
-      for (int s = 0; s < source.num_samples(); ++s) map[s] = s;
-    } else {
-      absl::StatusOr<PointMap> computed = collection.maps->network.MapSamples(i, j);
-      if (!computed.ok()) {
-        std::fclose(out);
-        std::remove(temp.c_str());
-        return computed.status();
+  const auto fail = [&](absl::Status status) {
+    std::fclose(out);
+    std::remove(temp.c_str());
+    return status;
+  };
+  if (dense) {
+    const absl::Status status = ForEachDenseNetworkMap(
+        collection, spectra, pairs, dense_options, progress,
+        [&](int p, const std::vector<int>& map) {
+          const Shape& source = collection.shapes[pairs[p].first];
+          const Shape& target = collection.shapes[pairs[p].second];
+          for (size_t v = 0; v < map.size(); ++v) {
+            std::fprintf(out, "%s,%s,%zu,%d\n", source.name.c_str(), target.name.c_str(),
+                         v, map[v]);
+          }
+          rows += static_cast<int64_t>(map.size());
+          return absl::OkStatus();
+        });
+    if (!status.ok()) return fail(status);
+  } else {
+    for (const auto& [i, j] : pairs) {
+      const Shape& source = collection.shapes[i];
+      const Shape& target = collection.shapes[j];
+      PointMap map;
+      if (initial) {
+        const InitialMap* found = collection.initial->Find(i, j);
+        if (found == nullptr) continue;  // a listed pair without an initial map
+        map = found->map;
+      } else if (i == j) {
+        map.resize(source.num_samples());
+        for (int s = 0; s < source.num_samples(); ++s) map[s] = s;
+      } else {
+        absl::StatusOr<PointMap> computed = collection.maps->network.MapSamples(i, j);
+        if (!computed.ok()) return fail(computed.status());
+        map = *std::move(computed);
       }
-      map = *std::move(computed);
-    }
-    const auto write_row = [&](int source_vertex, int image_sample) {
-      if (image_sample == kUnmapped) return;
-      std::fprintf(out, "%s,%s,%d,%d\n", source.name.c_str(), target.name.c_str(),
-                   source_vertex, target.samples[image_sample]);
-      ++rows;
-    };
-    if (level == "samples" || initial) {
-      for (int s = 0; s < source.num_samples(); ++s) write_row(source.samples[s], map[s]);
-    } else {
-      for (int v = 0; v < source.mesh.num_vertices(); ++v) {
-        write_row(v, map[source.vertex_to_sample[v]]);
+      for (int s = 0; s < source.num_samples(); ++s) {
+        if (map[s] == kUnmapped) continue;
+        std::fprintf(out, "%s,%s,%d,%d\n", source.name.c_str(), target.name.c_str(),
+                     source.samples[s], target.samples[map[s]]);
+        ++rows;
       }
     }
   }

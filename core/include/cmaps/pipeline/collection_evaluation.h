@@ -51,9 +51,10 @@ struct CollectionAccuracy {
 };
 
 struct CollectionEvaluationOptions {
-  // Also the consistent maps made dense (every shape's spectrum, then one dense map
-  // per ordered pair: about 0.1 s per pair and 0.5 s per shape at 5k vertices, plus K
-  // geodesic solves per shape).
+  // Also the consistent maps made dense (every shape's spectrum, one dense map per
+  // ordered pair, K geodesic solves per shape). The 12-shape default collection (M =
+  // 512, K = 1000, 1.5k-5k vertices): 52 s on 2 busy cores, against a few seconds for
+  // the sample rows; mean error 0.0192 dense against 0.0354 snapped to samples.
   bool dense_vertex_maps = false;
   DenseMapsOptions dense;  // the matcher's spectra, ZoomOut to 100, 2 threads
   absl::Status Validate() const;

@@ -15,11 +15,12 @@
 // BuildOptions::initial.spectrum), so the basis is the one the initial maps used. The
 // snapshot does not hold spectra: they are recomputed, once per shape involved.
 //
-// Cost, measured on the default collection (~1.5k-5k vertices, M = 512, 2 threads):
-// see docs or the export --help; per shape one spectrum (an eigensolve of 100 pairs,
-// ~0.5-1 s at 5k vertices) held in memory (~5 MB at 5k vertices: basis #V x 100
-// doubles, descriptors and operators); per pair one ZoomOut (16 steps on 1000 points)
-// and a nearest-neighbour search of #V_i x #V_j in 100 dimensions.
+// Cost: per shape one spectrum (the eigensolve of 100 pairs dominates) held in memory
+// (basis #V x 100 doubles plus the matcher's small operators, ~3 MB at 3k vertices);
+// per pair ZoomOut (16 refits on 1000 points) and a nearest-neighbour search of
+// #V_i x #V_j in 100 dimensions, ~4 GFlop at 3k vertices. Measured (cmaps export
+// --level vertices, the 12-shape default collection, 1.5k-5k vertices, 2 cores shared
+// with another job): 12 spectra 2.2 s, 132 pairs 27 s, 134 MB peak.
 #ifndef CMAPS_PIPELINE_DENSE_MAPS_H_
 #define CMAPS_PIPELINE_DENSE_MAPS_H_
 
