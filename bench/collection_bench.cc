@@ -6,7 +6,7 @@
 //
 //   collection_bench [--collection DIR] [--shapes N | --class PREFIX] [--samples M]
 //       [--initial matcher | --wrong F] [--pairs knn:K|all] [--patch R] [--seed S]
-//       [--max-bases B] [--iterations I] [--exponent P] [--row-cap R]
+//       [--dense 0|1] [--max-bases B] [--iterations I] [--exponent P] [--row-cap R]
 //       [--joint-iterations J]
 //
 // Shapes: every (count / N)-th mesh of the folder in name order (FAUST-20 is
@@ -16,7 +16,8 @@
 // Fig. 5; maps/synthetic_initial_maps.h) over a seeded K-regular pair graph, passed
 // through the CSV importer like a user's maps; or computed from the meshes alone by
 // the built-in matcher (`--initial matcher`). Defaults: faust5k, 20 shapes, M = 512,
-// 20% wrong, knn:6, patches of 4 rings, seed 1. Exits 0 with a message when the data
+// 20% wrong, knn:6, patches of 4 rings, seed 1. `--dense 1` also evaluates the
+// consistent maps made dense on vertices (pipeline/dense_maps.h), without snapping. Exits 0 with a message when the data
 // is absent. --iterations, --exponent and --row-cap override the diffusion's
 // sharpening steps and climb exponent and its cap on entries per row
 // (sync/diffusion.h, sync/sharpening.h), --joint-iterations the joint optimisation's
@@ -86,6 +87,7 @@ int main(int argc, char** argv) {
   std::filesystem::path collection =
       std::filesystem::path(CMAPS_SHARED_DATA_DIR) / "faust5k";
   int num_shapes = 20;
+  cmaps::CollectionEvaluationOptions evaluation;
   std::string class_prefix;
   bool matcher = false;
   cmaps::BuildOptions options;
@@ -122,6 +124,9 @@ int main(int argc, char** argv) {
       uint64_t seed = 0;
       ok = absl::SimpleAtoi(value, &seed);
       synthetic.pairs.seed = synthetic.corruption.seed = seed;
+    } else if (flag == "--dense") {
+      ok = value == "0" || value == "1";
+      evaluation.dense_vertex_maps = value == "1";
     } else if (flag == "--max-bases") {
       ok = absl::SimpleAtoi(value, &options.maps.max_bases);
     } else if (flag == "--iterations") {
@@ -196,7 +201,7 @@ int main(int argc, char** argv) {
     truth.push_back(*std::move(gt));
   }
   absl::StatusOr<cmaps::CollectionAccuracy> accuracy =
-      cmaps::EvaluateCollection(*built, truth);
+      cmaps::EvaluateCollection(*built, truth, evaluation, &progress);
   if (!accuracy.ok()) return Fail(accuracy.status());
 
   rusage usage{};
