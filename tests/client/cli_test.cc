@@ -3,6 +3,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <set>
 #include <sstream>
 #include <string>
 
@@ -138,6 +139,82 @@ TEST_F(CliTest, ExportWritesEveryOrderedPair) {
                 .exit_status,
             0);
   EXPECT_TRUE(fs::exists(initial));
+}
+
+// Vertex count from an OFF file's header.
+int OffVertexCount(const fs::path& path) {
+  std::ifstream in(path);
+  std::string magic;
+  int vertices = -1;
+  in >> magic >> vertices;
+  return vertices;
+}
+
+TEST_F(CliTest, ExportVerticesGivesEveryVertexADenseImage) {
+  ASSERT_EQ(build_->exit_status, 0) << build_->output;
+  const fs::path pairs = *root_ / "pairs.csv";
+  std::ofstream(pairs) << "figure_00,figure_01\nfigure_00,figure_00\n";
+  const fs::path dense = *root_ / "dense.csv";
+  const fs::path samples = *root_ / "samples.csv";
+  const std::string common = "export --network " + snapshot().string() + " --pairs " +
+                             pairs.string() + " --out ";
+  const CommandResult run = RunCmaps(common + dense.string() + " --level vertices");
+  ASSERT_EQ(run.exit_status, 0) << run.output;
+  EXPECT_THAT(run.output, HasSubstr("spectra"));
+  ASSERT_EQ(RunCmaps(common + samples.string() + " --level samples").exit_status, 0);
+
+  const int source_vertices = OffVertexCount(shapes() / "figure_00.off");
+  const int target_vertices = OffVertexCount(shapes() / "figure_01.off");
+  ASSERT_GT(source_vertices, 0);
+  ASSERT_GT(target_vertices, 0);
+  // Images of the sample-level map: sample vertices of figure_01 only.
+  std::set<int> sample_images;
+  std::ifstream sample_in(samples);
+  std::string line;
+  std::getline(sample_in, line);
+  while (std::getline(sample_in, line)) {
+    if (line.rfind("figure_00,figure_01,", 0) == 0) {
+      sample_images.insert(std::stoi(line.substr(line.rfind(',') + 1)));
+    }
+  }
+  ASSERT_FALSE(sample_images.empty());
+
+  std::ifstream in(dense);
+  std::getline(in, line);
+  EXPECT_EQ(line, "source_shape,target_shape,source_vertex,target_vertex");
+  std::set<int> sources_to_01, sources_to_00;
+  int off_sample_images = 0;
+  while (std::getline(in, line)) {
+    std::stringstream fields(line);
+    std::string source, target, a, b;
+    std::getline(fields, source, ',');
+    std::getline(fields, target, ',');
+    std::getline(fields, a, ',');
+    std::getline(fields, b, ',');
+    const int v = std::stoi(a), w = std::stoi(b);
+    ASSERT_EQ(source, "figure_00");
+    ASSERT_GE(v, 0);
+    ASSERT_LT(v, source_vertices);
+    if (target == "figure_00") {
+      EXPECT_EQ(w, v) << "a shape maps to itself by the identity";
+      sources_to_00.insert(v);
+    } else {
+      ASSERT_EQ(target, "figure_01");
+      ASSERT_GE(w, 0);
+      ASSERT_LT(w, target_vertices);
+      sources_to_01.insert(v);
+      off_sample_images += sample_images.count(w) == 0;
+    }
+  }
+  // One row per source vertex and pair.
+  EXPECT_EQ(static_cast<int>(sources_to_01.size()), source_vertices);
+  EXPECT_EQ(static_cast<int>(sources_to_00.size()), source_vertices);
+  // Dense: most images are not sample vertices (64 samples of ~500 vertices).
+  EXPECT_GT(off_sample_images, source_vertices / 2);
+  for (const auto& entry : fs::directory_iterator(*root_)) {
+    EXPECT_EQ(entry.path().filename().string().find(".tmp-"), std::string::npos)
+        << entry.path();
+  }
 }
 
 TEST_F(CliTest, StatsAndLookup) {
