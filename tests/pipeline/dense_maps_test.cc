@@ -340,5 +340,43 @@ TEST_F(DenseMapsTest, EvaluationDenseRowMatchesTheProtocol) {
             accuracy->consistent_dense.plain.mean);
 }
 
+// The initial maps' dense row: same pairs as M_init, the same method as for phi_ij, and
+// (exact maps) below their snapped error; a pair M_init lacks is NotFound.
+TEST_F(DenseMapsTest, InitialMapsGetTheirOwnDenseRow) {
+  BuiltCollection collection = *collection_;
+  ModelGraph initial(kShapes);
+  const std::vector<int> samples(kShapes, kSamples);
+  for (const auto& [i, j] : {std::pair{1, 2}, std::pair{2, 1}}) {
+    InitialMap map;
+    map.source = i;
+    map.target = j;
+    map.map = ExactSampleMap(*generated_, collection.shapes, i, j);
+    ASSERT_TRUE(initial.AddMap(std::move(map), samples).ok());
+  }
+  collection.initial = std::move(initial);
+  CollectionEvaluationOptions options;
+  options.dense_vertex_maps = true;
+  options.dense = TestOptions();
+  const absl::StatusOr<CollectionAccuracy> accuracy =
+      EvaluateCollection(collection, ground_truth_, options);
+  ASSERT_TRUE(accuracy.ok()) << accuracy.status();
+  EXPECT_EQ(accuracy->initial.num_pairs, 2);
+  EXPECT_EQ(accuracy->initial_dense.num_pairs, 2);
+  EXPECT_LT(accuracy->initial_dense.plain.mean, 0.8 * accuracy->initial.plain.mean);
+
+  NullProgress progress;
+  const absl::StatusOr<CollectionSpectra> spectra =
+      ComputeCollectionSpectra(collection, std::vector<int>{0, 1, 2}, TestOptions(), progress);
+  ASSERT_TRUE(spectra.ok());
+  EXPECT_EQ(DenseInitialMap(collection, *spectra, 0, 1).status().code(),
+            absl::StatusCode::kNotFound);
+  const absl::StatusOr<std::vector<int>> dense = DenseInitialMap(collection, *spectra, 1, 2);
+  ASSERT_TRUE(dense.ok()) << dense.status();
+  EXPECT_EQ(static_cast<int>(dense->size()), collection.shapes[1].mesh.num_vertices());
+  BuiltCollection without = *collection_;
+  EXPECT_EQ(DenseInitialMap(without, *spectra, 1, 2).status().code(),
+            absl::StatusCode::kFailedPrecondition);
+}
+
 }  // namespace
 }  // namespace cmaps

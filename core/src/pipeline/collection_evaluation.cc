@@ -81,7 +81,8 @@ PointMap Compose(const PointMap& first, const PointMap& second) {
 // header: one solve per distinct ground-truth vertex, shared by every source).
 absl::Status AddDenseMapsInto(const BuiltCollection& collection,
                               std::span<const ShapeGroundTruth> ground_truth,
-                              const CollectionSpectra& spectra, int j,
+                              const CollectionSpectra& spectra, DenseMapSource source,
+                              int j,
                               const CollectionEvaluationOptions& options,
                               ProgressSink& progress, Accumulators* into) {
   const std::vector<Shape>& shapes = collection.shapes;
@@ -112,14 +113,18 @@ absl::Status AddDenseMapsInto(const BuiltCollection& collection,
   std::vector<std::pair<int, int>> pairs;
   for (int i = 0; i < n; ++i) {
     if (i == j) continue;
+    if (source == DenseMapSource::kInitial && collection.initial->Find(i, j) == nullptr) {
+      continue;  // only the pairs M_init has
+    }
     CMAPS_RETURN_IF_ERROR(
         check(ground_truth[i].template_to_vertex, shapes[i].mesh.num_vertices(), i));
     pairs.emplace_back(i, j);
   }
+  if (pairs.empty()) return absl::OkStatus();
   // images[p][k]: the dense image of source p's template point k.
   std::vector<std::vector<int>> images(pairs.size());
   CMAPS_RETURN_IF_ERROR(
-      ForEachDenseNetworkMap(collection, spectra, pairs, options.dense, progress,
+      ForEachDenseMap(collection, spectra, pairs, source, options.dense, progress,
                              [&](int p, const std::vector<int>& map) {
                                const std::vector<int>& source_points =
                                    ground_truth[pairs[p].first].template_to_vertex;
@@ -215,6 +220,7 @@ std::string CollectionAccuracy::Report(std::span<const Shape> shapes) const {
           : std::string("composition through one base"),
       composition);
   row("consistent maps (network)", consistent);
+  row("initial maps, dense vertices", initial_dense);
   row("consistent maps, dense vertices", consistent_dense);
   return report;
 }
@@ -279,12 +285,19 @@ absl::StatusOr<CollectionAccuracy> EvaluateCollection(
     CMAPS_ASSIGN_OR_RETURN(
         const CollectionSpectra spectra,
         ComputeCollectionSpectra(collection, all, options.dense, sink));
-    Accumulators dense;
+    Accumulators dense, initial_dense;
     for (int j = 0; j < n; ++j) {
-      CMAPS_RETURN_IF_ERROR(
-          AddDenseMapsInto(collection, ground_truth, spectra, j, options, sink, &dense));
+      CMAPS_RETURN_IF_ERROR(AddDenseMapsInto(collection, ground_truth, spectra,
+                                             DenseMapSource::kNetwork, j, options, sink,
+                                             &dense));
+      if (collection.initial) {
+        CMAPS_RETURN_IF_ERROR(AddDenseMapsInto(collection, ground_truth, spectra,
+                                               DenseMapSource::kInitial, j, options,
+                                               sink, &initial_dense));
+      }
     }
     accuracy.consistent_dense = dense.Result();
+    accuracy.initial_dense = initial_dense.Result();
   }
   return accuracy;
 }

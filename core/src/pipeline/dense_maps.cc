@@ -135,15 +135,39 @@ absl::StatusOr<std::vector<int>> DenseVertexMap(const Shape& source,
   return out;
 }
 
-absl::StatusOr<std::vector<int>> DenseNetworkMap(const BuiltCollection& collection,
-                                                 const CollectionSpectra& spectra, int i,
-                                                 int j, const DenseMapOptions& options) {
+namespace {
+
+// The sample map of `source` for the pair (i, j), i != j, indices checked.
+absl::StatusOr<PointMap> SampleMapOf(const BuiltCollection& collection,
+                                     DenseMapSource source, int i, int j) {
+  if (source == DenseMapSource::kNetwork) {
+    if (!collection.maps) {
+      return absl::FailedPreconditionError(
+          "the collection has no network (the build stopped after preprocessing)");
+    }
+    return collection.maps->network.MapSamples(i, j);
+  }
+  if (!collection.initial) {
+    return absl::FailedPreconditionError("the collection has no initial maps");
+  }
+  const InitialMap* map = collection.initial->Find(i, j);
+  if (map == nullptr) {
+    return absl::NotFoundError(absl::StrCat("no initial map ", collection.shapes[i].name,
+                                            " -> ", collection.shapes[j].name));
+  }
+  return map->map;
+}
+
+absl::StatusOr<std::vector<int>> DenseMapOf(const BuiltCollection& collection,
+                                            const CollectionSpectra& spectra,
+                                            DenseMapSource which, int i, int j,
+                                            const DenseMapOptions& options) {
   const int n = static_cast<int>(collection.shapes.size());
   if (i < 0 || i >= n || j < 0 || j >= n) {
     return absl::InvalidArgumentError(
         absl::StrCat("shape pair (", i, ", ", j, ") out of range [0, ", n, ")"));
   }
-  if (!collection.maps) {
+  if (which == DenseMapSource::kNetwork && !collection.maps) {
     return absl::FailedPreconditionError(
         "the collection has no network (the build stopped after preprocessing)");
   }
@@ -160,14 +184,37 @@ absl::StatusOr<std::vector<int>> DenseNetworkMap(const BuiltCollection& collecti
     return absl::FailedPreconditionError(absl::StrCat(
         "no spectrum of shape ", (source_spectrum == nullptr ? source : target).name));
   }
-  CMAPS_ASSIGN_OR_RETURN(const PointMap phi, collection.maps->network.MapSamples(i, j));
+  CMAPS_ASSIGN_OR_RETURN(const PointMap phi, SampleMapOf(collection, which, i, j));
   return DenseVertexMap(source, *source_spectrum, target, *target_spectrum, phi, options);
+}
+
+}  // namespace
+
+absl::StatusOr<std::vector<int>> DenseNetworkMap(const BuiltCollection& collection,
+                                                 const CollectionSpectra& spectra, int i,
+                                                 int j, const DenseMapOptions& options) {
+  return DenseMapOf(collection, spectra, DenseMapSource::kNetwork, i, j, options);
+}
+
+absl::StatusOr<std::vector<int>> DenseInitialMap(const BuiltCollection& collection,
+                                                 const CollectionSpectra& spectra, int i,
+                                                 int j, const DenseMapOptions& options) {
+  return DenseMapOf(collection, spectra, DenseMapSource::kInitial, i, j, options);
 }
 
 absl::Status ForEachDenseNetworkMap(
     const BuiltCollection& collection, const CollectionSpectra& spectra,
     std::span<const std::pair<int, int>> pairs, const DenseMapsOptions& options,
     ProgressSink& progress,
+    const std::function<absl::Status(int pair, const std::vector<int>& map)>& consume) {
+  return ForEachDenseMap(collection, spectra, pairs, DenseMapSource::kNetwork, options,
+                         progress, consume);
+}
+
+absl::Status ForEachDenseMap(
+    const BuiltCollection& collection, const CollectionSpectra& spectra,
+    std::span<const std::pair<int, int>> pairs, DenseMapSource source,
+    const DenseMapsOptions& options, ProgressSink& progress,
     const std::function<absl::Status(int pair, const std::vector<int>& map)>& consume) {
   CMAPS_RETURN_IF_ERROR(options.Validate());
   const int num_pairs = static_cast<int>(pairs.size());
@@ -188,7 +235,7 @@ absl::Status ForEachDenseNetworkMap(
         continue;
       }
       const auto [i, j] = pairs[start + b];
-      maps[b] = DenseNetworkMap(collection, spectra, i, j, options.dense);
+      maps[b] = DenseMapOf(collection, spectra, source, i, j, options.dense);
       const int finished = ++done;
 #pragma omp critical(cmaps_dense_progress)
       progress.Advance(finished);

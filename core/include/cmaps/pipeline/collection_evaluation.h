@@ -10,9 +10,11 @@
 //   composition  the simple alternative: X_bj o Y_ib through a single base b, for the
 //                base whose composed maps score best (an optimistic choice, made with
 //                the ground truth), every ordered pair
-// and, on request (CollectionEvaluationOptions::dense_vertex_maps), a fourth:
+// and, on request (CollectionEvaluationOptions::dense_vertex_maps), two more:
 //   consistent dense  phi_ij made dense on every vertex (pipeline/dense_maps.h) and
 //                evaluated at every template point's own vertex, no snapping
+//   initial dense     the initial maps made dense the same way (so that initial and
+//                consistent maps are also compared without the snapping floor)
 //
 // The dense row's geodesic fields are solved from the ground-truth vertices b = gt_j[k]
 // (and their mirrors) rather than from the images T(a), so a target costs one solve per
@@ -46,13 +48,16 @@ struct CollectionAccuracy {
   MapSetAccuracy consistent;
   MapSetAccuracy composition;
   MapSetAccuracy consistent_dense;  // num_pairs 0 unless dense_vertex_maps
+  MapSetAccuracy initial_dense;     // the initial maps made dense the same way (same
+                                    // pairs as `initial`); num_pairs 0 as above
   int composition_base = -1;  // shape index of the best single base
   std::string Report(std::span<const Shape> shapes) const;  // a small table
 };
 
 struct CollectionEvaluationOptions {
-  // Also the consistent maps made dense (every shape's spectrum, one dense map per
-  // ordered pair, K geodesic solves per shape). The 12-shape default collection (M =
+  // Also the consistent and the initial maps made dense (every shape's spectrum, one
+  // dense map per ordered pair and per initial map, K geodesic solves per shape and
+  // set; the figures below are for the consistent maps alone). The 12-shape default collection (M =
   // 512, K = 1000, 1.5k-5k vertices): 52 s on 2 busy cores, against a few seconds for
   // the sample rows; mean error 0.0192 dense against 0.0354 snapped to samples.
   bool dense_vertex_maps = false;

@@ -86,6 +86,21 @@ absl::StatusOr<std::vector<int>> DenseNetworkMap(const BuiltCollection& collecti
                                                  int j,
                                                  const DenseMapOptions& options = {});
 
+// The initial map X_ij^init of collection.initial made dense, as DenseNetworkMap does
+// for phi_ij (so that initial and consistent maps are compared at the same level).
+// Fails with NotFound when M_init has no map i -> j, FailedPrecondition without
+// M_init or a needed spectrum, InvalidArgument on an index out of range.
+absl::StatusOr<std::vector<int>> DenseInitialMap(const BuiltCollection& collection,
+                                                 const CollectionSpectra& spectra, int i,
+                                                 int j,
+                                                 const DenseMapOptions& options = {});
+
+// Which sample maps ForEachDenseMap makes dense.
+enum class DenseMapSource {
+  kNetwork,  // phi_ij (DenseNetworkMap)
+  kInitial,  // X_ij^init (DenseInitialMap)
+};
+
 // DenseNetworkMap of every pair, computed in parallel (options.num_threads) a block of
 // a few pairs at a time (memory: a block's maps, not all of them), stage "dense maps"
 // of `progress` (polled for cancellation between pairs). `consume(p, map)` is called
@@ -95,6 +110,13 @@ absl::Status ForEachDenseNetworkMap(
     const BuiltCollection& collection, const CollectionSpectra& spectra,
     std::span<const std::pair<int, int>> pairs, const DenseMapsOptions& options,
     ProgressSink& progress,
+    const std::function<absl::Status(int pair, const std::vector<int>& map)>& consume);
+
+// As ForEachDenseNetworkMap, for the maps of `source`.
+absl::Status ForEachDenseMap(
+    const BuiltCollection& collection, const CollectionSpectra& spectra,
+    std::span<const std::pair<int, int>> pairs, DenseMapSource source,
+    const DenseMapsOptions& options, ProgressSink& progress,
     const std::function<absl::Status(int pair, const std::vector<int>& map)>& consume);
 
 }  // namespace cmaps
