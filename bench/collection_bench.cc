@@ -220,6 +220,11 @@ int main(int argc, char** argv) {
   std::printf("\nsynchronisation (soft_maps + joint_maps + network + index): %.2f s\n",
               sync);
   std::printf("peak resident memory: %.0f MB\n", usage.ru_maxrss / 1024.0);
+  if (const int kept = summary.maps.kept_iterations; kept > 0) {
+    const cmaps::NetworkSummary& network = summary.maps.iterations[kept - 1].network;
+    std::printf("network + index (what queries need): %.2f MB\n",
+                network.network_bytes / 1048576.0);
+  }
   std::printf("\n%s\n", accuracy->Report(built->shapes).c_str());
   return 0;
 }
