@@ -11,7 +11,8 @@
 // Each iteration evaluates the gradient of F over the live support (entries of C_hat
 // that are not exactly zero; see internal/neighbor_objective.h) and applies the
 // Baum-Eagon transform to all simplices at once (internal/climbing.h), which never
-// decreases F. Optional active-set pruning zeroes flows that have become negligible so
+// decreases F; by default to the gradient raised to climb_exponent (an accelerated step
+// outside the guarantee, so a step that lowers F is redone plainly). Optional active-set pruning zeroes flows that have become negligible so
 // that later iterations are cheaper; a step whose pruning lowered F is redone without
 // it. The final pruning of tiny entries of C_hat (prune_threshold) is the only step
 // that may lower F, by at most the contribution of the dropped mass; when the result

@@ -12,7 +12,10 @@
 // than stop_relative_change times their absolute value, the loop stops. If the new
 // network is worse on the sum of the two means, the previous one is kept (the paper:
 // "if the quality improves, proceed; otherwise stop and output the most recent set of
-// maps" - the most recent set that improved). Also stops at max_bases or when every
+// maps" - the most recent set that improved). The other reading, keeping the latest
+// network, was measured worse: at 50% wrong ground-truth rows (bench/collection_bench
+// --wrong 0.5) it raised the mean error from 0.232 to 0.249 on FAUST-20, 0.146 to 0.181
+// on TOSCA cat and 0.158 to 0.177 on TOSCA dog. Also stops at max_bases or when every
 // shape is a base.
 #ifndef CMAPS_PIPELINE_CONSISTENT_MAPS_H_
 #define CMAPS_PIPELINE_CONSISTENT_MAPS_H_
