@@ -42,6 +42,7 @@
 #include "cmaps/pipeline/build_pipeline.h"
 #include "cmaps/pipeline/collection_evaluation.h"
 #include "cmaps/pipeline/progress.h"
+#include "synthetic_maps_flags.h"
 
 namespace {
 
@@ -99,7 +100,10 @@ int main(int argc, char** argv) {
   for (int a = 1; a + 1 < argc; a += 2) {
     const absl::string_view flag = argv[a], value = argv[a + 1];
     bool ok = true;
-    if (flag == "--collection") {
+    if (const std::optional<bool> parsed =
+            cmaps::bench::ParseSyntheticMapsFlag(flag, value, synthetic)) {
+      ok = *parsed;
+    } else if (flag == "--collection") {
       collection = std::string(value);
     } else if (flag == "--shapes") {
       ok = absl::SimpleAtoi(value, &num_shapes) && num_shapes >= 2;
@@ -110,20 +114,6 @@ int main(int argc, char** argv) {
     } else if (flag == "--initial") {
       ok = value == "matcher";
       matcher = true;
-    } else if (flag == "--wrong") {
-      ok = absl::SimpleAtod(value, &synthetic.corruption.wrong_fraction);
-    } else if (flag == "--patch") {
-      ok = absl::SimpleAtoi(value, &synthetic.corruption.wrong_patch_rings);
-    } else if (flag == "--pairs") {
-      synthetic.pairs.degree = 0;
-      if (value != "all") {
-        ok = absl::StartsWith(value, "knn:") &&
-             absl::SimpleAtoi(value.substr(4), &synthetic.pairs.degree);
-      }
-    } else if (flag == "--seed") {
-      uint64_t seed = 0;
-      ok = absl::SimpleAtoi(value, &seed);
-      synthetic.pairs.seed = synthetic.corruption.seed = seed;
     } else if (flag == "--dense") {
       ok = value == "0" || value == "1";
       evaluation.dense_vertex_maps = value == "1";

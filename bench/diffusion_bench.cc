@@ -36,6 +36,7 @@
 #include "cmaps/shape/geodesic_distance.h"
 #include "cmaps/shape/shape.h"
 #include "cmaps/sync/diffusion.h"
+#include "synthetic_maps_flags.h"
 
 namespace {
 
@@ -92,30 +93,15 @@ int main(int argc, char** argv) {
   for (int a = 1; a + 1 < argc; a += 2) {
     const absl::string_view flag = argv[a], value = argv[a + 1];
     bool ok = true;
-    if (flag == "--collection") {
+    if (const std::optional<bool> parsed =
+            cmaps::bench::ParseSyntheticMapsFlag(flag, value, synthetic)) {
+      ok = *parsed;
+    } else if (flag == "--collection") {
       collection = std::string(value);
     } else if (flag == "--shapes") {
       ok = absl::SimpleAtoi(value, &num_shapes) && num_shapes >= 2;
     } else if (flag == "--samples") {
       ok = absl::SimpleAtoi(value, &samples);
-    } else if (flag == "--pairs") {
-      synthetic.pairs.degree = 0;
-      if (value != "all") {
-        ok = value.size() > 4 && value.substr(0, 4) == "knn:" &&
-             absl::SimpleAtoi(value.substr(4), &synthetic.pairs.degree);
-      }
-    } else if (flag == "--wrong") {
-      ok = absl::SimpleAtod(value, &synthetic.corruption.wrong_fraction);
-    } else if (flag == "--patch") {
-      ok = absl::SimpleAtoi(value, &synthetic.corruption.wrong_patch_rings);
-    } else if (flag == "--jitter") {
-      ok = absl::SimpleAtod(value, &synthetic.corruption.jitter_fraction);
-    } else if (flag == "--flip") {
-      ok = absl::SimpleAtod(value, &synthetic.corruption.flip_fraction);
-    } else if (flag == "--seed") {
-      uint64_t seed = 0;
-      ok = absl::SimpleAtoi(value, &seed);
-      synthetic.pairs.seed = synthetic.corruption.seed = seed;
     } else if (flag == "--base") {
       ok = absl::SimpleAtoi(value, &base);
     } else if (flag == "--iterations") {
