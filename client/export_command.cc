@@ -7,6 +7,7 @@
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_split.h"
 #include "absl/strings/strip.h"
+#include "cmaps/base/atomic_file.h"
 #include "cmaps/base/status_macros.h"
 #include "cmaps/pipeline/build_pipeline.h"
 #include "cmaps/pipeline/dense_maps.h"
@@ -40,7 +41,8 @@ pairs listed in --pairs (one "source,target" pair of shape names per line).
   --initial          the initial maps of the model graph instead (always samples level,
                      whatever --level says; only the pairs with an initial map, only
                      their mapped samples)
-  --out CSV          written to CSV.tmp-<pid> and renamed, so readers never see half
+  --out CSV          written to CSV.tmp-<pid>, fsynced and renamed, so readers (and a
+                     crash) never see half a file
 )";
 
 namespace {
@@ -121,7 +123,7 @@ absl::Status Export(const ParsedFlags& flags) {
   }
 
   const std::string out_path = *flags.Get("out");
-  const std::string temp = absl::StrCat(out_path, ".tmp-", ::getpid());
+  const std::string temp = TemporaryPathFor(out_path).string();
   std::FILE* out = std::fopen(temp.c_str(), "w");
   if (out == nullptr) return absl::UnavailableError(absl::StrCat("cannot write ", out_path));
   std::fputs("source_shape,target_shape,source_vertex,target_vertex\n", out);
@@ -171,10 +173,11 @@ absl::Status Export(const ParsedFlags& flags) {
     }
   }
   const bool ok = std::ferror(out) == 0;
-  if (std::fclose(out) != 0 || !ok || std::rename(temp.c_str(), out_path.c_str()) != 0) {
+  if (std::fclose(out) != 0 || !ok) {
     std::remove(temp.c_str());
     return absl::DataLossError(absl::StrCat("failed writing ", out_path));
   }
+  CMAPS_RETURN_IF_ERROR(CommitTemporaryFile(temp, out_path));
   std::printf("wrote %lld rows for %zu pairs to %s\n", static_cast<long long>(rows),
               pairs.size(), out_path.c_str());
   return absl::OkStatus();

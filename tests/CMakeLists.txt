@@ -1,4 +1,5 @@
 # Unit tests mirror core/ paths: tests/<area>/<file>_test.cc.
+add_subdirectory(base)
 add_subdirectory(mesh)
 add_subdirectory(shape)
 add_subdirectory(collection)

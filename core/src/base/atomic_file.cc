@@ -30,19 +30,25 @@ absl::Status WriteAll(int fd, std::string_view bytes, const std::filesystem::pat
 
 }  // namespace
 
-absl::Status WriteFileAtomically(const std::filesystem::path& path, std::string_view bytes) {
-  const std::filesystem::path temp =
-      absl::StrCat(path.string(), ".tmp-", static_cast<int64_t>(::getpid()));
-  const int fd = ::open(temp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-  if (fd < 0) return ErrnoError("cannot create", temp);
-  absl::Status status = WriteAll(fd, bytes, temp);
-  if (status.ok() && ::fsync(fd) != 0) status = ErrnoError("cannot fsync", temp);
-  if (::close(fd) != 0 && status.ok()) status = ErrnoError("cannot close", temp);
-  if (status.ok() && ::rename(temp.c_str(), path.c_str()) != 0) {
+std::filesystem::path TemporaryPathFor(const std::filesystem::path& path) {
+  return absl::StrCat(path.string(), ".tmp-", static_cast<int64_t>(::getpid()));
+}
+
+absl::Status CommitTemporaryFile(const std::filesystem::path& temporary,
+                                 const std::filesystem::path& path) {
+  absl::Status status;
+  const int fd = ::open(temporary.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) {
+    status = ErrnoError("cannot open", temporary);
+  } else {
+    if (::fsync(fd) != 0) status = ErrnoError("cannot fsync", temporary);
+    ::close(fd);
+  }
+  if (status.ok() && ::rename(temporary.c_str(), path.c_str()) != 0) {
     status = ErrnoError("cannot rename into", path);
   }
   if (!status.ok()) {
-    ::unlink(temp.c_str());
+    ::unlink(temporary.c_str());
     return status;
   }
   // Make the rename itself durable.
@@ -54,6 +60,19 @@ absl::Status WriteFileAtomically(const std::filesystem::path& path, std::string_
     ::close(dir_fd);
   }
   return absl::OkStatus();
+}
+
+absl::Status WriteFileAtomically(const std::filesystem::path& path, std::string_view bytes) {
+  const std::filesystem::path temp = TemporaryPathFor(path);
+  const int fd = ::open(temp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (fd < 0) return ErrnoError("cannot create", temp);
+  absl::Status status = WriteAll(fd, bytes, temp);
+  if (::close(fd) != 0 && status.ok()) status = ErrnoError("cannot close", temp);
+  if (!status.ok()) {
+    ::unlink(temp.c_str());
+    return status;
+  }
+  return CommitTemporaryFile(temp, path);
 }
 
 }  // namespace cmaps

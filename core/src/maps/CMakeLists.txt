@@ -9,5 +9,5 @@ cmaps_cc_library(NAME maps
        corruption.cc
        synthetic_initial_maps.cc
        internal/sample_votes.cc
-  DEPS cmaps::shape cmaps::eval cmaps::mesh Eigen3::Eigen absl::status absl::statusor
+  DEPS cmaps::base cmaps::shape cmaps::eval cmaps::mesh Eigen3::Eigen absl::status absl::statusor
        absl::strings absl::str_format absl::flat_hash_map)

@@ -16,6 +16,7 @@
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
 #include "absl/strings/str_split.h"
+#include "cmaps/base/atomic_file.h"
 #include "absl/strings/string_view.h"
 #include "maps/internal/sample_votes.h"
 #include "maps/internal/snap_distance.h"
@@ -354,8 +355,7 @@ absl::Status WriteInitialMapsCsv(std::span<const VertexMap> maps,
 absl::Status WriteInitialMapsCsv(std::span<const VertexMap> maps,
                                  std::span<const std::string> shape_names,
                                  const std::filesystem::path& path) {
-  std::filesystem::path temporary = path;
-  temporary += ".tmp";
+  const std::filesystem::path temporary = TemporaryPathFor(path);
   {
     std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
     if (!out) {
@@ -372,13 +372,7 @@ absl::Status WriteInitialMapsCsv(std::span<const VertexMap> maps,
                           absl::StrCat(path.string(), ": ", status.message()));
     }
   }
-  std::error_code error;
-  std::filesystem::rename(temporary, path, error);
-  if (error) {
-    return absl::InternalError(
-        absl::StrCat(path.string(), ": rename failed: ", error.message()));
-  }
-  return absl::OkStatus();
+  return CommitTemporaryFile(temporary, path);
 }
 
 }  // namespace cmaps

@@ -79,8 +79,8 @@ absl::Status WriteInitialMapsCsv(std::span<const VertexMap> maps,
                                  std::span<const std::string> shape_names,
                                  std::ostream& out);
 
-// As above to a file: written to `path`.tmp and renamed, so a reader never sees half a
-// file.
+// As above to a file, streamed to a temporary file that is fsynced and renamed onto
+// `path` (base/atomic_file.h): a reader, or a crash, never sees half a file.
 absl::Status WriteInitialMapsCsv(std::span<const VertexMap> maps,
                                  std::span<const std::string> shape_names,
                                  const std::filesystem::path& path);

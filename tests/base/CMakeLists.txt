@@ -1,0 +1,2 @@
+# tests for cmaps::base
+cmaps_cc_test(NAME base_atomic_file_test SRCS atomic_file_test.cc DEPS cmaps::base)
