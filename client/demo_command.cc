@@ -17,20 +17,23 @@
 namespace cmaps::cli {
 
 const char kDemoHelp[] =
-    R"(usage: cmaps demo [--dir DIR] [--shapes N] [--seed S] [--samples M] [--quiet]
+    R"(usage: cmaps demo [--dir DIR] [--shapes N] [--seed S] [--samples M] [--dense]
+                  [--quiet]
 
 Generates the default collection (N articulated figures with ground truth, default 12)
 into DIR (default build/demo), builds its network from the meshes alone into
 DIR/collection.cmaps (summary in DIR/summary.json), and prints the network's quality
 (the paper's Table 1 columns) and the accuracy of the initial and consistent maps
 against the ground truth (geodesic error / sqrt(area), vertices snapped to samples).
+--dense also evaluates both made dense on every vertex (what `cmaps export --level
+vertices` writes), without snapping: about a minute more for the 12 default figures.
 )";
 
 namespace {
 
 const std::vector<FlagSpec> kDemoFlags = {
     {"dir", true}, {"shapes", true}, {"seed", true}, {"samples", true},
-    {"quiet", false}, {"help", false},
+    {"dense", false}, {"quiet", false}, {"help", false},
 };
 
 }  // namespace
@@ -93,15 +96,19 @@ int RunDemo(const std::vector<std::string>& args) {
       }
     }
   }
+  CollectionEvaluationOptions evaluation;
+  evaluation.dense_vertex_maps = flags->Has("dense");
   const absl::StatusOr<CollectionAccuracy> accuracy =
-      EvaluateCollection(*collection, ground_truth);
+      EvaluateCollection(*collection, ground_truth, evaluation, &progress);
   if (!accuracy.ok()) return Failure("demo", accuracy.status().message());
 
   std::printf("\n%s\n%s\n", summary.BriefReport().c_str(), summary.maps.BriefReport().c_str());
   std::printf("\nquality of the network (Table 1 columns, units of sigma):\n%s",
               QualityTable(*collection, collection->maps->quality).c_str());
   std::printf("\naccuracy against the ground truth (%s):\n%s",
-              "geodesic error / sqrt(area), vertices snapped to samples",
+              evaluation.dense_vertex_maps
+                  ? "geodesic error / sqrt(area); sample maps snapped, dense rows not"
+                  : "geodesic error / sqrt(area), vertices snapped to samples",
               accuracy->Report(collection->shapes).c_str());
   std::printf("\nwrote %s and %s\n", out.c_str(), (dir / "summary.json").c_str());
   return kExitOk;
