@@ -76,15 +76,22 @@ PointMap Compose(const PointMap& first, const PointMap& second) {
   return composed;
 }
 
-// The dense row for one target j: every source's dense phi_ij read at the template
-// points, errors from geodesic fields solved at the ground-truth vertices of j (see the
-// header: one solve per distinct ground-truth vertex, shared by every source).
+// One dense row: the maps of `source`, accumulated into `into`.
+struct DenseSet {
+  DenseMapSource source;
+  Accumulators* into;
+};
+
+// The dense rows for one target j: every source's dense map of every set read at the
+// template points, errors from geodesic fields solved at the ground-truth vertices of j
+// (see the header: one solve per distinct ground-truth vertex, shared by every source
+// and every set).
 absl::Status AddDenseMapsInto(const BuiltCollection& collection,
                               std::span<const ShapeGroundTruth> ground_truth,
-                              const CollectionSpectra& spectra, DenseMapSource source,
-                              int j,
+                              const CollectionSpectra& spectra,
+                              std::span<const DenseSet> sets, int j,
                               const CollectionEvaluationOptions& options,
-                              ProgressSink& progress, Accumulators* into) {
+                              ProgressSink& progress) {
   const std::vector<Shape>& shapes = collection.shapes;
   const int n = static_cast<int>(shapes.size());
   const Shape& target = shapes[j];
@@ -110,29 +117,37 @@ absl::Status AddDenseMapsInto(const BuiltCollection& collection,
   if (mirrored)
     CMAPS_RETURN_IF_ERROR(check(*target_gt.template_to_vertex_mirrored, nt, j));
 
-  std::vector<std::pair<int, int>> pairs;
-  for (int i = 0; i < n; ++i) {
-    if (i == j) continue;
-    if (source == DenseMapSource::kInitial && collection.initial->Find(i, j) == nullptr) {
-      continue;  // only the pairs M_init has
+  // images[p][k]: the dense image of template point k under evaluated map p, which
+  // belongs to the set owner[p].
+  std::vector<std::vector<int>> images;
+  std::vector<Accumulators*> owner;
+  for (const DenseSet& set : sets) {
+    std::vector<std::pair<int, int>> pairs;
+    for (int i = 0; i < n; ++i) {
+      if (i == j) continue;
+      if (set.source == DenseMapSource::kInitial &&
+          collection.initial->Find(i, j) == nullptr) {
+        continue;  // only the pairs M_init has
+      }
+      CMAPS_RETURN_IF_ERROR(
+          check(ground_truth[i].template_to_vertex, shapes[i].mesh.num_vertices(), i));
+      pairs.emplace_back(i, j);
     }
-    CMAPS_RETURN_IF_ERROR(
-        check(ground_truth[i].template_to_vertex, shapes[i].mesh.num_vertices(), i));
-    pairs.emplace_back(i, j);
+    const size_t first = images.size();
+    images.resize(first + pairs.size());
+    owner.insert(owner.end(), pairs.size(), set.into);
+    CMAPS_RETURN_IF_ERROR(ForEachDenseMap(
+        collection, spectra, pairs, set.source, options.dense, progress,
+        [&](int p, const std::vector<int>& map) {
+          const std::vector<int>& source_points =
+              ground_truth[pairs[p].first].template_to_vertex;
+          std::vector<int>& image = images[first + p];
+          image.resize(k_points);
+          for (int k = 0; k < k_points; ++k) image[k] = map[source_points[k]];
+          return absl::OkStatus();
+        }));
   }
-  if (pairs.empty()) return absl::OkStatus();
-  // images[p][k]: the dense image of source p's template point k.
-  std::vector<std::vector<int>> images(pairs.size());
-  CMAPS_RETURN_IF_ERROR(
-      ForEachDenseMap(collection, spectra, pairs, source, options.dense, progress,
-                             [&](int p, const std::vector<int>& map) {
-                               const std::vector<int>& source_points =
-                                   ground_truth[pairs[p].first].template_to_vertex;
-                               images[p].resize(k_points);
-                               for (int k = 0; k < k_points; ++k)
-                                 images[p][k] = map[source_points[k]];
-                               return absl::OkStatus();
-                             }));
+  if (images.empty()) return absl::OkStatus();
 
   // Template points grouped by their ground-truth vertex (plain) and mirror vertex.
   std::vector<int> field_of_vertex(nt, -1);
@@ -162,9 +177,9 @@ absl::Status AddDenseMapsInto(const BuiltCollection& collection,
   CMAPS_ASSIGN_OR_RETURN(const GeodesicDistance geodesics,
                          GeodesicDistance::Create(target.mesh));
   const double inf = std::numeric_limits<double>::infinity();
-  std::vector<std::vector<double>> plain(pairs.size(),
+  std::vector<std::vector<double>> plain(images.size(),
                                          std::vector<double>(k_points, inf));
-  std::vector<std::vector<double>> mirror(mirrored ? pairs.size() : 0,
+  std::vector<std::vector<double>> mirror(mirrored ? images.size() : 0,
                                           std::vector<double>(k_points, inf));
   std::atomic<bool> cancelled{false};
 #pragma omp parallel for schedule(dynamic, 16) num_threads(options.dense.num_threads)
@@ -177,7 +192,7 @@ absl::Status AddDenseMapsInto(const BuiltCollection& collection,
     const Eigen::VectorXd d = geodesics.DistancesFrom(std::span<const int>(&v, 1));
     // Each template point belongs to exactly one plain and one mirror field: no two
     // threads write the same entry.
-    for (size_t p = 0; p < pairs.size(); ++p) {
+    for (size_t p = 0; p < images.size(); ++p) {
       for (const int k : plain_points[f]) plain[p][k] = d[images[p][k]] / target.scale;
       if (mirrored) {
         for (const int k : mirror_points[f])
@@ -186,7 +201,8 @@ absl::Status AddDenseMapsInto(const BuiltCollection& collection,
     }
   }
   if (cancelled.load()) return absl::CancelledError("dense evaluation cancelled");
-  for (size_t p = 0; p < pairs.size(); ++p) {
+  for (size_t p = 0; p < images.size(); ++p) {
+    Accumulators* into = owner[p];
     into->plain.Add(plain[p]);
     if (mirrored) {
       for (int k = 0; k < k_points; ++k)
@@ -286,15 +302,11 @@ absl::StatusOr<CollectionAccuracy> EvaluateCollection(
         const CollectionSpectra spectra,
         ComputeCollectionSpectra(collection, all, options.dense, sink));
     Accumulators dense, initial_dense;
+    std::vector<DenseSet> sets = {{DenseMapSource::kNetwork, &dense}};
+    if (collection.initial) sets.push_back({DenseMapSource::kInitial, &initial_dense});
     for (int j = 0; j < n; ++j) {
-      CMAPS_RETURN_IF_ERROR(AddDenseMapsInto(collection, ground_truth, spectra,
-                                             DenseMapSource::kNetwork, j, options, sink,
-                                             &dense));
-      if (collection.initial) {
-        CMAPS_RETURN_IF_ERROR(AddDenseMapsInto(collection, ground_truth, spectra,
-                                               DenseMapSource::kInitial, j, options,
-                                               sink, &initial_dense));
-      }
+      CMAPS_RETURN_IF_ERROR(
+          AddDenseMapsInto(collection, ground_truth, spectra, sets, j, options, sink));
     }
     accuracy.consistent_dense = dense.Result();
     accuracy.initial_dense = initial_dense.Result();

@@ -137,19 +137,23 @@ absl::StatusOr<std::vector<int>> DenseVertexMap(const Shape& source,
 
 namespace {
 
-// The sample map of `source` for the pair (i, j), i != j, indices checked.
-absl::StatusOr<PointMap> SampleMapOf(const BuiltCollection& collection,
-                                     DenseMapSource source, int i, int j) {
-  if (source == DenseMapSource::kNetwork) {
-    if (!collection.maps) {
-      return absl::FailedPreconditionError(
-          "the collection has no network (the build stopped after preprocessing)");
-    }
-    return collection.maps->network.MapSamples(i, j);
+// FailedPrecondition unless the collection holds the maps of `source`.
+absl::Status CheckHasMaps(const BuiltCollection& collection, DenseMapSource source) {
+  if (source == DenseMapSource::kNetwork && !collection.maps) {
+    return absl::FailedPreconditionError(
+        "the collection has no network (the build stopped after preprocessing)");
   }
-  if (!collection.initial) {
+  if (source == DenseMapSource::kInitial && !collection.initial) {
     return absl::FailedPreconditionError("the collection has no initial maps");
   }
+  return absl::OkStatus();
+}
+
+// The sample map of `source` for the pair (i, j), i != j, indices and CheckHasMaps
+// checked.
+absl::StatusOr<PointMap> SampleMapOf(const BuiltCollection& collection,
+                                     DenseMapSource source, int i, int j) {
+  if (source == DenseMapSource::kNetwork) return collection.maps->network.MapSamples(i, j);
   const InitialMap* map = collection.initial->Find(i, j);
   if (map == nullptr) {
     return absl::NotFoundError(absl::StrCat("no initial map ", collection.shapes[i].name,
@@ -167,10 +171,7 @@ absl::StatusOr<std::vector<int>> DenseMapOf(const BuiltCollection& collection,
     return absl::InvalidArgumentError(
         absl::StrCat("shape pair (", i, ", ", j, ") out of range [0, ", n, ")"));
   }
-  if (which == DenseMapSource::kNetwork && !collection.maps) {
-    return absl::FailedPreconditionError(
-        "the collection has no network (the build stopped after preprocessing)");
-  }
+  CMAPS_RETURN_IF_ERROR(CheckHasMaps(collection, which));
   const Shape& source = collection.shapes[i];
   const Shape& target = collection.shapes[j];
   if (i == j) {
