@@ -17,10 +17,10 @@
 // through the CSV importer like a user's maps; or computed from the meshes alone by
 // the built-in matcher (`--initial matcher`). Defaults: faust5k, 20 shapes, M = 512,
 // 20% wrong, knn:6, patches of 4 rings, seed 1. `--dense 1` also evaluates the
-// consistent maps made dense on vertices (pipeline/dense_maps.h), without snapping. Exits 0 with a message when the data
-// is absent. --iterations, --exponent and --row-cap override the diffusion's
-// sharpening steps and climb exponent and its cap on entries per row
-// (sync/diffusion.h, sync/sharpening.h), --joint-iterations the joint optimisation's
+// consistent maps made dense on vertices (pipeline/dense_maps.h), without snapping. Exits
+// 0 with a message when the data is absent. --iterations, --exponent and --row-cap
+// override the diffusion's sharpening steps and climb exponent and its cap on entries per
+// row (sync/diffusion.h, sync/sharpening.h), --joint-iterations the joint optimisation's
 // climbing iterations (sync/joint_optimization.h), for experiments.
 #include <sys/resource.h>
 #include <unistd.h>
@@ -55,18 +55,19 @@ int Fail(const absl::Status& status) {
 class StageLog final : public cmaps::ProgressSink {
  public:
   void BeginStage(std::string_view stage, int total) override {
-    std::fprintf(stderr, "[%7.1f s] %.*s (%d)\n", Elapsed(), static_cast<int>(stage.size()),
-                 stage.data(), total);
+    std::fprintf(stderr, "[%7.1f s] %.*s (%d)\n", Elapsed(),
+                 static_cast<int>(stage.size()), stage.data(), total);
   }
   void Advance(int) override {}
   void Note(std::string_view message) override {
-    std::fprintf(stderr, "[%7.1f s]   %.*s\n", Elapsed(), static_cast<int>(message.size()),
-                 message.data());
+    std::fprintf(stderr, "[%7.1f s]   %.*s\n", Elapsed(),
+                 static_cast<int>(message.size()), message.data());
   }
 
  private:
   double Elapsed() const {
-    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_)
+        .count();
   }
   std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
 };
@@ -144,7 +145,8 @@ int main(int argc, char** argv) {
 
   std::vector<std::filesystem::path> all;
   for (const auto& entry : std::filesystem::directory_iterator(collection, error)) {
-    if (entry.is_regular_file() && HasMeshExtension(entry.path())) all.push_back(entry.path());
+    if (entry.is_regular_file() && HasMeshExtension(entry.path()))
+      all.push_back(entry.path());
   }
   std::sort(all.begin(), all.end());
   std::vector<std::filesystem::path> files;
@@ -153,7 +155,8 @@ int main(int argc, char** argv) {
       if (InClass(path.stem().string(), class_prefix)) files.push_back(path);
     }
   } else if (static_cast<int>(all.size()) >= num_shapes) {
-    for (int i = 0; i < num_shapes; ++i) files.push_back(all[i * (all.size() / num_shapes)]);
+    for (int i = 0; i < num_shapes; ++i)
+      files.push_back(all[i * (all.size() / num_shapes)]);
   }
   if (files.size() < 2) {
     return Fail(absl::InvalidArgumentError("fewer than 2 meshes selected"));
@@ -167,7 +170,8 @@ int main(int argc, char** argv) {
     absl::StatusOr<cmaps::SyntheticMaps> initial =
         cmaps::MakeSyntheticInitialMaps(collection, synthetic);
     if (!initial.ok()) return Fail(initial.status());
-    if (absl::Status s = cmaps::WriteInitialMapsCsv(initial->maps, initial->shape_names, csv);
+    if (absl::Status s =
+            cmaps::WriteInitialMapsCsv(initial->maps, initial->shape_names, csv);
         !s.ok()) {
       return Fail(s);
     }

@@ -70,7 +70,8 @@ absl::StatusOr<BenchShape> Prepare(TriangleMesh mesh, int num_samples) {
 
 int Run(const std::string& dataset, int count, int stride, int num_samples) {
   const bool folder = dataset != "faust5k" && dataset != "tosca5k";
-  const fs::path root = folder ? fs::path(dataset) : fs::path(CMAPS_SHARED_DATA_DIR) / dataset;
+  const fs::path root =
+      folder ? fs::path(dataset) : fs::path(CMAPS_SHARED_DATA_DIR) / dataset;
   if (!fs::exists(root)) {
     std::printf("SKIP: %s not found (../shared/data is absent)\n", root.c_str());
     return 0;
@@ -79,13 +80,15 @@ int Run(const std::string& dataset, int count, int stride, int num_samples) {
   if (folder) {  // every .off mesh of the folder (with corres/ ground truth)
     std::vector<std::string> names;
     for (const auto& entry : fs::directory_iterator(root)) {
-      if (entry.path().extension() == ".off") names.push_back(entry.path().stem().string());
+      if (entry.path().extension() == ".off")
+        names.push_back(entry.path().stem().string());
     }
     std::sort(names.begin(), names.end());
     collections.push_back(names);
   } else if (dataset == "faust5k") {
     std::vector<std::string> names;
-    for (int i = 0; i < count; ++i) names.push_back(absl::StrFormat("tr_reg_%03d", i * stride));
+    for (int i = 0; i < count; ++i)
+      names.push_back(absl::StrFormat("tr_reg_%03d", i * stride));
     collections.push_back(names);
   } else {
     for (const char* cls : {"cat", "dog", "horse", "michael"}) {
@@ -104,7 +107,8 @@ int Run(const std::string& dataset, int count, int stride, int num_samples) {
     for (size_t i = 0; i < names.size(); ++i) {
       auto mesh = LoadMesh(root / (names[i] + ".off"));
       if (!mesh.ok()) {
-        std::printf("cannot load %s: %s\n", names[i].c_str(), mesh.status().ToString().c_str());
+        std::printf("cannot load %s: %s\n", names[i].c_str(),
+                    mesh.status().ToString().c_str());
         return 1;
       }
       const int nv = mesh->num_vertices();
@@ -120,8 +124,8 @@ int Run(const std::string& dataset, int count, int stride, int num_samples) {
     std::vector<Shape> shapes;
     for (auto& b : bench) shapes.push_back(b.shape);
     std::printf("%s: %zu shapes (%s ... %s), %d samples, preprocessing %.1f s\n",
-                dataset.c_str(), names.size(), names.front().c_str(), names.back().c_str(),
-                num_samples, Since(t_prep));
+                dataset.c_str(), names.size(), names.front().c_str(),
+                names.back().c_str(), num_samples, Since(t_prep));
 
     InitialMapOptions options;
     InitialMapSummary summary;
@@ -150,8 +154,9 @@ int Run(const std::string& dataset, int count, int stride, int num_samples) {
       TargetDistanceFn distances = [&](int v) -> Eigen::VectorXd {
         return t.sample_to_vertex.row(sample_of[v]).transpose().cast<double>();
       };
-      auto errors = EvaluateVertexMap(*vertex_map, s.truth, t.truth,
-                                      t.shape.mesh.num_vertices(), t.shape.scale, distances);
+      auto errors =
+          EvaluateVertexMap(*vertex_map, s.truth, t.truth, t.shape.mesh.num_vertices(),
+                            t.shape.scale, distances);
       if (!errors.ok()) {
         std::printf("evaluation failed: %s\n", errors.status().ToString().c_str());
         return 1;
@@ -162,12 +167,11 @@ int Run(const std::string& dataset, int count, int stride, int num_samples) {
       ShapeGroundTruth mirrored = t.truth;
       if (mirrored.template_to_vertex_mirrored) {
         mirrored.template_to_vertex = *mirrored.template_to_vertex_mirrored;
-        auto mirror_errors = EvaluateVertexMap(*vertex_map, s.truth, mirrored,
-                                               t.shape.mesh.num_vertices(), t.shape.scale,
-                                               distances);
-        if (mirror_errors.ok() &&
-            SummarizeErrors(mirror_errors->errors).mean <
-                SummarizeErrors(errors->errors).mean) {
+        auto mirror_errors =
+            EvaluateVertexMap(*vertex_map, s.truth, mirrored, t.shape.mesh.num_vertices(),
+                              t.shape.scale, distances);
+        if (mirror_errors.ok() && SummarizeErrors(mirror_errors->errors).mean <
+                                      SummarizeErrors(errors->errors).mean) {
           ++flipped;
           flip_rows[map.source][map.target] = 'F';
         }
@@ -200,8 +204,10 @@ int main(int argc, char** argv) {
   const int count = argc > 2 ? std::atoi(argv[2]) : 20;
   const int stride = argc > 3 ? std::atoi(argv[3]) : 5;
   const int samples = argc > 4 ? std::atoi(argv[4]) : 512;
-  if (dataset != "faust5k" && dataset != "tosca5k" && !std::filesystem::is_directory(dataset)) {
-    std::printf("usage: initial_maps_bench [faust5k|tosca5k|DIR] [count] [stride] [samples]\n");
+  if (dataset != "faust5k" && dataset != "tosca5k" &&
+      !std::filesystem::is_directory(dataset)) {
+    std::printf(
+        "usage: initial_maps_bench [faust5k|tosca5k|DIR] [count] [stride] [samples]\n");
     return 2;
   }
   return cmaps::Run(dataset, count, stride, samples);

@@ -39,9 +39,9 @@ Exit status: 0 success, 1 bad input or failed work, 2 usage error.
 namespace {
 
 const std::vector<FlagSpec> kBuildFlags = {
-    {"shapes", true, true}, {"out", true},       {"initial-maps", true},
-    {"samples", true},      {"metric", true},    {"max-bases", true},
-    {"skip-invalid", false}, {"summary", true},  {"quiet", false},
+    {"shapes", true, true},  {"out", true},     {"initial-maps", true},
+    {"samples", true},       {"metric", true},  {"max-bases", true},
+    {"skip-invalid", false}, {"summary", true}, {"quiet", false},
     {"help", false},
 };
 
@@ -50,7 +50,8 @@ absl::Status ReadOptions(const ParsedFlags& flags, BuildOptions* options) {
   const absl::StatusOr<int> samples = flags.GetInt("samples", 512, 2, 8192);
   if (!samples.ok()) return samples.status();
   options->preprocess.num_samples = *samples;
-  const absl::StatusOr<int> max_bases = flags.GetInt("max-bases", ConsistentMapsOptions().max_bases, 1, 1000);
+  const absl::StatusOr<int> max_bases =
+      flags.GetInt("max-bases", ConsistentMapsOptions().max_bases, 1, 1000);
   if (!max_bases.ok()) return max_bases.status();
   options->maps.max_bases = *max_bases;
   const std::string metric = flags.Get("metric").value_or("geodesic");
@@ -73,12 +74,14 @@ absl::Status ReadOptions(const ParsedFlags& flags, BuildOptions* options) {
 
 int RunBuild(const std::vector<std::string>& args) {
   const absl::StatusOr<ParsedFlags> flags = ParseFlags(args, kBuildFlags);
-  if (!flags.ok()) return UsageError("build", std::string(flags.status().message()), kBuildHelp);
+  if (!flags.ok())
+    return UsageError("build", std::string(flags.status().message()), kBuildHelp);
   if (flags->Has("help")) {
     std::fputs(kBuildHelp, stdout);
     return kExitOk;
   }
-  if (!flags->Has("shapes")) return UsageError("build", "--shapes is required", kBuildHelp);
+  if (!flags->Has("shapes"))
+    return UsageError("build", "--shapes is required", kBuildHelp);
   const std::optional<std::string> out = flags->Get("out");
   if (!out) return UsageError("build", "--out is required", kBuildHelp);
   BuildOptions options;
@@ -97,7 +100,8 @@ int RunBuild(const std::vector<std::string>& args) {
   for (const SkippedInput& skipped : summary.skipped) {
     std::printf("skipped %s: %s\n", skipped.file.c_str(), skipped.reason.c_str());
   }
-  for (const std::string& note : summary.input_notes) std::printf("note: %s\n", note.c_str());
+  for (const std::string& note : summary.input_notes)
+    std::printf("note: %s\n", note.c_str());
 
   if (const absl::Status written = ToSnapshot(*collection).WriteAtomically(*out);
       !written.ok()) {

@@ -23,8 +23,8 @@ absl::StatusOr<int> ParsedFlags::GetInt(const std::string& name, int fallback, i
   if (!text) return fallback;
   int value = 0;
   if (!absl::SimpleAtoi(*text, &value) || value < min || value > max) {
-    return absl::InvalidArgumentError(absl::StrCat("--", name, " must be an integer in [",
-                                                   min, ", ", max, "], got '", *text, "'"));
+    return absl::InvalidArgumentError(absl::StrCat(
+        "--", name, " must be an integer in [", min, ", ", max, "], got '", *text, "'"));
   }
   return value;
 }
@@ -35,8 +35,8 @@ absl::StatusOr<double> ParsedFlags::GetDouble(const std::string& name, double fa
   if (!text) return fallback;
   double value = 0;
   if (!absl::SimpleAtod(*text, &value) || !(value >= min && value <= max)) {
-    return absl::InvalidArgumentError(absl::StrCat("--", name, " must be a number in [",
-                                                   min, ", ", max, "], got '", *text, "'"));
+    return absl::InvalidArgumentError(absl::StrCat(
+        "--", name, " must be a number in [", min, ", ", max, "], got '", *text, "'"));
   }
   return value;
 }
@@ -59,7 +59,8 @@ absl::StatusOr<ParsedFlags> ParseFlags(const std::vector<std::string>& args,
     for (const FlagSpec& candidate : specs) {
       if (candidate.name == name) spec = &candidate;
     }
-    if (spec == nullptr) return absl::InvalidArgumentError(absl::StrCat("unknown flag --", name));
+    if (spec == nullptr)
+      return absl::InvalidArgumentError(absl::StrCat("unknown flag --", name));
     if (parsed.values_.count(name) > 0 && !spec->multiple) {
       return absl::InvalidArgumentError(absl::StrCat("--", name, " given twice"));
     }

@@ -14,9 +14,9 @@
 namespace cmaps::cli {
 
 struct FlagSpec {
-  std::string name;      // without the leading "--"
-  bool takes_values;     // false: a switch
-  bool multiple = false; // true: takes every following non-flag word (e.g. --shapes a b)
+  std::string name;       // without the leading "--"
+  bool takes_values;      // false: a switch
+  bool multiple = false;  // true: takes every following non-flag word (e.g. --shapes a b)
 };
 
 class ParsedFlags {
@@ -25,13 +25,14 @@ class ParsedFlags {
   // The flag's single value, or nullopt when absent.
   std::optional<std::string> Get(const std::string& name) const;
   const std::vector<std::string>& GetAll(const std::string& name) const;
-  absl::StatusOr<int> GetInt(const std::string& name, int fallback, int min, int max) const;
+  absl::StatusOr<int> GetInt(const std::string& name, int fallback, int min,
+                             int max) const;
   absl::StatusOr<double> GetDouble(const std::string& name, double fallback, double min,
                                    double max) const;
 
  private:
   friend absl::StatusOr<ParsedFlags> ParseFlags(const std::vector<std::string>&,
-                                               const std::vector<FlagSpec>&);
+                                                const std::vector<FlagSpec>&);
   std::map<std::string, std::vector<std::string>> values_;
 };
 

@@ -4,8 +4,9 @@
 #define CMAPS_CLIENT_COMMANDS_H_
 
 #include <string>
-#include "absl/strings/string_view.h"
 #include <vector>
+
+#include "absl/strings/string_view.h"
 
 namespace cmaps {
 struct BuiltCollection;

@@ -32,7 +32,7 @@ vertices` writes), without snapping: about a minute more for the 12 default figu
 namespace {
 
 const std::vector<FlagSpec> kDemoFlags = {
-    {"dir", true}, {"shapes", true}, {"seed", true}, {"samples", true},
+    {"dir", true},    {"shapes", true}, {"seed", true},  {"samples", true},
     {"dense", false}, {"quiet", false}, {"help", false},
 };
 
@@ -40,7 +40,8 @@ const std::vector<FlagSpec> kDemoFlags = {
 
 int RunDemo(const std::vector<std::string>& args) {
   const absl::StatusOr<ParsedFlags> flags = ParseFlags(args, kDemoFlags);
-  if (!flags.ok()) return UsageError("demo", std::string(flags.status().message()), kDemoHelp);
+  if (!flags.ok())
+    return UsageError("demo", std::string(flags.status().message()), kDemoHelp);
   if (flags->Has("help")) {
     std::fputs(kDemoHelp, stdout);
     return kExitOk;
@@ -56,7 +57,8 @@ int RunDemo(const std::vector<std::string>& args) {
   generator.seed = static_cast<uint64_t>(*seed);
   const std::filesystem::path dir = flags->Get("dir").value_or("build/demo");
 
-  const absl::StatusOr<GeneratedCollection> generated = GenerateDefaultCollection(generator);
+  const absl::StatusOr<GeneratedCollection> generated =
+      GenerateDefaultCollection(generator);
   if (!generated.ok()) return Failure("demo", generated.status().message());
   std::error_code error;
   std::filesystem::create_directories(dir, error);
@@ -102,7 +104,8 @@ int RunDemo(const std::vector<std::string>& args) {
       EvaluateCollection(*collection, ground_truth, evaluation, &progress);
   if (!accuracy.ok()) return Failure("demo", accuracy.status().message());
 
-  std::printf("\n%s\n%s\n", summary.BriefReport().c_str(), summary.maps.BriefReport().c_str());
+  std::printf("\n%s\n%s\n", summary.BriefReport().c_str(),
+              summary.maps.BriefReport().c_str());
   std::printf("\nquality of the network (Table 1 columns, units of sigma):\n%s",
               QualityTable(*collection, collection->maps->quality).c_str());
   std::printf("\naccuracy against the ground truth (%s):\n%s",

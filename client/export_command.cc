@@ -48,12 +48,12 @@ pairs listed in --pairs (one "source,target" pair of shape names per line).
 namespace {
 
 const std::vector<FlagSpec> kExportFlags = {
-    {"network", true}, {"level", true}, {"initial", false}, {"pairs", true},
-    {"out", true},     {"help", false},
+    {"network", true}, {"level", true}, {"initial", false},
+    {"pairs", true},   {"out", true},   {"help", false},
 };
 
-absl::StatusOr<std::vector<std::pair<int, int>>> ReadPairs(const std::string& path,
-                                                           const BuiltCollection& collection) {
+absl::StatusOr<std::vector<std::pair<int, int>>> ReadPairs(
+    const std::string& path, const BuiltCollection& collection) {
   std::ifstream in(path);
   if (!in) return absl::NotFoundError(absl::StrCat("cannot open ", path));
   std::vector<std::pair<int, int>> pairs;
@@ -69,9 +69,8 @@ absl::StatusOr<std::vector<std::pair<int, int>>> ReadPairs(const std::string& pa
     const int i = collection.FindShape(std::string(absl::StripAsciiWhitespace(names[0])));
     const int j = collection.FindShape(std::string(absl::StripAsciiWhitespace(names[1])));
     if (i < 0 || j < 0) {
-      return absl::InvalidArgumentError(
-          absl::StrCat(path, ":", number, ": unknown shape '", i < 0 ? names[0] : names[1],
-                       "'"));
+      return absl::InvalidArgumentError(absl::StrCat(
+          path, ":", number, ": unknown shape '", i < 0 ? names[0] : names[1], "'"));
     }
     pairs.emplace_back(i, j);
   }
@@ -79,7 +78,8 @@ absl::StatusOr<std::vector<std::pair<int, int>>> ReadPairs(const std::string& pa
 }
 
 absl::Status Export(const ParsedFlags& flags) {
-  CMAPS_ASSIGN_OR_RETURN(const SnapshotFile file, SnapshotFile::Read(*flags.Get("network")));
+  CMAPS_ASSIGN_OR_RETURN(const SnapshotFile file,
+                         SnapshotFile::Read(*flags.Get("network")));
   CMAPS_ASSIGN_OR_RETURN(const BuiltCollection collection, FromSnapshot(file));
   const std::string level = flags.Get("level").value_or("samples");
   if (level != "samples" && level != "vertices") {
@@ -98,7 +98,8 @@ absl::Status Export(const ParsedFlags& flags) {
   if (const std::optional<std::string> path = flags.Get("pairs")) {
     CMAPS_ASSIGN_OR_RETURN(pairs, ReadPairs(*path, collection));
   } else if (initial) {
-    for (const InitialMap& map : collection.initial->maps()) pairs.emplace_back(map.source, map.target);
+    for (const InitialMap& map : collection.initial->maps())
+      pairs.emplace_back(map.source, map.target);
   } else {
     for (int i = 0; i < n; ++i) {
       for (int j = 0; j < n; ++j) {
@@ -125,7 +126,8 @@ absl::Status Export(const ParsedFlags& flags) {
   const std::string out_path = *flags.Get("out");
   const std::string temp = TemporaryPathFor(out_path).string();
   std::FILE* out = std::fopen(temp.c_str(), "w");
-  if (out == nullptr) return absl::UnavailableError(absl::StrCat("cannot write ", out_path));
+  if (out == nullptr)
+    return absl::UnavailableError(absl::StrCat("cannot write ", out_path));
   std::fputs("source_shape,target_shape,source_vertex,target_vertex\n", out);
   int64_t rows = 0;
   const auto fail = [&](absl::Status status) {
@@ -187,7 +189,8 @@ absl::Status Export(const ParsedFlags& flags) {
 
 int RunExport(const std::vector<std::string>& args) {
   const absl::StatusOr<ParsedFlags> flags = ParseFlags(args, kExportFlags);
-  if (!flags.ok()) return UsageError("export", std::string(flags.status().message()), kExportHelp);
+  if (!flags.ok())
+    return UsageError("export", std::string(flags.status().message()), kExportHelp);
   if (flags->Has("help")) {
     std::fputs(kExportHelp, stdout);
     return kExitOk;

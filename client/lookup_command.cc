@@ -23,12 +23,13 @@ A vertex is looked up through its nearest sample.
 namespace {
 
 const std::vector<FlagSpec> kLookupFlags = {
-    {"network", true}, {"source", true}, {"target", true}, {"vertex", true, true},
-    {"sample", true, true}, {"help", false},
+    {"network", true},      {"source", true},       {"target", true},
+    {"vertex", true, true}, {"sample", true, true}, {"help", false},
 };
 
 absl::Status Lookup(const ParsedFlags& flags) {
-  CMAPS_ASSIGN_OR_RETURN(const SnapshotFile file, SnapshotFile::Read(*flags.Get("network")));
+  CMAPS_ASSIGN_OR_RETURN(const SnapshotFile file,
+                         SnapshotFile::Read(*flags.Get("network")));
   CMAPS_ASSIGN_OR_RETURN(const BuiltCollection collection, FromSnapshot(file));
   if (!collection.maps) {
     return absl::FailedPreconditionError(
@@ -37,9 +38,8 @@ absl::Status Lookup(const ParsedFlags& flags) {
   const int i = collection.FindShape(flags.Get("source").value_or(""));
   const int j = collection.FindShape(flags.Get("target").value_or(""));
   if (i < 0 || j < 0) {
-    return absl::NotFoundError(absl::StrCat("unknown shape '",
-                                            flags.Get(i < 0 ? "source" : "target").value_or(""),
-                                            "'"));
+    return absl::NotFoundError(absl::StrCat(
+        "unknown shape '", flags.Get(i < 0 ? "source" : "target").value_or(""), "'"));
   }
   const Shape& source = collection.shapes[i];
   const Shape& target = collection.shapes[j];
@@ -50,25 +50,25 @@ absl::Status Lookup(const ParsedFlags& flags) {
     std::vector<std::string> route;
     for (const int shape : found.route) route.push_back(collection.shapes[shape].name);
     std::printf("%d,%d,%d,%d,%.6g,%s\n", vertex, sample, found.image,
-                found.image == kUnmapped ? -1 : target.samples[found.image], found.distance,
-                absl::StrJoin(route, ">").c_str());
+                found.image == kUnmapped ? -1 : target.samples[found.image],
+                found.distance, absl::StrJoin(route, ">").c_str());
     return absl::OkStatus();
   };
   for (const std::string& text : flags.GetAll("vertex")) {
     int v = -1;
     if (!absl::SimpleAtoi(text, &v) || v < 0 || v >= source.mesh.num_vertices()) {
-      return absl::InvalidArgumentError(absl::StrCat("--vertex ", text, " is not a vertex of ",
-                                                     source.name, " (0..",
-                                                     source.mesh.num_vertices() - 1, ")"));
+      return absl::InvalidArgumentError(
+          absl::StrCat("--vertex ", text, " is not a vertex of ", source.name, " (0..",
+                       source.mesh.num_vertices() - 1, ")"));
     }
     CMAPS_RETURN_IF_ERROR(lookup(v, source.vertex_to_sample[v]));
   }
   for (const std::string& text : flags.GetAll("sample")) {
     int s = -1;
     if (!absl::SimpleAtoi(text, &s) || s < 0 || s >= source.num_samples()) {
-      return absl::InvalidArgumentError(absl::StrCat("--sample ", text, " is not a sample of ",
-                                                     source.name, " (0..",
-                                                     source.num_samples() - 1, ")"));
+      return absl::InvalidArgumentError(
+          absl::StrCat("--sample ", text, " is not a sample of ", source.name, " (0..",
+                       source.num_samples() - 1, ")"));
     }
     CMAPS_RETURN_IF_ERROR(lookup(source.samples[s], s));
   }
@@ -79,7 +79,8 @@ absl::Status Lookup(const ParsedFlags& flags) {
 
 int RunLookup(const std::vector<std::string>& args) {
   const absl::StatusOr<ParsedFlags> flags = ParseFlags(args, kLookupFlags);
-  if (!flags.ok()) return UsageError("lookup", std::string(flags.status().message()), kLookupHelp);
+  if (!flags.ok())
+    return UsageError("lookup", std::string(flags.status().message()), kLookupHelp);
   if (flags->Has("help")) {
     std::fputs(kLookupHelp, stdout);
     return kExitOk;

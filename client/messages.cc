@@ -11,8 +11,8 @@ int UsageError(const char* command, const std::string& message, const char* help
 }
 
 int Failure(const char* command, absl::string_view message) {
-  std::fprintf(stderr, "cmaps %s: error: %.*s\n", command, static_cast<int>(message.size()),
-               message.data());
+  std::fprintf(stderr, "cmaps %s: error: %.*s\n", command,
+               static_cast<int>(message.size()), message.data());
   return kExitFailure;
 }
 

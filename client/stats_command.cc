@@ -22,28 +22,31 @@ mean and max of the per-point terms), and the base shapes.
 
 namespace {
 
-const std::vector<FlagSpec> kStatsFlags = {{"network", true}, {"json", false}, {"help", false}};
+const std::vector<FlagSpec> kStatsFlags = {
+    {"network", true}, {"json", false}, {"help", false}};
 
 std::string QualityJson(const BuiltCollection& collection, const QualityReport& q) {
-  std::string json = absl::StrFormat(
-      "{\n  \"shapes\": %d,\n  \"base_shapes\": [", static_cast<int>(collection.shapes.size()));
+  std::string json = absl::StrFormat("{\n  \"shapes\": %d,\n  \"base_shapes\": [",
+                                     static_cast<int>(collection.shapes.size()));
   for (size_t b = 0; b < collection.maps->bases.size(); ++b) {
     absl::StrAppend(&json, b ? ", " : "",
                     JsonString(collection.shapes[collection.maps->bases[b]].name));
   }
-  absl::StrAppendFormat(&json,
-                        "],\n  \"overall\": {\"neighbor_mean\": %.6g, \"neighbor_max\": %.6g, "
-                        "\"cycle_mean\": %.6g, \"cycle_max\": %.6g, \"qual_nb\": %.6g, "
-                        "\"qual_cycle\": %.6g, \"cycles_sampled\": %s},\n  \"per_shape\": [",
-                        q.neighbor.mean, q.neighbor.max, q.cycle.mean, q.cycle.max, q.qual_nb,
-                        q.qual_cycle, q.cycles_sampled ? "true" : "false");
+  absl::StrAppendFormat(
+      &json,
+      "],\n  \"overall\": {\"neighbor_mean\": %.6g, \"neighbor_max\": %.6g, "
+      "\"cycle_mean\": %.6g, \"cycle_max\": %.6g, \"qual_nb\": %.6g, "
+      "\"qual_cycle\": %.6g, \"cycles_sampled\": %s},\n  \"per_shape\": [",
+      q.neighbor.mean, q.neighbor.max, q.cycle.mean, q.cycle.max, q.qual_nb, q.qual_cycle,
+      q.cycles_sampled ? "true" : "false");
   for (size_t i = 0; i < q.per_shape.size(); ++i) {
     const ShapeQuality& s = q.per_shape[i];
-    absl::StrAppendFormat(&json,
-                          "%s\n    {\"shape\": %s, \"neighbor_mean\": %.6g, \"neighbor_max\": "
-                          "%.6g, \"cycle_mean\": %.6g, \"cycle_max\": %.6g}",
-                          i ? "," : "", JsonString(collection.shapes[i].name), s.neighbor.mean,
-                          s.neighbor.max, s.cycle.mean, s.cycle.max);
+    absl::StrAppendFormat(
+        &json,
+        "%s\n    {\"shape\": %s, \"neighbor_mean\": %.6g, \"neighbor_max\": "
+        "%.6g, \"cycle_mean\": %.6g, \"cycle_max\": %.6g}",
+        i ? "," : "", JsonString(collection.shapes[i].name), s.neighbor.mean,
+        s.neighbor.max, s.cycle.mean, s.cycle.max);
   }
   absl::StrAppend(&json, "\n  ]\n}\n");
   return json;
@@ -56,8 +59,9 @@ std::string QualityTable(const BuiltCollection& collection, const QualityReport&
                                       "nb max", "cyc mean", "cyc max");
   for (size_t i = 0; i < q.per_shape.size(); ++i) {
     const ShapeQuality& s = q.per_shape[i];
-    const bool is_base = std::find(collection.maps->bases.begin(), collection.maps->bases.end(),
-                                   static_cast<int>(i)) != collection.maps->bases.end();
+    const bool is_base =
+        std::find(collection.maps->bases.begin(), collection.maps->bases.end(),
+                  static_cast<int>(i)) != collection.maps->bases.end();
     absl::StrAppendFormat(&table, "%-16s %9.3f %9.3f %9.3f %9.3f%s\n",
                           collection.shapes[i].name, s.neighbor.mean, s.neighbor.max,
                           s.cycle.mean, s.cycle.max, is_base ? "  (base)" : "");
@@ -73,22 +77,25 @@ std::string QualityTable(const BuiltCollection& collection, const QualityReport&
 
 int RunStats(const std::vector<std::string>& args) {
   const absl::StatusOr<ParsedFlags> flags = ParseFlags(args, kStatsFlags);
-  if (!flags.ok()) return UsageError("stats", std::string(flags.status().message()), kStatsHelp);
+  if (!flags.ok())
+    return UsageError("stats", std::string(flags.status().message()), kStatsHelp);
   if (flags->Has("help")) {
     std::fputs(kStatsHelp, stdout);
     return kExitOk;
   }
-  if (!flags->Has("network")) return UsageError("stats", "--network is required", kStatsHelp);
+  if (!flags->Has("network"))
+    return UsageError("stats", "--network is required", kStatsHelp);
   const auto run = [&]() -> absl::Status {
-    CMAPS_ASSIGN_OR_RETURN(const SnapshotFile file, SnapshotFile::Read(*flags->Get("network")));
+    CMAPS_ASSIGN_OR_RETURN(const SnapshotFile file,
+                           SnapshotFile::Read(*flags->Get("network")));
     CMAPS_ASSIGN_OR_RETURN(const BuiltCollection collection, FromSnapshot(file));
     if (!collection.maps) {
       return absl::FailedPreconditionError(
           "the snapshot holds no network (the build stopped after preprocessing)");
     }
-    CMAPS_ASSIGN_OR_RETURN(const QualityReport quality,
-                           EvaluateQuality(collection.maps->network, collection.shapes,
-                                           collection.sigma));
+    CMAPS_ASSIGN_OR_RETURN(
+        const QualityReport quality,
+        EvaluateQuality(collection.maps->network, collection.shapes, collection.sigma));
     std::fputs(flags->Has("json") ? QualityJson(collection, quality).c_str()
                                   : QualityTable(collection, quality).c_str(),
                stdout);

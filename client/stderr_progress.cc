@@ -16,7 +16,8 @@ StderrProgress::~StderrProgress() {
 
 void StderrProgress::FinishLine() {
   if (quiet_ || stage_.empty()) return;
-  const double seconds = std::chrono::duration<double>(Clock::now() - stage_start_).count();
+  const double seconds =
+      std::chrono::duration<double>(Clock::now() - stage_start_).count();
   std::fprintf(stderr, "%s[%s] %d/%d done in %.2fs\n", terminal_ ? "\r\033[K" : "",
                stage_.c_str(), done_, total_, seconds);
   stage_.clear();
@@ -29,7 +30,8 @@ void StderrProgress::BeginStage(std::string_view stage, int total) {
   total_ = total;
   done_ = 0;
   stage_start_ = last_draw_ = Clock::now();
-  if (!quiet_ && !terminal_) std::fprintf(stderr, "[%s] started (%d)\n", stage_.c_str(), total);
+  if (!quiet_ && !terminal_)
+    std::fprintf(stderr, "[%s] started (%d)\n", stage_.c_str(), total);
 }
 
 void StderrProgress::Advance(int done) {

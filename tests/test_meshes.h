@@ -14,8 +14,8 @@ namespace cmaps::testing_meshes {
 
 // Unit sphere: an octahedron subdivided `levels` times, vertices projected to the sphere.
 inline TriangleMesh Sphere(int levels, const std::string& name = "sphere") {
-  std::vector<Eigen::Vector3d> v = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0},
-                                    {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
+  std::vector<Eigen::Vector3d> v = {{1, 0, 0},  {-1, 0, 0}, {0, 1, 0},
+                                    {0, -1, 0}, {0, 0, 1},  {0, 0, -1}};
   std::vector<std::array<int, 3>> f = {{0, 2, 4}, {2, 1, 4}, {1, 3, 4}, {3, 0, 4},
                                        {2, 0, 5}, {1, 2, 5}, {3, 1, 5}, {0, 3, 5}};
   for (int level = 0; level < levels; ++level) {
@@ -40,7 +40,8 @@ inline TriangleMesh Sphere(int levels, const std::string& name = "sphere") {
   TriangleMesh mesh;
   mesh.name = name;
   mesh.vertices.resize(static_cast<Eigen::Index>(v.size()), 3);
-  for (size_t i = 0; i < v.size(); ++i) mesh.vertices.row(static_cast<Eigen::Index>(i)) = v[i];
+  for (size_t i = 0; i < v.size(); ++i)
+    mesh.vertices.row(static_cast<Eigen::Index>(i)) = v[i];
   mesh.faces.resize(static_cast<Eigen::Index>(f.size()), 3);
   for (size_t i = 0; i < f.size(); ++i) {
     for (int k = 0; k < 3; ++k) mesh.faces(static_cast<Eigen::Index>(i), k) = f[i][k];

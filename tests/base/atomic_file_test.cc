@@ -2,14 +2,13 @@
 // left behind either way.
 #include "cmaps/base/atomic_file.h"
 
+#include <gtest/gtest.h>
 #include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
-
-#include <gtest/gtest.h>
 
 namespace cmaps {
 namespace {

@@ -1,16 +1,15 @@
 // End-to-end tests of the `cmaps` binary on a small default collection: exit status,
 // messages, output files, and the query commands on the snapshot it writes.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <unistd.h>
+
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <set>
 #include <sstream>
 #include <string>
-
-#include <unistd.h>
-
-#include <gmock/gmock.h>
-#include <gtest/gtest.h>
 
 #include "cmaps/collection/default_collection.h"
 
@@ -30,7 +29,8 @@ CommandResult RunCmaps(const std::string& args) {
   FILE* pipe = popen(command.c_str(), "r");
   std::string output;
   char buffer[4096];
-  while (pipe != nullptr && fgets(buffer, sizeof buffer, pipe) != nullptr) output += buffer;
+  while (pipe != nullptr && fgets(buffer, sizeof buffer, pipe) != nullptr)
+    output += buffer;
   const int status = pipe == nullptr ? -1 : pclose(pipe);
   return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, output};
 }
@@ -55,12 +55,13 @@ class CliTest : public ::testing::Test {
     options.num_shapes = 8;
     options.min_vertices = 400;
     options.max_vertices = 600;
-    const absl::StatusOr<GeneratedCollection> collection = GenerateDefaultCollection(options);
+    const absl::StatusOr<GeneratedCollection> collection =
+        GenerateDefaultCollection(options);
     ASSERT_TRUE(collection.ok()) << collection.status();
     ASSERT_TRUE(WriteCollection(*collection, shapes()).ok());
-    build_ = new CommandResult(RunCmaps("build --quiet --samples 64 --shapes " + shapes().string() +
-                              " --out " + snapshot().string() + " --summary " +
-                              (*root_ / "summary.json").string()));
+    build_ = new CommandResult(RunCmaps(
+        "build --quiet --samples 64 --shapes " + shapes().string() + " --out " +
+        snapshot().string() + " --summary " + (*root_ / "summary.json").string()));
   }
   static void TearDownTestSuite() {
     delete build_;
@@ -75,7 +76,8 @@ class CliTest : public ::testing::Test {
     fs::remove_all(dir);
     fs::create_directories(dir);
     for (const auto& entry : fs::directory_iterator(shapes())) {
-      if (entry.is_regular_file()) fs::copy_file(entry.path(), dir / entry.path().filename());
+      if (entry.is_regular_file())
+        fs::copy_file(entry.path(), dir / entry.path().filename());
     }
     std::ofstream(dir / name) << bytes;
     return dir;
@@ -91,9 +93,10 @@ TEST_F(CliTest, BuildRunsThePipelineAndWritesSnapshotAndSummary) {
   EXPECT_THAT(build_->output, HasSubstr("8 shapes"));
   EXPECT_TRUE(fs::exists(snapshot()));
   const std::string summary = ReadFile(*root_ / "summary.json");
-  for (const char* key : {"\"load\"", "\"preprocess\"", "\"initial_maps\"", "\"soft_maps\"",
-                          "\"joint_maps\"", "\"network\"", "\"index\"", "\"base_shapes\"",
-                          "\"quality\"", "\"neighbor_mean\"", "\"cycle_mean\""}) {
+  for (const char* key :
+       {"\"load\"", "\"preprocess\"", "\"initial_maps\"", "\"soft_maps\"",
+        "\"joint_maps\"", "\"network\"", "\"index\"", "\"base_shapes\"", "\"quality\"",
+        "\"neighbor_mean\"", "\"cycle_mean\""}) {
     EXPECT_THAT(summary, HasSubstr(key));
   }
 }
@@ -101,8 +104,8 @@ TEST_F(CliTest, BuildRunsThePipelineAndWritesSnapshotAndSummary) {
 TEST_F(CliTest, MalformedInputFailsNamingTheFileAndWritesNothing) {
   const fs::path dir = WithExtraFile("broken.off", "OFF\n5000 10 0\n0 0 0\n1 1 1\n");
   const fs::path out = dir / "out.cmaps";
-  const CommandResult run = RunCmaps("build --quiet --samples 64 --shapes " + dir.string() + " --out " +
-                           out.string());
+  const CommandResult run = RunCmaps("build --quiet --samples 64 --shapes " +
+                                     dir.string() + " --out " + out.string());
   EXPECT_EQ(run.exit_status, 1) << run.output;
   EXPECT_THAT(run.output, HasSubstr("broken.off"));
   EXPECT_FALSE(fs::exists(out));
@@ -111,8 +114,9 @@ TEST_F(CliTest, MalformedInputFailsNamingTheFileAndWritesNothing) {
 TEST_F(CliTest, SkipInvalidLeavesBadShapesOutAndListsThem) {
   const fs::path dir = WithExtraFile("broken.ply", "this is not a mesh");
   const fs::path out = dir / "out.cmaps";
-  const CommandResult run = RunCmaps("build --quiet --skip-invalid --samples 32 --max-bases 1 --shapes " +
-                           dir.string() + " --out " + out.string());
+  const CommandResult run =
+      RunCmaps("build --quiet --skip-invalid --samples 32 --max-bases 1 --shapes " +
+               dir.string() + " --out " + out.string());
   EXPECT_EQ(run.exit_status, 0) << run.output;
   EXPECT_THAT(run.output, HasSubstr("skipped"));
   EXPECT_THAT(run.output, HasSubstr("broken.ply"));
@@ -124,7 +128,7 @@ TEST_F(CliTest, ExportWritesEveryOrderedPair) {
   ASSERT_EQ(build_->exit_status, 0) << build_->output;
   const fs::path csv = *root_ / "maps.csv";
   const CommandResult run = RunCmaps("export --network " + snapshot().string() +
-                           " --level samples --out " + csv.string());
+                                     " --level samples --out " + csv.string());
   ASSERT_EQ(run.exit_status, 0) << run.output;
   std::ifstream in(csv);
   std::string line;
@@ -224,12 +228,14 @@ TEST_F(CliTest, StatsAndLookup) {
   EXPECT_THAT(stats.output, HasSubstr("(base)"));
   const CommandResult json = RunCmaps("stats --json --network " + snapshot().string());
   EXPECT_THAT(json.output, HasSubstr("\"per_shape\""));
-  const CommandResult lookup = RunCmaps("lookup --network " + snapshot().string() +
-                              " --source figure_00 --target figure_01 --vertex 0 5 --sample 3");
+  const CommandResult lookup =
+      RunCmaps("lookup --network " + snapshot().string() +
+               " --source figure_00 --target figure_01 --vertex 0 5 --sample 3");
   EXPECT_EQ(lookup.exit_status, 0) << lookup.output;
   EXPECT_THAT(lookup.output, HasSubstr("figure_00>"));
-  const CommandResult bad = RunCmaps("lookup --network " + snapshot().string() +
-                           " --source figure_00 --target figure_01 --vertex 999999");
+  const CommandResult bad =
+      RunCmaps("lookup --network " + snapshot().string() +
+               " --source figure_00 --target figure_01 --vertex 999999");
   EXPECT_EQ(bad.exit_status, 1);
   EXPECT_THAT(bad.output, HasSubstr("not a vertex"));
 }
@@ -255,7 +261,7 @@ TEST_F(CliTest, UsageErrorsExitWithTwo) {
 
 TEST_F(CliTest, MissingInputFailsWithOne) {
   const CommandResult run = RunCmaps("build --shapes /nonexistent/q.off --out " +
-                           (*root_ / "o.cmaps").string());
+                                     (*root_ / "o.cmaps").string());
   EXPECT_EQ(run.exit_status, 1);
   EXPECT_THAT(run.output, HasSubstr("/nonexistent/q.off"));
 }

@@ -45,10 +45,12 @@ TEST(DenseMapTest, SampleMapOfMovedCopyBecomesThePermutation) {
     const int v = dense->source_vertices[r];
     exact += dense->target_vertices[r] == perm[v];
     error += (target.mesh.vertices.row(dense->target_vertices[r]) -
-              target.mesh.vertices.row(perm[v])).norm();
+              target.mesh.vertices.row(perm[v]))
+                 .norm();
   }
   error /= dense->source_vertices.size() * target.scale;
-  std::printf("exact %d of %zu, mean error %.5f\n", exact, dense->source_vertices.size(), error);
+  std::printf("exact %d of %zu, mean error %.5f\n", exact, dense->source_vertices.size(),
+              error);
   // Mean edge length is about 0.045 here: the misses are next-door neighbours.
   EXPECT_GE(exact, 0.7 * blob.num_vertices());
   EXPECT_LT(error, 0.01);

@@ -3,13 +3,13 @@
 // on three small shapes with known correspondences.
 #include "cmaps/initial/initial_maps.h"
 
+#include <gtest/gtest.h>
+
 #include <mutex>
 #include <queue>
 #include <random>
 #include <set>
 #include <string>
-
-#include <gtest/gtest.h>
 
 #include "initial/test_shapes.h"
 

@@ -3,11 +3,11 @@
 // boundary conditions (pi^2 (m^2 + n^2)), linear precision on a flat grid.
 #include "cmaps/initial/laplacian.h"
 
-#include <cmath>
-#include <numbers>
+#include <gtest/gtest.h>
 
 #include <Eigen/Dense>
-#include <gtest/gtest.h>
+#include <cmath>
+#include <numbers>
 
 #include "cmaps/initial/spectral_basis.h"
 #include "test_meshes.h"
@@ -21,7 +21,8 @@ TriangleMesh Grid(int n) {
   mesh.name = "grid";
   mesh.vertices.resize((n + 1) * (n + 1), 3);
   for (int j = 0; j <= n; ++j) {
-    for (int i = 0; i <= n; ++i) mesh.vertices.row(j * (n + 1) + i) << 1.0 * i / n, 1.0 * j / n, 0;
+    for (int i = 0; i <= n; ++i)
+      mesh.vertices.row(j * (n + 1) + i) << 1.0 * i / n, 1.0 * j / n, 0;
   }
   mesh.faces.resize(2 * n * n, 3);
   int f = 0;
@@ -178,7 +179,8 @@ TEST(LaplacianTest, DegenerateFacesAndSmallComponentsAreLeftOut) {
 TEST(LaplacianTest, RejectsBadInput) {
   TriangleMesh mesh = testing_meshes::Sphere(1);
   mesh.faces(0, 0) = 1000;
-  EXPECT_EQ(BuildCotanLaplacian(mesh).status().code(), absl::StatusCode::kInvalidArgument);
+  EXPECT_EQ(BuildCotanLaplacian(mesh).status().code(),
+            absl::StatusCode::kInvalidArgument);
   TriangleMesh nan = testing_meshes::Sphere(1);
   nan.vertices(0, 0) = std::nan("");
   EXPECT_FALSE(BuildCotanLaplacian(nan).ok());

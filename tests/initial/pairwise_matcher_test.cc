@@ -5,10 +5,10 @@
 // orientation-reversing, i.e. the left-right flip the orientation term must reject).
 #include "cmaps/initial/pairwise_matcher.h"
 
+#include <gtest/gtest.h>
+
 #include <algorithm>
 #include <cmath>
-
-#include <gtest/gtest.h>
 
 #include "cmaps/initial/descriptors.h"
 #include "initial/test_shapes.h"
@@ -135,7 +135,8 @@ TEST(PairwiseMatcherTest, MirroredCopyIsMatchedByMirrorPartners) {
   // Target vertex perm[partner[v]] sits where v would be after mirroring back.
   const double error =
       MeanError(source, target, *match, [&](int v) { return perm[f.partner[v]]; });
-  const double to_itself = MeanError(source, target, *match, [&](int v) { return perm[v]; });
+  const double to_itself =
+      MeanError(source, target, *match, [&](int v) { return perm[v]; });
   std::printf("mirror-partner error %.4f, against 'itself' %.4f\n", error, to_itself);
   EXPECT_LT(error, 0.01);
   EXPECT_GT(to_itself, 0.1);

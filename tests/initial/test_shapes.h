@@ -5,14 +5,13 @@
 #ifndef CMAPS_TESTS_INITIAL_TEST_SHAPES_H_
 #define CMAPS_TESTS_INITIAL_TEST_SHAPES_H_
 
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <numeric>
 #include <random>
 #include <vector>
-
-#include <Eigen/Geometry>
 
 #include "cmaps/shape/shape.h"
 #include "test_meshes.h"
@@ -24,7 +23,8 @@ namespace cmaps::initial_testing {
 inline TriangleMesh SymmetricBlob(int levels = 4) {
   TriangleMesh mesh = testing_meshes::Sphere(levels, "blob");
   for (int v = 0; v < mesh.num_vertices(); ++v) {
-    const double x = mesh.vertices(v, 0), y = mesh.vertices(v, 1), z = mesh.vertices(v, 2);
+    const double x = mesh.vertices(v, 0), y = mesh.vertices(v, 1),
+                 z = mesh.vertices(v, 2);
     const double r = 1.0 + 0.25 * y + 0.15 * z + 0.3 * x * x + 0.2 * y * z;
     mesh.vertices.row(v) << 0.8 * x * r, 1.7 * y * r, 1.1 * z * r;
   }
@@ -100,13 +100,15 @@ inline Shape MakeShape(TriangleMesh mesh, int num_samples, int first = 0) {
         shape.vertex_to_sample[v] = s;
       }
     }
-    next = static_cast<int>(std::max_element(nearest.begin(), nearest.end()) - nearest.begin());
+    next = static_cast<int>(std::max_element(nearest.begin(), nearest.end()) -
+                            nearest.begin());
   }
   shape.distances.resize(num_samples, num_samples);
   for (int a = 0; a < num_samples; ++a) {
     for (int b = 0; b < num_samples; ++b) {
       shape.distances(a, b) = static_cast<float>(
-          (mesh.vertices.row(shape.samples[a]) - mesh.vertices.row(shape.samples[b])).norm() /
+          (mesh.vertices.row(shape.samples[a]) - mesh.vertices.row(shape.samples[b]))
+              .norm() /
           shape.scale);
     }
   }

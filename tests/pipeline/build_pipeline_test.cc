@@ -3,14 +3,14 @@
 // ground truth is known (vertex v of the blob is vertex perm_k[v] of shape k).
 #include "cmaps/pipeline/build_pipeline.h"
 
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <numeric>
 #include <random>
-
-#include <gmock/gmock.h>
-#include <gtest/gtest.h>
 
 #include "cmaps/maps/initial_map_csv.h"
 #include "cmaps/mesh/off_writer.h"
@@ -38,7 +38,8 @@ TestCollection MakeCollection(const fs::path& dir) {
     for (int v = 0; v < mesh.num_vertices(); ++v) {
       Eigen::RowVector3d p = mesh.vertices.row(v);
       // A bump and a skew so that the blob has no intrinsic symmetry.
-      const double bump = 0.6 * std::exp(-8.0 * (p - Eigen::RowVector3d(0.6, 0.5, 0.6)).squaredNorm());
+      const double bump =
+          0.6 * std::exp(-8.0 * (p - Eigen::RowVector3d(0.6, 0.5, 0.6)).squaredNorm());
       p *= 1.0 + bump + 0.25 * std::max(0.0, p.z());
       p.x() *= 1.6;
       mesh.vertices.row(v) = p;
@@ -57,7 +58,8 @@ TestCollection MakeCollection(const fs::path& dir) {
     TriangleMesh mesh;
     mesh.name = "shape" + std::to_string(k);
     mesh.vertices.resize(nv, 3);
-    const Eigen::RowVector3d stretch(1.0 + 0.04 * k, 1.0 - 0.03 * k, 1.0 + 0.02 * (k % 2));
+    const Eigen::RowVector3d stretch(1.0 + 0.04 * k, 1.0 - 0.03 * k,
+                                     1.0 + 0.02 * (k % 2));
     for (int id = 0; id < nv; ++id) {
       mesh.vertices.row(id) = blob.vertices.row(order[id]).cwiseProduct(stretch);
     }
@@ -87,7 +89,8 @@ fs::path WriteInitialMaps(const TestCollection& c, double wrong, const fs::path&
       VertexMap map{i, j, 1.0, {}, {}};
       for (int v = 0; v < nv; ++v) {
         map.source_vertices.push_back(c.perm[i][v]);
-        map.target_vertices.push_back(unit(random) < wrong ? any_vertex(random) : c.perm[j][v]);
+        map.target_vertices.push_back(unit(random) < wrong ? any_vertex(random)
+                                                           : c.perm[j][v]);
       }
       maps.push_back(std::move(map));
     }
@@ -115,7 +118,8 @@ TEST(BuildPipelineTest, ExactInitialMapsGiveTheGroundTruth) {
   ASSERT_TRUE(built->maps.has_value());
   EXPECT_EQ(summary.completed_stage, "index");
   EXPECT_EQ(summary.initial_maps, kShapes * (kShapes - 1));
-  const absl::StatusOr<CollectionAccuracy> accuracy = EvaluateCollection(*built, c.ground_truth);
+  const absl::StatusOr<CollectionAccuracy> accuracy =
+      EvaluateCollection(*built, c.ground_truth);
   ASSERT_TRUE(accuracy.ok()) << accuracy.status();
   // The exact maps' only error is snapping to the 64 samples (spacing ~0.13 here); the
   // network's images are those samples or their immediate neighbours.
@@ -131,7 +135,8 @@ TEST(BuildPipelineTest, CorruptedInitialMapsAreImproved) {
   const absl::StatusOr<BuiltCollection> built =
       Build(c, WriteInitialMaps(c, 0.3, dir / "maps.csv"), &summary);
   ASSERT_TRUE(built.ok()) << built.status();
-  const absl::StatusOr<CollectionAccuracy> accuracy = EvaluateCollection(*built, c.ground_truth);
+  const absl::StatusOr<CollectionAccuracy> accuracy =
+      EvaluateCollection(*built, c.ground_truth);
   ASSERT_TRUE(accuracy.ok()) << accuracy.status();
   // The floor: exact initial maps, whose only error is snapping to the 64 samples.
   const absl::StatusOr<BuiltCollection> exact =
@@ -154,7 +159,8 @@ TEST(BuildPipelineTest, SnapshotRoundTripAnswersTheSameQueries) {
   const absl::StatusOr<BuiltCollection> built =
       Build(c, WriteInitialMaps(c, 0.1, dir / "maps.csv"), &summary);
   ASSERT_TRUE(built.ok()) << built.status();
-  const absl::StatusOr<SnapshotFile> file = SnapshotFile::Parse(ToSnapshot(*built).Serialize());
+  const absl::StatusOr<SnapshotFile> file =
+      SnapshotFile::Parse(ToSnapshot(*built).Serialize());
   ASSERT_TRUE(file.ok()) << file.status();
   const absl::StatusOr<BuiltCollection> loaded = FromSnapshot(*file);
   ASSERT_TRUE(loaded.ok()) << loaded.status();
@@ -164,7 +170,8 @@ TEST(BuildPipelineTest, SnapshotRoundTripAnswersTheSameQueries) {
   EXPECT_EQ(loaded->maps->bases, built->maps->bases);
   for (int i = 0; i < kShapes; ++i) {
     for (int j = 0; j < kShapes; ++j) {
-      EXPECT_EQ(*loaded->maps->network.MapSamples(i, j), *built->maps->network.MapSamples(i, j));
+      EXPECT_EQ(*loaded->maps->network.MapSamples(i, j),
+                *built->maps->network.MapSamples(i, j));
     }
   }
 }

@@ -365,12 +365,13 @@ TEST_F(DenseMapsTest, InitialMapsGetTheirOwnDenseRow) {
   EXPECT_LT(accuracy->initial_dense.plain.mean, 0.8 * accuracy->initial.plain.mean);
 
   NullProgress progress;
-  const absl::StatusOr<CollectionSpectra> spectra =
-      ComputeCollectionSpectra(collection, std::vector<int>{0, 1, 2}, TestOptions(), progress);
+  const absl::StatusOr<CollectionSpectra> spectra = ComputeCollectionSpectra(
+      collection, std::vector<int>{0, 1, 2}, TestOptions(), progress);
   ASSERT_TRUE(spectra.ok());
   EXPECT_EQ(DenseInitialMap(collection, *spectra, 0, 1).status().code(),
             absl::StatusCode::kNotFound);
-  const absl::StatusOr<std::vector<int>> dense = DenseInitialMap(collection, *spectra, 1, 2);
+  const absl::StatusOr<std::vector<int>> dense =
+      DenseInitialMap(collection, *spectra, 1, 2);
   ASSERT_TRUE(dense.ok()) << dense.status();
   EXPECT_EQ(static_cast<int>(dense->size()), collection.shapes[1].mesh.num_vertices());
   BuiltCollection without = *collection_;

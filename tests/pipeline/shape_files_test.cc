@@ -1,10 +1,10 @@
 // Tests of turning --shapes arguments into mesh files.
 #include "cmaps/pipeline/shape_files.h"
 
-#include <fstream>
-
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+
+#include <fstream>
 
 namespace cmaps {
 namespace {
@@ -39,10 +39,12 @@ TEST(ShapeFilesTest, FolderGivesItsMeshesSortedAndFilesAreKept) {
 
 TEST(ShapeFilesTest, Errors) {
   const fs::path empty = MakeDir("shape_files_empty");
-  EXPECT_THAT(ExpandShapePaths(std::vector<std::string>{empty.string()}).status().message(),
-              HasSubstr("holds no"));
-  EXPECT_EQ(ExpandShapePaths(std::vector<std::string>{"/nonexistent/a.off"}).status().code(),
-            absl::StatusCode::kNotFound);
+  EXPECT_THAT(
+      ExpandShapePaths(std::vector<std::string>{empty.string()}).status().message(),
+      HasSubstr("holds no"));
+  EXPECT_EQ(
+      ExpandShapePaths(std::vector<std::string>{"/nonexistent/a.off"}).status().code(),
+      absl::StatusCode::kNotFound);
   const fs::path one = MakeDir("shape_files_dup1") / "same.off";
   const fs::path two = MakeDir("shape_files_dup2") / "same.ply";
   Touch(one);

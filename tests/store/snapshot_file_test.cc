@@ -2,11 +2,11 @@
 // every truncation, every flipped byte, a wrong magic and an unknown version.
 #include "cmaps/store/snapshot_file.h"
 
-#include <filesystem>
-#include <fstream>
-
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
 
 namespace cmaps {
 namespace {

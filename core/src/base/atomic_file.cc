@@ -62,7 +62,8 @@ absl::Status CommitTemporaryFile(const std::filesystem::path& temporary,
   return absl::OkStatus();
 }
 
-absl::Status WriteFileAtomically(const std::filesystem::path& path, std::string_view bytes) {
+absl::Status WriteFileAtomically(const std::filesystem::path& path,
+                                 std::string_view bytes) {
   const std::filesystem::path temp = TemporaryPathFor(path);
   const int fd = ::open(temp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
   if (fd < 0) return ErrnoError("cannot create", temp);

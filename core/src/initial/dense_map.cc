@@ -26,16 +26,16 @@ absl::StatusOr<VertexMap> DenseMapFromSampleMap(const Shape& source,
   if (static_cast<int>(sample_map.map.size()) != source.num_samples() ||
       source_spectrum.sample_local.size() != source.samples.size() ||
       target_spectrum.sample_local.size() != target.samples.size()) {
-    return absl::InvalidArgumentError(
-        absl::StrCat("sample map or spectra do not fit shapes ", source.name, ", ",
-                     target.name));
+    return absl::InvalidArgumentError(absl::StrCat(
+        "sample map or spectra do not fit shapes ", source.name, ", ", target.name));
   }
   std::vector<int> from, to;
   for (int s = 0; s < source.num_samples(); ++s) {
     const int t = sample_map.map[s];
     if (t < 0) continue;
     if (t >= target.num_samples()) {
-      return absl::InvalidArgumentError(absl::StrCat("sample image ", t, " out of range"));
+      return absl::InvalidArgumentError(
+          absl::StrCat("sample image ", t, " out of range"));
     }
     const int a = source_spectrum.sample_local[s], b = target_spectrum.sample_local[t];
     if (a >= 0 && b >= 0) {
@@ -44,14 +44,16 @@ absl::StatusOr<VertexMap> DenseMapFromSampleMap(const Shape& source,
     }
   }
   if (from.size() < 4) {
-    return absl::InvalidArgumentError("fewer than 4 mapped samples on the main components");
+    return absl::InvalidArgumentError(
+        "fewer than 4 mapped samples on the main components");
   }
   const int k = std::min({options.initial_size, static_cast<int>(from.size()) / 2,
                           source_spectrum.basis.size(), target_spectrum.basis.size()});
   const Eigen::MatrixXd initial =
       FitFromCorrespondences(source_spectrum, target_spectrum, std::max(k, 2), from, to);
-  CMAPS_ASSIGN_OR_RETURN(const Eigen::MatrixXd p,
-                         ZoomOut(source_spectrum, target_spectrum, initial, options.zoomout));
+  CMAPS_ASSIGN_OR_RETURN(
+      const Eigen::MatrixXd p,
+      ZoomOut(source_spectrum, target_spectrum, initial, options.zoomout));
   const int ns = source_spectrum.laplacian.num_vertices();
   const int nt = target_spectrum.laplacian.num_vertices();
   std::vector<int> all_source(ns), all_target(nt);

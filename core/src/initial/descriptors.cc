@@ -28,8 +28,7 @@ absl::StatusOr<Eigen::MatrixXd> WaveKernelSignature(const SpectralBasis& basis,
   }
   const double e_min = log_lambda.minCoeff(), e_max = log_lambda.maxCoeff();
   const int num_e = options.num_energies;
-  const double sigma = std::max(
-      (e_max - e_min) * options.variance / num_e, 1e-6);
+  const double sigma = std::max((e_max - e_min) * options.variance / num_e, 1e-6);
   const double lo = e_min + 2 * sigma, hi = std::max(lo, e_max - 2 * sigma);
   Eigen::MatrixXd g(m, num_e);  // g(k, e)
   for (int e = 0; e < num_e; ++e) {
@@ -42,7 +41,8 @@ absl::StatusOr<Eigen::MatrixXd> WaveKernelSignature(const SpectralBasis& basis,
     }
     if (total > 0) g.col(e) /= total;
   }
-  const Eigen::MatrixXd squared = basis.eigenvectors.rightCols(m).array().square().matrix();
+  const Eigen::MatrixXd squared =
+      basis.eigenvectors.rightCols(m).array().square().matrix();
   return Eigen::MatrixXd(squared * g);
 }
 
@@ -55,7 +55,8 @@ Eigen::MatrixXd HeatKernelSignature(const SpectralBasis& basis,
   for (Eigen::Index t = 0; t < times.size(); ++t) {
     for (int i = 0; i < m; ++i) g(i, t) = std::exp(-basis.eigenvalues[i + 1] * times[t]);
   }
-  const Eigen::MatrixXd squared = basis.eigenvectors.rightCols(m).array().square().matrix();
+  const Eigen::MatrixXd squared =
+      basis.eigenvectors.rightCols(m).array().square().matrix();
   return squared * g;
 }
 

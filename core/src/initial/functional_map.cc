@@ -1,11 +1,10 @@
 // Functional map fitting and ZoomOut (see functional_map.h).
 #include "cmaps/initial/functional_map.h"
 
+#include <Eigen/Cholesky>
 #include <algorithm>
 #include <cmath>
 #include <limits>
-
-#include <Eigen/Cholesky>
 
 #include "absl/strings/str_cat.h"
 #include "cmaps/base/status_macros.h"
@@ -28,8 +27,8 @@ void AddKron(Eigen::MatrixXd& h, const Eigen::MatrixXd& b, const Eigen::MatrixXd
 
 // The normal matrix of sum over pairs |P X_T - s X_S P|^2 (see the header).
 Eigen::MatrixXd CommutativityNormal(const std::vector<Eigen::MatrixXd>& source_ops,
-                                    const std::vector<Eigen::MatrixXd>& target_ops,
-                                    int k, double sign) {
+                                    const std::vector<Eigen::MatrixXd>& target_ops, int k,
+                                    double sign) {
   const int n = k * k;
   Eigen::MatrixXd h = Eigen::MatrixXd::Zero(n, n);
   Eigen::MatrixXd tt = Eigen::MatrixXd::Zero(k, k), ss = Eigen::MatrixXd::Zero(k, k);
@@ -59,14 +58,15 @@ absl::Status FunctionalMapOptions::Validate() const {
   if (basis_size < 2 || basis_size > 200) {
     return absl::InvalidArgumentError("basis_size must be in [2, 200]");
   }
-  for (double w : {descriptor_weight, laplacian_weight, commutativity_weight,
-                   orientation_weight}) {
+  for (double w :
+       {descriptor_weight, laplacian_weight, commutativity_weight, orientation_weight}) {
     if (!(w >= 0.0 && std::isfinite(w))) {
       return absl::InvalidArgumentError("weights must be finite and >= 0");
     }
   }
   if (!(descriptor_weight > 0.0)) {
-    return absl::InvalidArgumentError("descriptor_weight must be > 0 (it fixes the scale)");
+    return absl::InvalidArgumentError(
+        "descriptor_weight must be > 0 (it fixes the scale)");
   }
   return absl::OkStatus();
 }
@@ -83,8 +83,8 @@ absl::StatusOr<Eigen::MatrixXd> FitFunctionalMap(const ShapeSpectrum& source,
                                                  const ShapeSpectrum& target,
                                                  const FunctionalMapOptions& options) {
   CMAPS_RETURN_IF_ERROR(options.Validate());
-  const int k = std::min({options.basis_size, source.operator_size(),
-                          target.operator_size()});
+  const int k =
+      std::min({options.basis_size, source.operator_size(), target.operator_size()});
   if (source.descriptor_coefficients.cols() != target.descriptor_coefficients.cols() ||
       source.orientation_ops.size() != target.orientation_ops.size()) {
     return absl::InvalidArgumentError("the two spectra have different descriptor counts");
@@ -136,14 +136,17 @@ absl::StatusOr<Eigen::MatrixXd> FitFunctionalMap(const ShapeSpectrum& source,
     x = llt.solve(rhs);
   } else {
     Eigen::LDLT<Eigen::MatrixXd> ldlt(h);
-    if (ldlt.info() != Eigen::Success) return absl::InternalError("functional map solve failed");
+    if (ldlt.info() != Eigen::Success)
+      return absl::InternalError("functional map solve failed");
     x = ldlt.solve(rhs);
   }
-  if (!x.allFinite()) return absl::InternalError("functional map solve gave non-finite values");
+  if (!x.allFinite())
+    return absl::InternalError("functional map solve gave non-finite values");
   return Eigen::MatrixXd(Eigen::Map<const Eigen::MatrixXd>(x.data(), k, k));
 }
 
-std::vector<int> NearestRows(const Eigen::MatrixXd& queries, const Eigen::MatrixXd& points) {
+std::vector<int> NearestRows(const Eigen::MatrixXd& queries,
+                             const Eigen::MatrixXd& points) {
   std::vector<int> out(queries.rows(), -1);
   if (points.rows() == 0) return out;
   const Eigen::VectorXd norms = points.rowwise().squaredNorm();

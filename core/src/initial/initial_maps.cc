@@ -65,7 +65,8 @@ Eigen::VectorXd ShapeDescriptor(const ShapeSpectrum& spectrum, int size) {
 }
 
 std::vector<std::pair<int, int>> SelectPairs(
-    const std::vector<Eigen::VectorXd>& shape_descriptors, const InitialMapOptions& options) {
+    const std::vector<Eigen::VectorXd>& shape_descriptors,
+    const InitialMapOptions& options) {
   const int n = static_cast<int>(shape_descriptors.size());
   std::vector<std::pair<int, int>> pairs;
   if (n <= options.all_pairs_max_shapes) {
@@ -90,9 +91,11 @@ std::vector<std::pair<int, int>> SelectPairs(
       if (j != i) order.push_back(j);
     }
     std::partial_sort(order.begin(), order.begin() + k, order.end(), [&](int a, int b) {
-      return distance(i, a) < distance(i, b) || (distance(i, a) == distance(i, b) && a < b);
+      return distance(i, a) < distance(i, b) ||
+             (distance(i, a) == distance(i, b) && a < b);
     });
-    for (int r = 0; r < k; ++r) edges.emplace(std::min(i, order[r]), std::max(i, order[r]));
+    for (int r = 0; r < k; ++r)
+      edges.emplace(std::min(i, order[r]), std::max(i, order[r]));
   }
   // Prim's minimum spanning tree on the complete graph: connected by construction.
   std::vector<double> best(n, std::numeric_limits<double>::infinity());
@@ -153,8 +156,8 @@ absl::StatusOr<std::vector<ShapeSpectrum>> ComputeSpectra(std::span<const Shape>
   if (cancelled.load()) return absl::CancelledError("spectra cancelled");
   for (int i = 0; i < n; ++i) {
     if (!errors[i].ok()) {
-      return absl::Status(errors[i].code(),
-                          absl::StrCat("shape ", shapes[i].name, ": ", errors[i].message()));
+      return absl::Status(errors[i].code(), absl::StrCat("shape ", shapes[i].name, ": ",
+                                                         errors[i].message()));
     }
   }
   return spectra;
@@ -176,7 +179,8 @@ absl::StatusOr<ModelGraph> ComputeInitialMaps(std::span<const Shape> shapes,
       ComputeInitialMaps(shapes, spectra, options, progress, &local);
   local.spectrum_seconds = spectrum_seconds;
   for (const ShapeSpectrum& s : spectra) {
-    local.max_eigensolve_seconds = std::max(local.max_eigensolve_seconds, s.basis.seconds);
+    local.max_eigensolve_seconds =
+        std::max(local.max_eigensolve_seconds, s.basis.seconds);
   }
   if (summary != nullptr) *summary = local;
   return graph;
@@ -214,7 +218,8 @@ absl::StatusOr<ModelGraph> ComputeInitialMaps(std::span<const Shape> shapes,
       continue;
     }
     const auto [i, j] = pairs[p];
-    matches[p] = MatchShapes(shapes[i], spectra[i], shapes[j], spectra[j], options.matcher);
+    matches[p] =
+        MatchShapes(shapes[i], spectra[i], shapes[j], spectra[j], options.matcher);
     const int finished = ++done;
 #pragma omp critical(cmaps_initial_progress)
     sink->Advance(finished);
@@ -255,8 +260,8 @@ absl::StatusOr<ModelGraph> ComputeInitialMaps(std::span<const Shape> shapes,
   if (summary != nullptr) *summary = local;
   if (!graph.IsConnected()) {
     return absl::FailedPreconditionError(
-        absl::StrCat("the model graph is not connected: ", local.num_failed_pairs,
-                     " of ", num_pairs, " pairs failed"));
+        absl::StrCat("the model graph is not connected: ", local.num_failed_pairs, " of ",
+                     num_pairs, " pairs failed"));
   }
   return graph;
 }

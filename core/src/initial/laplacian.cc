@@ -1,13 +1,12 @@
 // Cotangent Laplacian and lumped mass on the main component (see laplacian.h).
 #include "cmaps/initial/laplacian.h"
 
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
 #include <numeric>
 #include <queue>
 #include <utility>
-
-#include <Eigen/Geometry>
 
 #include "absl/container/flat_hash_map.h"
 #include "absl/strings/str_cat.h"
@@ -37,7 +36,8 @@ int64_t OrientFaces(const Eigen::MatrixX3d& vertices, Eigen::MatrixX3i& faces,
     return (static_cast<uint64_t>(a) << 32) | static_cast<uint32_t>(b);
   };
   for (int f = 0; f < num_faces; ++f) {
-    for (int k = 0; k < 3; ++k) edge_faces[key(faces(f, k), faces(f, (k + 1) % 3))].push_back(f);
+    for (int k = 0; k < 3; ++k)
+      edge_faces[key(faces(f, k), faces(f, (k + 1) % 3))].push_back(f);
   }
   for (const auto& [edge, list] : edge_faces) {
     if (list.size() > 2) ++summary.num_non_manifold_edges;
@@ -87,7 +87,8 @@ int64_t OrientFaces(const Eigen::MatrixX3d& vertices, Eigen::MatrixX3i& faces,
     }
     if (volume < 0.0) {
       for (int f : patch) std::swap(faces(f, 1), faces(f, 2));
-      if (patch.size() * 2 > static_cast<size_t>(num_faces)) summary.globally_flipped = true;
+      if (patch.size() * 2 > static_cast<size_t>(num_faces))
+        summary.globally_flipped = true;
     }
   }
   return reoriented;
@@ -147,8 +148,8 @@ absl::StatusOr<CotanLaplacian> BuildCotanLaplacian(const TriangleMesh& mesh,
     const Eigen::Vector3d pa = mesh.vertices.row(a), pb = mesh.vertices.row(b),
                           pc = mesh.vertices.row(c);
     const double area = 0.5 * (pb - pa).cross(pc - pa).norm();
-    const double longest = std::max({(pb - pa).squaredNorm(), (pc - pb).squaredNorm(),
-                                     (pa - pc).squaredNorm()});
+    const double longest = std::max(
+        {(pb - pa).squaredNorm(), (pc - pb).squaredNorm(), (pa - pc).squaredNorm()});
     if (!(area > options.degenerate_relative_area * longest) || !(area > 0.0)) {
       ++out.summary.num_degenerate_faces;
       continue;
@@ -185,7 +186,8 @@ absl::StatusOr<CotanLaplacian> BuildCotanLaplacian(const TriangleMesh& mesh,
     }
   }
   if (best < 0 || !(best_area > 0.0)) {
-    return absl::InvalidArgumentError(absl::StrCat(mesh.name, ": no face of positive area"));
+    return absl::InvalidArgumentError(
+        absl::StrCat(mesh.name, ": no face of positive area"));
   }
   out.vertex_to_component.assign(num_vertices, -1);
   for (int v = 0; v < num_vertices; ++v) {
@@ -202,7 +204,8 @@ absl::StatusOr<CotanLaplacian> BuildCotanLaplacian(const TriangleMesh& mesh,
   out.area = best_area;
   const double scale = 1.0 / std::sqrt(best_area);
   out.vertices.resize(nc, 3);
-  for (int c = 0; c < nc; ++c) out.vertices.row(c) = mesh.vertices.row(out.component_vertices[c]);
+  for (int c = 0; c < nc; ++c)
+    out.vertices.row(c) = mesh.vertices.row(out.component_vertices[c]);
   const Eigen::RowVector3d centroid = out.vertices.colwise().mean();
   out.vertices = ((out.vertices.rowwise() - centroid) * scale).eval();
 

@@ -37,7 +37,8 @@ absl::StatusOr<Candidate> RunCandidate(const Shape& source, const ShapeSpectrum&
   }
   std::vector<int> all_target(ts.laplacian.num_vertices());
   for (int c = 0; c < ts.laplacian.num_vertices(); ++c) all_target[c] = c;
-  const std::vector<int> images = PointMapFromFunctionalMap(ss, ts, out.p, queries, all_target);
+  const std::vector<int> images =
+      PointMapFromFunctionalMap(ss, ts, out.p, queries, all_target);
   out.map.assign(source.num_samples(), kUnmapped);
   out.vertex_images.assign(source.num_samples(), -1);
   const int target_vertices = static_cast<int>(target.vertex_to_sample.size());
@@ -67,7 +68,8 @@ absl::Status MatcherOptions::Validate() const {
   return absl::OkStatus();
 }
 
-double SampleMapDistortion(const Shape& source, const Shape& target, const PointMap& map) {
+double SampleMapDistortion(const Shape& source, const Shape& target,
+                           const PointMap& map) {
   const int m = std::min<int>(source.num_samples(), static_cast<int>(map.size()));
   if (source.distances.rows() < m || target.distances.rows() < target.num_samples()) {
     return 0.0;

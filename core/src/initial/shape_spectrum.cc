@@ -1,11 +1,10 @@
 // Per-shape spectral data for the matcher (see shape_spectrum.h).
 #include "cmaps/initial/shape_spectrum.h"
 
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
 #include <limits>
-
-#include <Eigen/Geometry>
 
 #include "absl/strings/str_cat.h"
 #include "cmaps/base/status_macros.h"
@@ -32,7 +31,7 @@ Eigen::MatrixXd OrientationOperator(const CotanLaplacian& laplacian,
   const Eigen::MatrixX3i& faces = laplacian.faces;
   const Eigen::MatrixX3d& x = laplacian.vertices;
   const Eigen::Index nf = faces.rows();
-  Eigen::MatrixXd s(nf, k);        // <n x grad d, grad phi_j> per face
+  Eigen::MatrixXd s(nf, k);         // <n x grad d, grad phi_j> per face
   Eigen::MatrixXd averaged(nf, k);  // area times mean of phi_i over the face
   for (Eigen::Index f = 0; f < nf; ++f) {
     const int v[3] = {faces(f, 0), faces(f, 1), faces(f, 2)};
@@ -57,9 +56,9 @@ Eigen::MatrixXd OrientationOperator(const CotanLaplacian& laplacian,
     const double c0 = w.dot(hat[0]), c1 = w.dot(hat[1]), c2 = w.dot(hat[2]);
     s.row(f) = c0 * basis.row(v[0]).head(k) + c1 * basis.row(v[1]).head(k) +
                c2 * basis.row(v[2]).head(k);
-    averaged.row(f) = (0.5 * twice_area / 3.0) *
-                      (basis.row(v[0]).head(k) + basis.row(v[1]).head(k) +
-                       basis.row(v[2]).head(k));
+    averaged.row(f) =
+        (0.5 * twice_area / 3.0) *
+        (basis.row(v[0]).head(k) + basis.row(v[1]).head(k) + basis.row(v[2]).head(k));
   }
   return averaged.transpose() * s;
 }
@@ -92,8 +91,8 @@ absl::StatusOr<ShapeSpectrum> ComputeShapeSpectrum(const TriangleMesh& mesh,
   for (int j = 0; j < d; ++j) {
     out.multiplication_ops[j] =
         mass_phi.transpose() * (out.descriptors.col(j).asDiagonal() * phi);
-    out.orientation_ops[j] =
-        OrientationOperator(out.laplacian, out.basis.eigenvectors, k, out.descriptors.col(j));
+    out.orientation_ops[j] = OrientationOperator(out.laplacian, out.basis.eigenvectors, k,
+                                                 out.descriptors.col(j));
   }
 
   // ZoomOut points: the samples first, then Euclidean farthest points.
@@ -105,7 +104,8 @@ absl::StatusOr<ShapeSpectrum> ComputeShapeSpectrum(const TriangleMesh& mesh,
     out.points.push_back(c);
     const Eigen::RowVector3d p = out.laplacian.vertices.row(c);
     for (int u = 0; u < nc; ++u) {
-      nearest[u] = std::min(nearest[u], (out.laplacian.vertices.row(u) - p).squaredNorm());
+      nearest[u] =
+          std::min(nearest[u], (out.laplacian.vertices.row(u) - p).squaredNorm());
     }
   };
   for (size_t i = 0; i < samples.size(); ++i) {

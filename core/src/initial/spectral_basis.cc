@@ -3,12 +3,11 @@
 
 #include <Spectra/SymEigsShiftSolver.h>
 
-#include <algorithm>
-#include <cstdint>
-#include <chrono>
-#include <exception>
-
 #include <Eigen/SparseCholesky>
+#include <algorithm>
+#include <chrono>
+#include <cstdint>
+#include <exception>
 
 #include "absl/strings/str_cat.h"
 
@@ -55,7 +54,8 @@ absl::Status EigenOptions::Validate() const {
   if (!(shift < 0.0 && shift > -1e3)) {
     return absl::InvalidArgumentError("shift must be in (-1000, 0)");
   }
-  if (max_iterations < 1) return absl::InvalidArgumentError("max_iterations must be >= 1");
+  if (max_iterations < 1)
+    return absl::InvalidArgumentError("max_iterations must be >= 1");
   if (!(tolerance > 0.0 && tolerance < 1e-2)) {
     return absl::InvalidArgumentError("tolerance must be in (0, 0.01)");
   }
@@ -81,7 +81,8 @@ absl::StatusOr<SpectralBasis> ComputeSpectralBasis(const CotanLaplacian& laplaci
   LdltShiftSolve op(a);
   try {
     Spectra::SymEigsShiftSolver<LdltShiftSolve> eigs(op, k, ncv, options.shift);
-    if (!op.ok()) return absl::InternalError("LDLT factorisation of the Laplacian failed");
+    if (!op.ok())
+      return absl::InternalError("LDLT factorisation of the Laplacian failed");
     // A fixed pseudo-random start vector (reproducible results). It must not be
     // smooth or symmetric: Lanczos cannot find more vectors of a repeated eigenvalue
     // than its start vector has components in that eigenspace (round-off aside).
@@ -92,12 +93,12 @@ absl::StatusOr<SpectralBasis> ComputeSpectralBasis(const CotanLaplacian& laplaci
       init[i] = static_cast<double>(state >> 11) / 9007199254740992.0 - 0.5;
     }
     eigs.init(init.data());
-    const Eigen::Index converged = eigs.compute(Spectra::SortRule::LargestMagn,
-                                                options.max_iterations, options.tolerance,
-                                                Spectra::SortRule::SmallestAlge);
+    const Eigen::Index converged =
+        eigs.compute(Spectra::SortRule::LargestMagn, options.max_iterations,
+                     options.tolerance, Spectra::SortRule::SmallestAlge);
     if (eigs.info() != Spectra::CompInfo::Successful) {
-      return absl::InternalError(
-          absl::StrCat("Lanczos did not converge: ", converged, " of ", k, " eigenpairs"));
+      return absl::InternalError(absl::StrCat("Lanczos did not converge: ", converged,
+                                              " of ", k, " eigenpairs"));
     }
     out.num_converged = static_cast<int>(converged);
     out.eigenvalues = eigs.eigenvalues();

@@ -16,8 +16,8 @@
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
 #include "absl/strings/str_split.h"
-#include "cmaps/base/atomic_file.h"
 #include "absl/strings/string_view.h"
+#include "cmaps/base/atomic_file.h"
 #include "maps/internal/sample_votes.h"
 #include "maps/internal/snap_distance.h"
 

@@ -8,7 +8,8 @@
 namespace cmaps {
 
 absl::Status WriteOff(const TriangleMesh& mesh, const std::filesystem::path& path) {
-  std::string text = absl::StrFormat("OFF\n%d %d 0\n", mesh.num_vertices(), mesh.num_faces());
+  std::string text =
+      absl::StrFormat("OFF\n%d %d 0\n", mesh.num_vertices(), mesh.num_faces());
   for (int v = 0; v < mesh.num_vertices(); ++v) {
     absl::StrAppendFormat(&text, "%.17g %.17g %.17g\n", mesh.vertices(v, 0),
                           mesh.vertices(v, 1), mesh.vertices(v, 2));

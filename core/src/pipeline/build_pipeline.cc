@@ -7,8 +7,8 @@
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
 #include "cmaps/base/status_macros.h"
-#include "cmaps/mesh/mesh_validation.h"
 #include "cmaps/maps/initial_map_csv.h"
+#include "cmaps/mesh/mesh_validation.h"
 #include "cmaps/network/network_codec.h"
 #include "cmaps/store/model_graph_codec.h"
 #include "cmaps/store/shape_codec.h"
@@ -53,7 +53,8 @@ absl::StatusOr<std::vector<TriangleMesh>> LoadAll(
     absl::StatusOr<TriangleMesh> mesh = LoadMesh(files[i], options.load, &report);
     if (!mesh.ok()) {
       if (!options.skip_invalid) return mesh.status();
-      summary->skipped.push_back({files[i].string(), std::string(mesh.status().message())});
+      summary->skipped.push_back(
+          {files[i].string(), std::string(mesh.status().message())});
       progress.Note(absl::StrCat("skipped ", mesh.status().message()));
     } else {
       if (HasFindings(report)) {
@@ -64,9 +65,9 @@ absl::StatusOr<std::vector<TriangleMesh>> LoadAll(
     progress.Advance(static_cast<int>(i + 1));
   }
   if (static_cast<int>(meshes.size()) < options.min_shapes) {
-    return absl::InvalidArgumentError(
-        absl::StrCat("a collection needs at least ", options.min_shapes,
-                     " valid shapes; got ", meshes.size()));
+    return absl::InvalidArgumentError(absl::StrCat("a collection needs at least ",
+                                                   options.min_shapes,
+                                                   " valid shapes; got ", meshes.size()));
   }
   return meshes;
 }
@@ -88,7 +89,8 @@ std::string BuildSummary::BriefReport() const {
   for (const auto& [stage, seconds] : stage_seconds) {
     absl::StrAppendFormat(&report, " %s %.2fs", stage, seconds);
   }
-  if (!skipped.empty()) absl::StrAppend(&report, "; skipped ", skipped.size(), " input(s)");
+  if (!skipped.empty())
+    absl::StrAppend(&report, "; skipped ", skipped.size(), " input(s)");
   return report;
 }
 
@@ -146,12 +148,13 @@ absl::StatusOr<BuiltCollection> BuildCollection(
     if (options.initial_maps_csv) {
       progress.BeginStage("initial_maps", 0);
       summary->initial_maps_source = "csv";
-      CMAPS_ASSIGN_OR_RETURN(initial,
-                             ReadModelGraphCsv(*options.initial_maps_csv, collection.shapes));
+      CMAPS_ASSIGN_OR_RETURN(
+          initial, ReadModelGraphCsv(*options.initial_maps_csv, collection.shapes));
     } else {
       summary->initial_maps_source = "matcher";
-      CMAPS_ASSIGN_OR_RETURN(initial, ComputeInitialMaps(collection.shapes, options.initial,
-                                                         &progress, &summary->matcher));
+      CMAPS_ASSIGN_OR_RETURN(
+          initial, ComputeInitialMaps(collection.shapes, options.initial, &progress,
+                                      &summary->matcher));
     }
   }
   CMAPS_RETURN_IF_ERROR(
@@ -164,8 +167,9 @@ absl::Status BuildMaps(BuiltCollection& collection, ModelGraph initial,
                        BuildSummary* summary) {
   summary->initial_maps = static_cast<int>(initial.maps().size());
   CMAPS_ASSIGN_OR_RETURN(
-      ConsistentMaps maps, ComputeConsistentMaps(initial, collection.shapes, collection.sigma,
-                                                 options, progress, &summary->maps));
+      ConsistentMaps maps,
+      ComputeConsistentMaps(initial, collection.shapes, collection.sigma, options,
+                            progress, &summary->maps));
   const ConsistentMapsSummary& m = summary->maps;
   summary->stage_seconds.emplace_back("soft_maps", m.soft_maps_seconds);
   summary->stage_seconds.emplace_back("joint_maps", m.joint_maps_seconds);
@@ -196,7 +200,8 @@ absl::StatusOr<BuiltCollection> FromSnapshot(const SnapshotFile& file) {
   CMAPS_ASSIGN_OR_RETURN(collection.shapes, DecodeShapes(*shapes));
   collection.sigma = CollectionSigma(collection.shapes);
   if (const std::string* initial = file.FindSection(kModelGraphSectionTag)) {
-    CMAPS_ASSIGN_OR_RETURN(collection.initial, DecodeModelGraph(*initial, collection.shapes));
+    CMAPS_ASSIGN_OR_RETURN(collection.initial,
+                           DecodeModelGraph(*initial, collection.shapes));
   }
   if (const std::string* network = file.FindSection(kNetworkSectionTag)) {
     ConsistentMaps maps;

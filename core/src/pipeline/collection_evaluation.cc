@@ -20,7 +20,8 @@ namespace {
 class SampleFields {
  public:
   static absl::StatusOr<SampleFields> Create(const Shape& target) {
-    CMAPS_ASSIGN_OR_RETURN(GeodesicDistance geodesics, GeodesicDistance::Create(target.mesh));
+    CMAPS_ASSIGN_OR_RETURN(GeodesicDistance geodesics,
+                           GeodesicDistance::Create(target.mesh));
     SampleFields fields;
     fields.vertex_to_row_.assign(target.mesh.num_vertices(), -1);
     fields.rows_.resize(target.num_samples());
@@ -29,7 +30,8 @@ class SampleFields {
       const int v = target.samples[s];
       fields.rows_[s] = geodesics.DistancesFrom(std::span<const int>(&v, 1));
     }
-    for (int s = 0; s < target.num_samples(); ++s) fields.vertex_to_row_[target.samples[s]] = s;
+    for (int s = 0; s < target.num_samples(); ++s)
+      fields.vertex_to_row_[target.samples[s]] = s;
     fields.geodesics_ = std::make_unique<GeodesicDistance>(std::move(geodesics));
     return fields;
   }
@@ -48,16 +50,16 @@ class SampleFields {
 struct Accumulators {
   ErrorAccumulator plain, symmetric;
   int pairs = 0;
-  MapSetAccuracy Result() const {
-    return {pairs, plain.Summary(), symmetric.Summary()};
-  }
+  MapSetAccuracy Result() const { return {pairs, plain.Summary(), symmetric.Summary()}; }
 };
 
 absl::Status AddSampleMap(const Shape& source, const Shape& target, const PointMap& map,
-                          const ShapeGroundTruth& source_gt, const ShapeGroundTruth& target_gt,
-                          const SampleFields& fields, Accumulators* into) {
-  CMAPS_ASSIGN_OR_RETURN(const std::vector<int> vertex_map,
-                         SampleMapToVertexMap(source.vertex_to_sample, map, target.samples));
+                          const ShapeGroundTruth& source_gt,
+                          const ShapeGroundTruth& target_gt, const SampleFields& fields,
+                          Accumulators* into) {
+  CMAPS_ASSIGN_OR_RETURN(
+      const std::vector<int> vertex_map,
+      SampleMapToVertexMap(source.vertex_to_sample, map, target.samples));
   CMAPS_ASSIGN_OR_RETURN(
       const MapErrors errors,
       EvaluateVertexMap(vertex_map, source_gt, target_gt, target.mesh.num_vertices(),
@@ -136,16 +138,17 @@ absl::Status AddDenseMapsInto(const BuiltCollection& collection,
     const size_t first = images.size();
     images.resize(first + pairs.size());
     owner.insert(owner.end(), pairs.size(), set.into);
-    CMAPS_RETURN_IF_ERROR(ForEachDenseMap(
-        collection, spectra, pairs, set.source, options.dense, progress,
-        [&](int p, const std::vector<int>& map) {
-          const std::vector<int>& source_points =
-              ground_truth[pairs[p].first].template_to_vertex;
-          std::vector<int>& image = images[first + p];
-          image.resize(k_points);
-          for (int k = 0; k < k_points; ++k) image[k] = map[source_points[k]];
-          return absl::OkStatus();
-        }));
+    CMAPS_RETURN_IF_ERROR(
+        ForEachDenseMap(collection, spectra, pairs, set.source, options.dense, progress,
+                        [&](int p, const std::vector<int>& map) {
+                          const std::vector<int>& source_points =
+                              ground_truth[pairs[p].first].template_to_vertex;
+                          std::vector<int>& image = images[first + p];
+                          image.resize(k_points);
+                          for (int k = 0; k < k_points; ++k)
+                            image[k] = map[source_points[k]];
+                          return absl::OkStatus();
+                        }));
   }
   if (images.empty()) return absl::OkStatus();
 
@@ -225,10 +228,10 @@ std::string CollectionAccuracy::Report(std::span<const Shape> shapes) const {
                                        "mean", "<=0.05", "<=0.10", "<=0.25", "sym mean");
   const auto row = [&](const std::string& name, const MapSetAccuracy& a) {
     if (a.num_pairs == 0) return;
-    absl::StrAppendFormat(&report, "%-34s %6d %8.4f %7.1f%% %7.1f%% %7.1f%% %9.4f\n", name,
-                          a.num_pairs, a.plain.mean, 100 * a.plain.fraction_under_005,
-                          100 * a.plain.fraction_under_010, 100 * a.plain.fraction_under_025,
-                          a.symmetric.count > 0 ? a.symmetric.mean : NAN);
+    absl::StrAppendFormat(
+        &report, "%-34s %6d %8.4f %7.1f%% %7.1f%% %7.1f%% %9.4f\n", name, a.num_pairs,
+        a.plain.mean, 100 * a.plain.fraction_under_005, 100 * a.plain.fraction_under_010,
+        100 * a.plain.fraction_under_025, a.symmetric.count > 0 ? a.symmetric.mean : NAN);
   };
   row("initial maps", initial);
   row(composition_base >= 0
@@ -250,7 +253,8 @@ absl::StatusOr<CollectionAccuracy> EvaluateCollection(
   if (static_cast<int>(ground_truth.size()) != n) {
     return absl::InvalidArgumentError("one ground truth per shape is needed");
   }
-  if (!collection.maps) return absl::FailedPreconditionError("the collection has no network");
+  if (!collection.maps)
+    return absl::FailedPreconditionError("the collection has no network");
   const ConsistentMaps& maps = *collection.maps;
   Accumulators initial, consistent;
   std::vector<Accumulators> composed(maps.base_maps.size());
@@ -288,7 +292,8 @@ absl::StatusOr<CollectionAccuracy> EvaluateCollection(
   accuracy.consistent = consistent.Result();
   for (size_t b = 0; b < composed.size(); ++b) {
     const MapSetAccuracy candidate = composed[b].Result();
-    if (accuracy.composition_base < 0 || candidate.plain.mean < accuracy.composition.plain.mean) {
+    if (accuracy.composition_base < 0 ||
+        candidate.plain.mean < accuracy.composition.plain.mean) {
       accuracy.composition = candidate;
       accuracy.composition_base = maps.base_maps[b].base;
     }

@@ -92,7 +92,8 @@ absl::StatusOr<ConsistentMaps> ComputeConsistentMaps(const ModelGraph& initial,
   CMAPS_RETURN_IF_ERROR(options.Validate());
   const int n = static_cast<int>(shapes.size());
   if (initial.num_shapes() != n) {
-    return absl::InvalidArgumentError("model graph and shapes disagree on the shape count");
+    return absl::InvalidArgumentError(
+        "model graph and shapes disagree on the shape count");
   }
   if (!initial.IsConnected()) {
     return absl::FailedPreconditionError(
@@ -118,9 +119,9 @@ absl::StatusOr<ConsistentMaps> ComputeConsistentMaps(const ModelGraph& initial,
     summary->soft_maps_seconds += SecondsSince(start);
 
     start = std::chrono::steady_clock::now();
-    CMAPS_ASSIGN_OR_RETURN(
-        BaseMaps maps, OptimizeJointMaps(initial, shapes, base, diffusion.soft_maps, sigma,
-                                         options.joint, &iteration.joint));
+    CMAPS_ASSIGN_OR_RETURN(BaseMaps maps,
+                           OptimizeJointMaps(initial, shapes, base, diffusion.soft_maps,
+                                             sigma, options.joint, &iteration.joint));
     summary->joint_maps_seconds += SecondsSince(start);
 
     bases.push_back(base);
@@ -130,16 +131,17 @@ absl::StatusOr<ConsistentMaps> ComputeConsistentMaps(const ModelGraph& initial,
     iteration.diffusion = std::move(diffusion);
 
     start = std::chrono::steady_clock::now();
-    CMAPS_ASSIGN_OR_RETURN(Network network, BuildNetwork(shapes, base_maps, sigma,
-                                                         options.network, &iteration.network));
+    CMAPS_ASSIGN_OR_RETURN(
+        Network network,
+        BuildNetwork(shapes, base_maps, sigma, options.network, &iteration.network));
     summary->network_seconds += SecondsSince(start) - iteration.network.index_seconds;
     summary->index_seconds += iteration.network.index_seconds;
     CMAPS_ASSIGN_OR_RETURN(iteration.quality,
                            EvaluateQuality(network, shapes, sigma, options.quality));
     progress.Note(absl::StrFormat(
         "base %d: %s -> neighbour %.3f, cycle %.3f (mean, units of sigma)",
-        static_cast<int>(bases.size()), shapes[base].name, iteration.quality.neighbor.mean,
-        iteration.quality.cycle.mean));
+        static_cast<int>(bases.size()), shapes[base].name,
+        iteration.quality.neighbor.mean, iteration.quality.cycle.mean));
     progress.Advance(static_cast<int>(bases.size()));
 
     const QualityReport quality = iteration.quality;
@@ -151,7 +153,8 @@ absl::StatusOr<ConsistentMaps> ComputeConsistentMaps(const ModelGraph& initial,
         break;
       }
       const bool stable =
-          Stable(quality.neighbor.mean, previous.neighbor.mean, options.stop_relative_change) &&
+          Stable(quality.neighbor.mean, previous.neighbor.mean,
+                 options.stop_relative_change) &&
           Stable(quality.cycle.mean, previous.cycle.mean, options.stop_relative_change);
       best = {bases, base_maps, std::move(network), quality};
       summary->kept_iterations = static_cast<int>(bases.size());

@@ -153,7 +153,8 @@ absl::Status CheckHasMaps(const BuiltCollection& collection, DenseMapSource sour
 // checked.
 absl::StatusOr<PointMap> SampleMapOf(const BuiltCollection& collection,
                                      DenseMapSource source, int i, int j) {
-  if (source == DenseMapSource::kNetwork) return collection.maps->network.MapSamples(i, j);
+  if (source == DenseMapSource::kNetwork)
+    return collection.maps->network.MapSamples(i, j);
   const InitialMap* map = collection.initial->Find(i, j);
   if (map == nullptr) {
     return absl::NotFoundError(absl::StrCat("no initial map ", collection.shapes[i].name,

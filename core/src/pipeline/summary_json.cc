@@ -18,11 +18,21 @@ std::string JsonString(std::string_view text) {
   std::string out = "\"";
   for (const char c : text) {
     switch (c) {
-      case '"': out += "\\\""; break;
-      case '\\': out += "\\\\"; break;
-      case '\n': out += "\\n"; break;
-      case '\t': out += "\\t"; break;
-      case '\r': out += "\\r"; break;
+      case '"':
+        out += "\\\"";
+        break;
+      case '\\':
+        out += "\\\\";
+        break;
+      case '\n':
+        out += "\\n";
+        break;
+      case '\t':
+        out += "\\t";
+        break;
+      case '\r':
+        out += "\\r";
+        break;
       default:
         if (static_cast<unsigned char>(c) < 0x20) {
           absl::StrAppendFormat(&out, "\\u%04x", static_cast<int>(c));
@@ -34,15 +44,17 @@ std::string JsonString(std::string_view text) {
   return out + "\"";
 }
 
-std::string BuildSummaryJson(const BuildSummary& summary, const BuiltCollection& collection) {
+std::string BuildSummaryJson(const BuildSummary& summary,
+                             const BuiltCollection& collection) {
   std::string json = absl::StrCat(
       "{\n  \"shapes\": ", summary.num_shapes, ",\n  \"samples\": ", summary.num_samples,
-      ",\n  \"sigma\": ", Number(summary.sigma), ",\n  \"initial_maps\": ",
-      summary.initial_maps, ",\n  \"completed_stage\": ", JsonString(summary.completed_stage),
+      ",\n  \"sigma\": ", Number(summary.sigma),
+      ",\n  \"initial_maps\": ", summary.initial_maps,
+      ",\n  \"completed_stage\": ", JsonString(summary.completed_stage),
       ",\n  \"stage_seconds\": {");
   for (size_t i = 0; i < summary.stage_seconds.size(); ++i) {
-    absl::StrAppend(&json, i ? ", " : "", JsonString(summary.stage_seconds[i].first), ": ",
-                    Number(summary.stage_seconds[i].second));
+    absl::StrAppend(&json, i ? ", " : "", JsonString(summary.stage_seconds[i].first),
+                    ": ", Number(summary.stage_seconds[i].second));
   }
   absl::StrAppend(&json, "},\n  \"base_shapes\": [");
   if (collection.maps) {
@@ -57,8 +69,9 @@ std::string BuildSummaryJson(const BuildSummary& summary, const BuiltCollection&
     absl::StrAppend(&json, "{\"neighbor_mean\": ", Number(q.neighbor.mean),
                     ", \"neighbor_max\": ", Number(q.neighbor.max),
                     ", \"cycle_mean\": ", Number(q.cycle.mean),
-                    ", \"cycle_max\": ", Number(q.cycle.max), ", \"qual_nb\": ",
-                    Number(q.qual_nb), ", \"qual_cycle\": ", Number(q.qual_cycle),
+                    ", \"cycle_max\": ", Number(q.cycle.max),
+                    ", \"qual_nb\": ", Number(q.qual_nb),
+                    ", \"qual_cycle\": ", Number(q.qual_cycle),
                     ", \"num_bases\": ", collection.maps->bases.size(),
                     ", \"cycles_sampled\": ", q.cycles_sampled ? "true" : "false", "}");
   } else {
@@ -66,7 +79,8 @@ std::string BuildSummaryJson(const BuildSummary& summary, const BuiltCollection&
   }
   absl::StrAppend(&json, ",\n  \"skipped\": [");
   for (size_t i = 0; i < summary.skipped.size(); ++i) {
-    absl::StrAppend(&json, i ? ", " : "", "{\"file\": ", JsonString(summary.skipped[i].file),
+    absl::StrAppend(&json, i ? ", " : "",
+                    "{\"file\": ", JsonString(summary.skipped[i].file),
                     ", \"reason\": ", JsonString(summary.skipped[i].reason), "}");
   }
   absl::StrAppend(&json, "]\n}\n");

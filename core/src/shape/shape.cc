@@ -116,7 +116,9 @@ absl::Status CheckMesh(const TriangleMesh& mesh) {
 absl::Status PreprocessOptions::Validate() const {
   if (num_samples < 2 || num_samples > 8192) {
     return absl::InvalidArgumentError(
-        absl::StrFormat("num_samples must be in [2, 8192] (the M x M matrix of 8192 samples is 256 MB), got %d", num_samples));
+        absl::StrFormat("num_samples must be in [2, 8192] (the M x M matrix of 8192 "
+                        "samples is 256 MB), got %d",
+                        num_samples));
   }
   if (metric != Metric::kGeodesic && metric != Metric::kEuclidean) {
     return absl::InvalidArgumentError("unknown metric");

@@ -45,7 +45,8 @@ absl::StatusOr<Shape> DecodeShape(ByteReader& in) {
     return Corrupt(absl::StrCat(name, ": ids or sizes out of range"));
   }
   for (const float d : distances) {
-    if (!(d >= 0.0f) || !std::isfinite(d)) return Corrupt(absl::StrCat(name, ": distance"));
+    if (!(d >= 0.0f) || !std::isfinite(d))
+      return Corrupt(absl::StrCat(name, ": distance"));
   }
   shape.metric = metric == 0 ? Metric::kGeodesic : Metric::kEuclidean;
   shape.area = area;
@@ -54,11 +55,13 @@ absl::StatusOr<Shape> DecodeShape(ByteReader& in) {
   shape.mesh.vertices =
       Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>>(
           vertices.data(), num_vertices, 3);
-  shape.mesh.faces = Eigen::Map<const Eigen::Matrix<int, Eigen::Dynamic, 3, Eigen::RowMajor>>(
-      faces.data(), static_cast<Eigen::Index>(faces.size() / 3), 3);
+  shape.mesh.faces =
+      Eigen::Map<const Eigen::Matrix<int, Eigen::Dynamic, 3, Eigen::RowMajor>>(
+          faces.data(), static_cast<Eigen::Index>(faces.size() / 3), 3);
   shape.samples.assign(samples.begin(), samples.end());
   shape.vertex_to_sample.assign(vertex_to_sample.begin(), vertex_to_sample.end());
-  shape.distances = Eigen::Map<const Eigen::MatrixXf>(distances.data(), num_samples, num_samples);
+  shape.distances =
+      Eigen::Map<const Eigen::MatrixXf>(distances.data(), num_samples, num_samples);
   shape.max_distance = num_samples > 0 ? shape.distances.maxCoeff() : 0.0;
   return shape;
 }

@@ -76,7 +76,8 @@ absl::StatusOr<SnapshotFile> SnapshotFile::Parse(std::string_view bytes) {
   ByteReader in(body.substr(kMagic.size()));
   const absl::StatusOr<uint32_t> version = in.Get<uint32_t>();
   const absl::StatusOr<uint32_t> count = in.Get<uint32_t>();
-  if (!version.ok() || !count.ok()) return absl::DataLossError("snapshot header truncated");
+  if (!version.ok() || !count.ok())
+    return absl::DataLossError("snapshot header truncated");
   if (*version != kSnapshotFormatVersion) {
     return absl::InvalidArgumentError(absl::StrCat("snapshot format version ", *version,
                                                    " is not supported (this build reads ",
@@ -89,7 +90,8 @@ absl::StatusOr<SnapshotFile> SnapshotFile::Parse(std::string_view bytes) {
     const absl::StatusOr<uint64_t> size = in.Get<uint64_t>();
     const absl::StatusOr<uint32_t> crc = in.Get<uint32_t>();
     if (!status.ok() || !size.ok() || !crc.ok()) {
-      return absl::DataLossError(absl::StrCat("snapshot section ", i, " header truncated"));
+      return absl::DataLossError(
+          absl::StrCat("snapshot section ", i, " header truncated"));
     }
     std::vector<char> payload;
     status = in.GetArray(*size, &payload);
@@ -116,12 +118,12 @@ absl::StatusOr<SnapshotFile> SnapshotFile::Read(const std::filesystem::path& pat
   std::error_code error;
   const uint64_t size = std::filesystem::file_size(path, error);
   if (error) {
-    return absl::NotFoundError(absl::StrCat("cannot open ", path.string(), ": ",
-                                            error.message()));
+    return absl::NotFoundError(
+        absl::StrCat("cannot open ", path.string(), ": ", error.message()));
   }
   if (size > max_bytes) {
-    return absl::ResourceExhaustedError(
-        absl::StrCat(path.string(), " is ", size, " bytes, over the limit of ", max_bytes));
+    return absl::ResourceExhaustedError(absl::StrCat(
+        path.string(), " is ", size, " bytes, over the limit of ", max_bytes));
   }
   std::ifstream stream(path, std::ios::binary);
   std::string bytes(size, '\0');

@@ -12,11 +12,12 @@
 // that are not exactly zero; see internal/neighbor_objective.h) and applies the
 // Baum-Eagon transform to all simplices at once (internal/climbing.h), which never
 // decreases F; by default to the gradient raised to climb_exponent (an accelerated step
-// outside the guarantee, so a step that lowers F is redone plainly). Optional active-set pruning zeroes flows that have become negligible so
-// that later iterations are cheaper; a step whose pruning lowered F is redone without
-// it. The final pruning of tiny entries of C_hat (prune_threshold) is the only step
-// that may lower F, by at most the contribution of the dropped mass; when the result
-// ends below F(C) itself, C is returned (keep_better_input).
+// outside the guarantee, so a step that lowers F is redone plainly). Optional active-set
+// pruning zeroes flows that have become negligible so that later iterations are cheaper;
+// a step whose pruning lowered F is redone without it. The final pruning of tiny entries
+// of C_hat (prune_threshold) is the only step that may lower F, by at most the
+// contribution of the dropped mass; when the result ends below F(C) itself, C is returned
+// (keep_better_input).
 #include "cmaps/sync/sharpening.h"
 
 #include <omp.h>

@@ -12,7 +12,8 @@ namespace cmaps {
 
 // Writes `bytes` to `path` via `path`.tmp-<pid>, fsync, rename and directory fsync.
 // On failure the temporary file is removed and `path` is untouched.
-absl::Status WriteFileAtomically(const std::filesystem::path& path, std::string_view bytes);
+absl::Status WriteFileAtomically(const std::filesystem::path& path,
+                                 std::string_view bytes);
 
 // For writers that stream output too large to hold in memory (CSV exports): write the
 // whole file to TemporaryPathFor(path) with any stream, close it, then call

@@ -10,10 +10,10 @@
 #define CMAPS_STATUS_CONCAT(a, b) CMAPS_STATUS_CONCAT_INNER(a, b)
 
 // Returns the status from the enclosing function when it is not OK.
-#define CMAPS_RETURN_IF_ERROR(expr)                   \
-  do {                                                \
-    const ::absl::Status cmaps_status_ = (expr);      \
-    if (!cmaps_status_.ok()) return cmaps_status_;    \
+#define CMAPS_RETURN_IF_ERROR(expr)                \
+  do {                                             \
+    const ::absl::Status cmaps_status_ = (expr);   \
+    if (!cmaps_status_.ok()) return cmaps_status_; \
   } while (false)
 
 // `CMAPS_ASSIGN_OR_RETURN(auto x, StatusOrExpr());` declares x from the value, or

@@ -22,10 +22,9 @@
 #ifndef CMAPS_INITIAL_FUNCTIONAL_MAP_H_
 #define CMAPS_INITIAL_FUNCTIONAL_MAP_H_
 
+#include <Eigen/Core>
 #include <span>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "absl/status/status.h"
 #include "absl/status/statusor.h"
@@ -34,11 +33,11 @@
 namespace cmaps {
 
 struct FunctionalMapOptions {
-  int basis_size = 30;               // k of the initial map (<= operator_size)
-  double descriptor_weight = 1.0;    // w_d
-  double laplacian_weight = 1.0;     // w_l
-  double commutativity_weight = 1.0;  // w_c
-  double orientation_weight = 1.0;   // w_o (0: plain functional map)
+  int basis_size = 30;                 // k of the initial map (<= operator_size)
+  double descriptor_weight = 1.0;      // w_d
+  double laplacian_weight = 1.0;       // w_l
+  double commutativity_weight = 1.0;   // w_c
+  double orientation_weight = 1.0;     // w_o (0: plain functional map)
   bool orientation_reversing = false;  // s = -1: look for the mirror map instead
   absl::Status Validate() const;
 };
@@ -57,7 +56,8 @@ struct ZoomOutOptions {
 
 // Nearest neighbours: for every row q of `queries` (m by k), the row of `points` (n by
 // k) closest in Euclidean distance. Returns m indices into `points`.
-std::vector<int> NearestRows(const Eigen::MatrixXd& queries, const Eigen::MatrixXd& points);
+std::vector<int> NearestRows(const Eigen::MatrixXd& queries,
+                             const Eigen::MatrixXd& points);
 
 // Point map from P (k_S by k_T): for each local source vertex in `source_vertices`,
 // the local target vertex t among `target_vertices` minimising |Phi_S(s) - Phi_T(t) P^T|.

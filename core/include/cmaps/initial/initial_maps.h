@@ -12,12 +12,11 @@
 #ifndef CMAPS_INITIAL_INITIAL_MAPS_H_
 #define CMAPS_INITIAL_INITIAL_MAPS_H_
 
+#include <Eigen/Core>
 #include <span>
 #include <string>
 #include <utility>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "absl/status/status.h"
 #include "absl/status/statusor.h"
@@ -32,20 +31,20 @@ namespace cmaps {
 struct InitialMapOptions {
   SpectrumOptions spectrum;
   MatcherOptions matcher;
-  int all_pairs_max_shapes = 24;  // n <= this: all n (n - 1) ordered pairs
-  int num_neighbors = 8;          // otherwise: k nearest shapes (plus MST edges)
+  int all_pairs_max_shapes = 24;   // n <= this: all n (n - 1) ordered pairs
+  int num_neighbors = 8;           // otherwise: k nearest shapes (plus MST edges)
   int shape_descriptor_size = 30;  // eigenvalues 1..L of the shape-level descriptor
-  int num_threads = 2;            // OpenMP threads over shapes and pairs
+  int num_threads = 2;             // OpenMP threads over shapes and pairs
   absl::Status Validate() const;
 };
 
 struct InitialMapSummary {
   int num_shapes = 0;
-  int num_maps = 0;             // maps in the model graph
-  int num_failed_pairs = 0;     // pairs whose matcher failed (left out, noted)
-  bool all_pairs = false;       // true: every ordered pair; false: kNN + MST graph
-  double spectrum_seconds = 0.0;   // wall time of all per-shape spectra
-  double matching_seconds = 0.0;   // wall time of all pairs
+  int num_maps = 0;               // maps in the model graph
+  int num_failed_pairs = 0;       // pairs whose matcher failed (left out, noted)
+  bool all_pairs = false;         // true: every ordered pair; false: kNN + MST graph
+  double spectrum_seconds = 0.0;  // wall time of all per-shape spectra
+  double matching_seconds = 0.0;  // wall time of all pairs
   double max_eigensolve_seconds = 0.0;  // slowest single eigensolve
   double mean_weight = 0.0;
   double mean_distortion = 0.0;
@@ -55,17 +54,17 @@ struct InitialMapSummary {
 // Ordered pairs (source, target) to match, by the rule above. `shape_descriptors`:
 // one vector per shape, all of the same size.
 std::vector<std::pair<int, int>> SelectPairs(
-    const std::vector<Eigen::VectorXd>& shape_descriptors, const InitialMapOptions& options);
+    const std::vector<Eigen::VectorXd>& shape_descriptors,
+    const InitialMapOptions& options);
 
 // Shape-level descriptor of a spectrum: eigenvalues 1..L (fewer when the basis is).
 Eigen::VectorXd ShapeDescriptor(const ShapeSpectrum& spectrum, int size);
 
 // Spectra of all shapes, in parallel. Fails with the first shape's error (naming it)
 // or Cancelled.
-absl::StatusOr<std::vector<ShapeSpectrum>> ComputeSpectra(std::span<const Shape> shapes,
-                                                          const SpectrumOptions& options,
-                                                          int num_threads,
-                                                          ProgressSink* progress = nullptr);
+absl::StatusOr<std::vector<ShapeSpectrum>> ComputeSpectra(
+    std::span<const Shape> shapes, const SpectrumOptions& options, int num_threads,
+    ProgressSink* progress = nullptr);
 
 // The whole stage. Needs at least 2 shapes; fails on bad options, a shape whose
 // spectrum cannot be computed, cancellation, or when the resulting graph is not

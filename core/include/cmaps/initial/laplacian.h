@@ -19,12 +19,11 @@
 #ifndef CMAPS_INITIAL_LAPLACIAN_H_
 #define CMAPS_INITIAL_LAPLACIAN_H_
 
+#include <Eigen/Core>
+#include <Eigen/SparseCore>
 #include <cstdint>
 #include <string>
 #include <vector>
-
-#include <Eigen/Core>
-#include <Eigen/SparseCore>
 
 #include "absl/status/status.h"
 #include "absl/status/statusor.h"
@@ -46,32 +45,32 @@ struct LaplacianOptions {
 };
 
 struct LaplacianSummary {
-  int64_t num_vertices = 0;         // of the input mesh
+  int64_t num_vertices = 0;  // of the input mesh
   int64_t num_component_vertices = 0;
   int64_t num_component_faces = 0;
-  int64_t num_components = 0;       // connected components (by faces) of the mesh
+  int64_t num_components = 0;  // connected components (by faces) of the mesh
   int64_t num_degenerate_faces = 0;
   int64_t num_clamped_cotangents = 0;
   int64_t num_mass_floored = 0;
   int64_t num_faces_reoriented = 0;  // flipped to agree with their neighbours
   int64_t num_non_manifold_edges = 0;
-  bool globally_flipped = false;    // the whole component was turned inside out
+  bool globally_flipped = false;  // the whole component was turned inside out
   std::string BriefReport() const;
 };
 
 struct CotanLaplacian {
   // Main component: the connected component (through shared vertices of faces) of
   // largest area. Local vertex c is mesh vertex component_vertices[c].
-  std::vector<int> component_vertices;   // #Vc mesh vertex ids, increasing
-  std::vector<int> vertex_to_component;  // #V: local id, or -1 off the component
-  Eigen::MatrixX3i faces;                // #Fc by 3 local ids, consistently oriented
-                                         // (outward), degenerate faces left out
-  Eigen::MatrixX3d vertices;             // #Vc by 3, in units of sqrt(area): the
-                                         // component translated to its centroid and
-                                         // scaled to unit area (rotation untouched)
+  std::vector<int> component_vertices;    // #Vc mesh vertex ids, increasing
+  std::vector<int> vertex_to_component;   // #V: local id, or -1 off the component
+  Eigen::MatrixX3i faces;                 // #Fc by 3 local ids, consistently oriented
+                                          // (outward), degenerate faces left out
+  Eigen::MatrixX3d vertices;              // #Vc by 3, in units of sqrt(area): the
+                                          // component translated to its centroid and
+                                          // scaled to unit area (rotation untouched)
   Eigen::SparseMatrix<double> stiffness;  // #Vc by #Vc, W above, symmetric PSD
-  Eigen::VectorXd mass;                  // #Vc lumped (barycentric) areas, sum 1
-  double area = 0.0;                     // component area in the file's units
+  Eigen::VectorXd mass;                   // #Vc lumped (barycentric) areas, sum 1
+  double area = 0.0;                      // component area in the file's units
   LaplacianSummary summary;
 
   int num_vertices() const { return static_cast<int>(component_vertices.size()); }

@@ -15,9 +15,8 @@
 #ifndef CMAPS_INITIAL_PAIRWISE_MATCHER_H_
 #define CMAPS_INITIAL_PAIRWISE_MATCHER_H_
 
-#include <string>
-
 #include <Eigen/Core>
+#include <string>
 
 #include "absl/status/status.h"
 #include "absl/status/statusor.h"
@@ -46,7 +45,7 @@ struct PairwiseMatch {
   Eigen::MatrixXd functional_map;  // final P, k_S by k_T (functional_map.h)
   double distortion = 0.0;         // see above, units of sqrt(area)
   double weight = 1.0;
-  bool reversed = false;           // the reversed-orientation candidate won
+  bool reversed = false;  // the reversed-orientation candidate won
 };
 
 // `source` / `target` with their spectra (computed from the same shapes). Fails on

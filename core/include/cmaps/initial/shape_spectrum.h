@@ -13,10 +13,9 @@
 #ifndef CMAPS_INITIAL_SHAPE_SPECTRUM_H_
 #define CMAPS_INITIAL_SHAPE_SPECTRUM_H_
 
+#include <Eigen/Core>
 #include <span>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "absl/status/status.h"
 #include "absl/status/statusor.h"
@@ -30,24 +29,24 @@ namespace cmaps {
 
 struct SpectrumOptions {
   LaplacianOptions laplacian;
-  EigenOptions eigen;        // K = 100 eigenpairs: the final size of ZoomOut
-  WksOptions wks;            // 100 energies
+  EigenOptions eigen;         // K = 100 eigenpairs: the final size of ZoomOut
+  WksOptions wks;             // 100 energies
   int descriptor_stride = 5;  // every 5th WKS energy enters the matcher: 20 descriptors
-  int operator_size = 40;    // k of the reduced descriptor / orientation operators,
-                             // the largest basis the initial map may use
-  int num_points = 1000;     // ZoomOut points: the shape's samples, then Euclidean
-                             // farthest points (rigid-motion invariant) up to this many
+  int operator_size = 40;     // k of the reduced descriptor / orientation operators,
+                              // the largest basis the initial map may use
+  int num_points = 1000;      // ZoomOut points: the shape's samples, then Euclidean
+                              // farthest points (rigid-motion invariant) up to this many
   absl::Status Validate() const;
 };
 
 struct ShapeSpectrum {
   CotanLaplacian laplacian;
   SpectralBasis basis;
-  Eigen::MatrixXd descriptors;   // #Vc by D, WKS columns scaled to unit M-norm
+  Eigen::MatrixXd descriptors;              // #Vc by D, WKS columns scaled to unit M-norm
   Eigen::MatrixXd descriptor_coefficients;  // operator_size by D: Phi^T M d
   std::vector<Eigen::MatrixXd> multiplication_ops;  // D of k x k: Phi^T M diag(d) Phi
   std::vector<Eigen::MatrixXd> orientation_ops;     // D of k x k: see above
-  std::vector<int> points;       // ZoomOut points, local (component) vertex ids
+  std::vector<int> points;        // ZoomOut points, local (component) vertex ids
   std::vector<int> sample_local;  // per shape sample: local vertex id or -1
 
   int operator_size() const { return static_cast<int>(descriptor_coefficients.rows()); }

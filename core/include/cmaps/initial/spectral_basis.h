@@ -10,9 +10,8 @@
 #ifndef CMAPS_INITIAL_SPECTRAL_BASIS_H_
 #define CMAPS_INITIAL_SPECTRAL_BASIS_H_
 
-#include <string>
-
 #include <Eigen/Core>
+#include <string>
 
 #include "absl/status/status.h"
 #include "absl/status/statusor.h"

@@ -6,9 +6,8 @@
 #ifndef CMAPS_MAPS_POINT_MAP_H_
 #define CMAPS_MAPS_POINT_MAP_H_
 
-#include <vector>
-
 #include <Eigen/SparseCore>
+#include <vector>
 
 namespace cmaps {
 

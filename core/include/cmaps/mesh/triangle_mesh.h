@@ -3,16 +3,15 @@
 #ifndef CMAPS_MESH_TRIANGLE_MESH_H_
 #define CMAPS_MESH_TRIANGLE_MESH_H_
 
-#include <string>
-
 #include <Eigen/Core>
+#include <string>
 
 namespace cmaps {
 
 struct TriangleMesh {
-  std::string name;            // the file stem, e.g. "tr_reg_000"
-  Eigen::MatrixX3d vertices;   // #V by 3, in the file's units
-  Eigen::MatrixX3i faces;      // #F by 3, 0-based ids into `vertices`
+  std::string name;           // the file stem, e.g. "tr_reg_000"
+  Eigen::MatrixX3d vertices;  // #V by 3, in the file's units
+  Eigen::MatrixX3i faces;     // #F by 3, 0-based ids into `vertices`
 
   int num_vertices() const { return static_cast<int>(vertices.rows()); }
   int num_faces() const { return static_cast<int>(faces.rows()); }

@@ -36,8 +36,9 @@ namespace cmaps {
 struct BuildOptions {
   MeshLoadOptions load;
   PreprocessOptions preprocess;
-  bool skip_invalid = false;  // leave malformed shapes out (and list them) instead of failing
-  int min_shapes = 2;         // a collection needs at least two shapes
+  bool skip_invalid =
+      false;           // leave malformed shapes out (and list them) instead of failing
+  int min_shapes = 2;  // a collection needs at least two shapes
   // The user's initial maps (CSV, maps/initial_map_csv.h); without them the built-in
   // pairwise matcher computes M_init from the meshes.
   std::optional<std::filesystem::path> initial_maps_csv;
@@ -57,9 +58,9 @@ struct BuildSummary {
   std::vector<SkippedInput> skipped;
   std::vector<std::string> input_notes;  // non-fatal findings, one per affected file
   int num_shapes = 0;
-  int num_samples = 0;     // M actually used (the largest over shapes)
-  double sigma = 0.0;      // CollectionSigma, normalised units
-  int initial_maps = 0;    // maps in M_init
+  int num_samples = 0;              // M actually used (the largest over shapes)
+  double sigma = 0.0;               // CollectionSigma, normalised units
+  int initial_maps = 0;             // maps in M_init
   std::string initial_maps_source;  // "csv" or "matcher"
   InitialMapSummary matcher;        // when the matcher computed M_init
   std::string completed_stage;
@@ -70,8 +71,8 @@ struct BuildSummary {
 struct BuiltCollection {
   std::vector<Shape> shapes;
   double sigma = 0.0;
-  std::optional<ModelGraph> initial;     // M_init, once built
-  std::optional<ConsistentMaps> maps;    // the network, once built
+  std::optional<ModelGraph> initial;   // M_init, once built
+  std::optional<ConsistentMaps> maps;  // the network, once built
 
   int FindShape(std::string_view name) const;  // -1 when absent
 };

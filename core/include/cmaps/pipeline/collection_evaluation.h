@@ -50,16 +50,17 @@ struct CollectionAccuracy {
   MapSetAccuracy consistent_dense;  // num_pairs 0 unless dense_vertex_maps
   MapSetAccuracy initial_dense;     // the initial maps made dense the same way (same
                                     // pairs as `initial`); num_pairs 0 as above
-  int composition_base = -1;  // shape index of the best single base
+  int composition_base = -1;        // shape index of the best single base
   std::string Report(std::span<const Shape> shapes) const;  // a small table
 };
 
 struct CollectionEvaluationOptions {
   // Also the consistent and the initial maps made dense (every shape's spectrum, one
   // dense map per ordered pair and per initial map, K geodesic solves per shape and
-  // set; the figures below are for the consistent maps alone). The 12-shape default collection (M =
-  // 512, K = 1000, 1.5k-5k vertices): 52 s on 2 busy cores, against a few seconds for
-  // the sample rows; mean error 0.0192 dense against 0.0354 snapped to samples.
+  // set; the figures below are for the consistent maps alone). The 12-shape default
+  // collection (M = 512, K = 1000, 1.5k-5k vertices): 52 s on 2 busy cores, against a few
+  // seconds for the sample rows; mean error 0.0192 dense against 0.0354 snapped to
+  // samples.
   bool dense_vertex_maps = false;
   DenseMapsOptions dense;  // the matcher's spectra, ZoomOut to 100, 2 threads
   absl::Status Validate() const;

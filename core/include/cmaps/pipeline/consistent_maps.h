@@ -58,7 +58,7 @@ struct ConsistentMapsOptions {
 struct BaseIteration {
   int base = 0;
   QualityReport quality;
-  DiffusionResult diffusion;           // without its soft maps (dropped after use)
+  DiffusionResult diffusion;  // without its soft maps (dropped after use)
   JointOptimizationSummary joint;
   NetworkSummary network;
 };
@@ -69,14 +69,14 @@ struct ConsistentMapsSummary {
   double network_seconds = 0.0;     // M_seed, G (eq 14), greedy augmentation
   double index_seconds = 0.0;       // query index of the final network
   std::vector<BaseIteration> iterations;
-  int kept_iterations = 0;          // the network returned has this many bases
+  int kept_iterations = 0;  // the network returned has this many bases
   std::string stop_reason;
   std::string BriefReport() const;
 };
 
 struct ConsistentMaps {
-  std::vector<int> bases;            // in selection order
-  std::vector<BaseMaps> base_maps;   // X_bi, Y_ib of every base
+  std::vector<int> bases;           // in selection order
+  std::vector<BaseMaps> base_maps;  // X_bi, Y_ib of every base
   Network network;
   QualityReport quality;
 };

@@ -19,7 +19,8 @@
 
 namespace cmaps {
 
-std::string BuildSummaryJson(const BuildSummary& summary, const BuiltCollection& collection);
+std::string BuildSummaryJson(const BuildSummary& summary,
+                             const BuiltCollection& collection);
 
 // `text` as a JSON string literal, quotes included.
 std::string JsonString(std::string_view text);

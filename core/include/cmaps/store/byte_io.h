@@ -23,7 +23,8 @@ class ByteWriter {
     static_assert(std::is_arithmetic_v<T>);
     const size_t at = bytes_.size();
     bytes_.resize(at + sizeof(T));
-    std::memcpy(bytes_.data() + at, &value, sizeof(T));  // x86-64 / aarch64: little endian
+    std::memcpy(bytes_.data() + at, &value,
+                sizeof(T));  // x86-64 / aarch64: little endian
   }
   template <typename T>
   void PutVector(const std::vector<T>& values) {

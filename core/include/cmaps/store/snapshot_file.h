@@ -50,7 +50,6 @@ class SnapshotFile {
   std::map<std::string, std::string, std::less<>> sections_;
 };
 
-
 }  // namespace cmaps
 
 #endif  // CMAPS_STORE_SNAPSHOT_FILE_H_
