@@ -276,13 +276,16 @@ absl::StatusOr<std::vector<InitialMap>> ReadInitialMapsCsv(
   return maps;
 }
 
-absl::StatusOr<ModelGraph> ReadModelGraphCsv(const std::filesystem::path& path,
-                                             std::span<const Shape> shapes,
-                                             const InitialMapCsvOptions& options,
-                                             InitialMapCsvSummary* summary) {
+absl::StatusOr<ModelGraph> ParseModelGraphCsv(std::istream& in, const std::string& name,
+                                              std::span<const Shape> shapes,
+                                              const InitialMapCsvOptions& options,
+                                              InitialMapCsvSummary* summary) {
   absl::StatusOr<std::vector<InitialMap>> maps =
-      ReadInitialMapsCsv(path, shapes, options, summary);
-  if (!maps.ok()) return maps.status();
+      ParseInitialMapsCsv(in, shapes, options, summary);
+  if (!maps.ok()) {
+    return absl::Status(maps.status().code(),
+                        absl::StrCat(name, ": ", maps.status().message()));
+  }
   std::vector<int> samples_per_shape;
   samples_per_shape.reserve(shapes.size());
   for (const Shape& shape : shapes) samples_per_shape.push_back(shape.num_samples());
@@ -290,11 +293,21 @@ absl::StatusOr<ModelGraph> ReadModelGraphCsv(const std::filesystem::path& path,
   for (InitialMap& map : *maps) {
     if (absl::Status status = graph.AddMap(std::move(map), samples_per_shape);
         !status.ok()) {
-      return absl::Status(status.code(),
-                          absl::StrCat(path.string(), ": ", status.message()));
+      return absl::Status(status.code(), absl::StrCat(name, ": ", status.message()));
     }
   }
   return graph;
+}
+
+absl::StatusOr<ModelGraph> ReadModelGraphCsv(const std::filesystem::path& path,
+                                             std::span<const Shape> shapes,
+                                             const InitialMapCsvOptions& options,
+                                             InitialMapCsvSummary* summary) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) {
+    return absl::NotFoundError(absl::StrCat(path.string(), ": cannot open"));
+  }
+  return ParseModelGraphCsv(in, path.string(), shapes, options, summary);
 }
 
 absl::Status WriteInitialMapsCsv(std::span<const VertexMap> maps,

@@ -2,7 +2,9 @@
 
 #include <atomic>
 #include <chrono>
+#include <functional>
 #include <optional>
+#include <sstream>
 
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
@@ -42,19 +44,25 @@ bool HasFindings(const MeshReport& report) {
          report.num_components > 1;
 }
 
+// Reads input `i` into a mesh; `report` receives what loading found.
+using MeshLoader =
+    std::function<absl::StatusOr<TriangleMesh>(size_t i, MeshReport* report)>;
+// M_init over the preprocessed shapes.
+using InitialMapsLoader =
+    std::function<absl::StatusOr<ModelGraph>(std::span<const Shape> shapes)>;
+
 absl::StatusOr<std::vector<TriangleMesh>> LoadAll(
-    std::span<const std::filesystem::path> files, const BuildOptions& options,
-    ProgressSink& progress, BuildSummary* summary) {
-  progress.BeginStage("load", static_cast<int>(files.size()));
+    size_t count, const MeshLoader& load, const std::function<std::string(size_t)>& name,
+    const BuildOptions& options, ProgressSink& progress, BuildSummary* summary) {
+  progress.BeginStage("load", static_cast<int>(count));
   std::vector<TriangleMesh> meshes;
-  for (size_t i = 0; i < files.size(); ++i) {
+  for (size_t i = 0; i < count; ++i) {
     if (progress.Cancelled()) return absl::CancelledError("build cancelled");
     MeshReport report;
-    absl::StatusOr<TriangleMesh> mesh = LoadMesh(files[i], options.load, &report);
+    absl::StatusOr<TriangleMesh> mesh = load(i, &report);
     if (!mesh.ok()) {
       if (!options.skip_invalid) return mesh.status();
-      summary->skipped.push_back(
-          {files[i].string(), std::string(mesh.status().message())});
+      summary->skipped.push_back({name(i), std::string(mesh.status().message())});
       progress.Note(absl::StrCat("skipped ", mesh.status().message()));
     } else {
       if (HasFindings(report)) {
@@ -70,6 +78,78 @@ absl::StatusOr<std::vector<TriangleMesh>> LoadAll(
                                                    " valid shapes; got ", meshes.size()));
   }
   return meshes;
+}
+
+absl::StatusOr<std::vector<Shape>> PreprocessAll(std::vector<TriangleMesh> meshes,
+                                                 const BuildOptions& options,
+                                                 ProgressSink& progress) {
+  const int n = static_cast<int>(meshes.size());
+  progress.BeginStage("preprocess", n);
+  std::vector<std::optional<absl::StatusOr<Shape>>> results(n);
+  std::atomic<int> done = 0;
+  // One shape per thread: the shapes are independent and each is sequential enough.
+#pragma omp parallel for schedule(dynamic, 1)
+  for (int i = 0; i < n; ++i) {
+    if (progress.Cancelled()) continue;
+    results[i] = PreprocessShape(std::move(meshes[i]), options.preprocess);
+    progress.Advance(++done);
+  }
+  if (progress.Cancelled()) return absl::CancelledError("build cancelled");
+  std::vector<Shape> shapes;
+  for (auto& result : results) {
+    if (!result->ok()) return result->status();
+    shapes.push_back(**std::move(result));
+  }
+  return shapes;
+}
+
+// The whole job, whatever the inputs are read from.
+absl::StatusOr<BuiltCollection> Build(size_t count, const MeshLoader& load_mesh,
+                                      const std::function<std::string(size_t)>& name,
+                                      const InitialMapsLoader* load_initial_maps,
+                                      const BuildOptions& options, ProgressSink& progress,
+                                      BuildSummary* summary) {
+  BuildSummary local_summary;
+  if (summary == nullptr) summary = &local_summary;
+  CMAPS_RETURN_IF_ERROR(options.Validate());
+
+  std::vector<TriangleMesh> meshes;
+  {
+    StageTimer timer("load", summary);
+    CMAPS_ASSIGN_OR_RETURN(meshes,
+                           LoadAll(count, load_mesh, name, options, progress, summary));
+  }
+  BuiltCollection collection;
+  {
+    StageTimer timer("preprocess", summary);
+    CMAPS_ASSIGN_OR_RETURN(collection.shapes,
+                           PreprocessAll(std::move(meshes), options, progress));
+  }
+  collection.sigma = CollectionSigma(collection.shapes);
+  summary->num_shapes = static_cast<int>(collection.shapes.size());
+  for (const Shape& shape : collection.shapes) {
+    summary->num_samples = std::max(summary->num_samples, shape.num_samples());
+  }
+  summary->sigma = collection.sigma;
+  if (options.stop_after_preprocess) return collection;
+
+  ModelGraph initial;
+  {
+    StageTimer timer("initial_maps", summary);
+    if (load_initial_maps != nullptr) {
+      progress.BeginStage("initial_maps", 0);
+      summary->initial_maps_source = "csv";
+      CMAPS_ASSIGN_OR_RETURN(initial, (*load_initial_maps)(collection.shapes));
+    } else {
+      summary->initial_maps_source = "matcher";
+      CMAPS_ASSIGN_OR_RETURN(
+          initial, ComputeInitialMaps(collection.shapes, options.initial, &progress,
+                                      &summary->matcher));
+    }
+  }
+  CMAPS_RETURN_IF_ERROR(
+      BuildMaps(collection, std::move(initial), options.maps, progress, summary));
+  return collection;
 }
 
 }  // namespace
@@ -104,62 +184,32 @@ int BuiltCollection::FindShape(std::string_view name) const {
 absl::StatusOr<BuiltCollection> BuildCollection(
     std::span<const std::filesystem::path> files, const BuildOptions& options,
     ProgressSink& progress, BuildSummary* summary) {
-  BuildSummary local_summary;
-  if (summary == nullptr) summary = &local_summary;
-  CMAPS_RETURN_IF_ERROR(options.Validate());
+  const MeshLoader load = [&](size_t i, MeshReport* report) {
+    return LoadMesh(files[i], options.load, report);
+  };
+  const auto name = [&](size_t i) { return files[i].string(); };
+  const InitialMapsLoader load_csv = [&](std::span<const Shape> shapes) {
+    return ReadModelGraphCsv(*options.initial_maps_csv, shapes);
+  };
+  return Build(files.size(), load, name, options.initial_maps_csv ? &load_csv : nullptr,
+               options, progress, summary);
+}
 
-  std::vector<TriangleMesh> meshes;
-  {
-    StageTimer timer("load", summary);
-    CMAPS_ASSIGN_OR_RETURN(meshes, LoadAll(files, options, progress, summary));
-  }
-
-  BuiltCollection collection;
-  {
-    StageTimer timer("preprocess", summary);
-    const int n = static_cast<int>(meshes.size());
-    progress.BeginStage("preprocess", n);
-    std::vector<std::optional<absl::StatusOr<Shape>>> results(n);
-    std::atomic<int> done = 0;
-    // One shape per thread: the shapes are independent and each is sequential enough.
-#pragma omp parallel for schedule(dynamic, 1)
-    for (int i = 0; i < n; ++i) {
-      if (progress.Cancelled()) continue;
-      results[i] = PreprocessShape(std::move(meshes[i]), options.preprocess);
-      progress.Advance(++done);
-    }
-    if (progress.Cancelled()) return absl::CancelledError("build cancelled");
-    for (auto& result : results) {
-      if (!result->ok()) return result->status();
-      collection.shapes.push_back(**std::move(result));
-    }
-  }
-  collection.sigma = CollectionSigma(collection.shapes);
-  summary->num_shapes = static_cast<int>(collection.shapes.size());
-  for (const Shape& shape : collection.shapes) {
-    summary->num_samples = std::max(summary->num_samples, shape.num_samples());
-  }
-  summary->sigma = collection.sigma;
-  if (options.stop_after_preprocess) return collection;
-
-  ModelGraph initial;
-  {
-    StageTimer timer("initial_maps", summary);
-    if (options.initial_maps_csv) {
-      progress.BeginStage("initial_maps", 0);
-      summary->initial_maps_source = "csv";
-      CMAPS_ASSIGN_OR_RETURN(
-          initial, ReadModelGraphCsv(*options.initial_maps_csv, collection.shapes));
-    } else {
-      summary->initial_maps_source = "matcher";
-      CMAPS_ASSIGN_OR_RETURN(
-          initial, ComputeInitialMaps(collection.shapes, options.initial, &progress,
-                                      &summary->matcher));
-    }
-  }
-  CMAPS_RETURN_IF_ERROR(
-      BuildMaps(collection, std::move(initial), options.maps, progress, summary));
-  return collection;
+absl::StatusOr<BuiltCollection> BuildCollectionFromBytes(const CollectionBytes& input,
+                                                         const BuildOptions& options,
+                                                         ProgressSink& progress,
+                                                         BuildSummary* summary) {
+  const MeshLoader load = [&](size_t i, MeshReport* report) {
+    const MeshBytes& mesh = input.meshes[i];
+    return ParseMesh(mesh.bytes, mesh.file_name, options.load, report);
+  };
+  const auto name = [&](size_t i) { return input.meshes[i].file_name; };
+  const InitialMapsLoader parse_csv = [&](std::span<const Shape> shapes) {
+    std::istringstream in(*input.initial_maps_csv);
+    return ParseModelGraphCsv(in, input.initial_maps_name, shapes);
+  };
+  return Build(input.meshes.size(), load, name,
+               input.initial_maps_csv ? &parse_csv : nullptr, options, progress, summary);
 }
 
 absl::Status BuildMaps(BuiltCollection& collection, ModelGraph initial,

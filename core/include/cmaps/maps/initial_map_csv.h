@@ -71,6 +71,13 @@ absl::StatusOr<ModelGraph> ReadModelGraphCsv(const std::filesystem::path& path,
                                              const InitialMapCsvOptions& options = {},
                                              InitialMapCsvSummary* summary = nullptr);
 
+// ParseInitialMapsCsv, then every map added to a ModelGraph over `shapes`; errors are
+// prefixed with `name` (a path, or what the bytes came as).
+absl::StatusOr<ModelGraph> ParseModelGraphCsv(std::istream& in, const std::string& name,
+                                              std::span<const Shape> shapes,
+                                              const InitialMapCsvOptions& options = {},
+                                              InitialMapCsvSummary* summary = nullptr);
+
 // Writes `maps` with the 5-column header; shape_names[i] names shape index i. Fails
 // (InvalidArgument) on an out-of-range shape index, a name that is empty or contains a
 // comma, a line break or surrounding spaces, mismatched vertex lists, a negative vertex

@@ -77,11 +77,34 @@ struct BuiltCollection {
   int FindShape(std::string_view name) const;  // -1 when absent
 };
 
+// One mesh file given as bytes (an upload): `file_name` (no folders) gives the format
+// by its extension, the shape name by its stem, and the prefix of error messages.
+struct MeshBytes {
+  std::string file_name;
+  std::string bytes;
+};
+
+// A whole collection given as bytes, for callers that hold no files (the server).
+struct CollectionBytes {
+  std::vector<MeshBytes> meshes;
+  // The initial-maps CSV (maps/initial_map_csv.h); without it the built-in matcher
+  // computes M_init. `initial_maps_name` prefixes its error messages.
+  std::optional<std::string> initial_maps_csv;
+  std::string initial_maps_name = "initial maps";
+};
+
 // Runs the stages above. A malformed input fails the whole call naming the file, unless
 // skip_invalid (then it is listed in summary->skipped).
 absl::StatusOr<BuiltCollection> BuildCollection(
     std::span<const std::filesystem::path> files, const BuildOptions& options,
     ProgressSink& progress, BuildSummary* summary);
+
+// BuildCollection from bytes: the same validation, errors and stages, nothing read
+// from disk. options.initial_maps_csv is ignored (the CSV comes in `input`).
+absl::StatusOr<BuiltCollection> BuildCollectionFromBytes(const CollectionBytes& input,
+                                                         const BuildOptions& options,
+                                                         ProgressSink& progress,
+                                                         BuildSummary* summary);
 
 // The stages after preprocessing, on a collection whose shapes are ready.
 absl::Status BuildMaps(BuiltCollection& collection, ModelGraph initial,
