@@ -20,11 +20,15 @@ find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(absl REQUIRED)
 find_package(OpenMesh REQUIRED)
 find_package(OpenMP REQUIRED)
+find_package(Protobuf REQUIRED)
+find_package(gRPC CONFIG REQUIRED)
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(CmapsHelpers)
 
 add_subdirectory(core)
+add_subdirectory(proto)
+add_subdirectory(server)
 add_subdirectory(client)
 
 if(CMAPS_BUILD_TESTS)

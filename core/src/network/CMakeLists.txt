@@ -8,6 +8,7 @@ cmaps_cc_library(
     network.cc
     build_network.cc
     quality.cc
+    cycle_errors.cc
     network_codec.cc
     internal/target_column.cc
     internal/quality_terms.cc

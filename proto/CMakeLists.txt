@@ -1,0 +1,34 @@
+# cmaps::proto: C++ code generated from proto/cmaps/v1/*.proto (messages and gRPC
+# stubs), in a library of its own so that nothing else sees protoc's output rules.
+# The Python stubs are generated from the same files by tests/python (grpc_tools).
+set(CMAPS_PROTO_FILES
+  ${CMAKE_CURRENT_SOURCE_DIR}/cmaps/v1/common.proto
+  ${CMAKE_CURRENT_SOURCE_DIR}/cmaps/v1/collections.proto
+  ${CMAKE_CURRENT_SOURCE_DIR}/cmaps/v1/maps.proto
+  ${CMAKE_CURRENT_SOURCE_DIR}/cmaps/v1/transfer.proto)
+set(CMAPS_PROTO_FILES ${CMAPS_PROTO_FILES} PARENT_SCOPE)
+set(generated_dir ${CMAKE_CURRENT_BINARY_DIR}/generated)
+file(MAKE_DIRECTORY ${generated_dir})
+
+set(generated_sources)
+foreach(proto ${CMAPS_PROTO_FILES})
+  get_filename_component(stem ${proto} NAME_WE)
+  set(out ${generated_dir}/cmaps/v1/${stem})
+  list(APPEND generated_sources ${out}.pb.cc ${out}.grpc.pb.cc)
+  add_custom_command(
+    OUTPUT ${out}.pb.cc ${out}.pb.h ${out}.grpc.pb.cc ${out}.grpc.pb.h
+    COMMAND protobuf::protoc
+      --proto_path=${CMAKE_CURRENT_SOURCE_DIR}
+      --cpp_out=${generated_dir} --grpc_out=${generated_dir}
+      --plugin=protoc-gen-grpc=$<TARGET_FILE:gRPC::grpc_cpp_plugin>
+      ${proto}
+    DEPENDS ${proto} ${CMAPS_PROTO_FILES}
+    COMMENT "protoc ${stem}.proto"
+    VERBATIM)
+endforeach()
+
+add_library(cmaps_proto STATIC ${generated_sources})
+add_library(cmaps::proto ALIAS cmaps_proto)
+target_include_directories(cmaps_proto SYSTEM PUBLIC ${generated_dir})
+target_link_libraries(cmaps_proto PUBLIC protobuf::libprotobuf gRPC::grpc++)
+set_target_properties(cmaps_proto PROPERTIES POSITION_INDEPENDENT_CODE ON)

@@ -1,0 +1,44 @@
+// BuildCollection: reads the upload (a BuildHeader, then the files' chunks), checks it
+// against the limits as it arrives (declared sizes first, so memory never exceeds what
+// the header announced and the limit allows), and queues the build job.
+#ifndef CMAPS_SERVER_BUILD_UPLOAD_H_
+#define CMAPS_SERVER_BUILD_UPLOAD_H_
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "cmaps/v1/collections.grpc.pb.h"
+#include "service_context.h"
+
+namespace cmaps::server {
+
+// The core build options a header asks for, or INVALID_ARGUMENT naming the field.
+absl::StatusOr<BuildOptions> ToBuildOptions(const v1::BuildOptions& options,
+                                            const ServerLimits& limits);
+
+class BuildUpload final : public grpc::ServerReadReactor<v1::BuildUpload> {
+ public:
+  BuildUpload(grpc::CallbackServerContext* context, const ServiceContext& service,
+              v1::BuildJob* response);
+
+ private:
+  void OnReadDone(bool ok) override;
+  void OnDone() override { delete this; }
+
+  grpc::Status TakeHeader(const v1::BuildHeader& header);
+  grpc::Status TakeChunk(const v1::FileChunk& chunk);
+  grpc::Status StartJob();
+
+  grpc::CallbackServerContext* const context_;
+  const ServiceContext& service_;
+  v1::BuildJob* const response_;
+  v1::BuildUpload message_;
+  std::optional<v1::BuildHeader> header_;
+  BuildRequest request_;
+  std::vector<std::string*> contents_;  // per header file: where its bytes go
+};
+
+}  // namespace cmaps::server
+
+#endif  // CMAPS_SERVER_BUILD_UPLOAD_H_

@@ -1,0 +1,53 @@
+// GetMap and GetMaps: the rows of phi_ij for one or many pairs of one version, in
+// chunks of at most kMapChunkRows rows (under 1 MiB as packed varints: at most 10
+// bytes per row), one pair after the other.
+#ifndef CMAPS_SERVER_MAP_STREAM_H_
+#define CMAPS_SERVER_MAP_STREAM_H_
+
+#include <utility>
+#include <vector>
+
+#include "cmaps/v1/maps.pb.h"
+#include "collection_registry.h"
+#include "dense_map_cache.h"
+#include "service_context.h"
+#include "stream_writer.h"
+
+namespace cmaps::server {
+
+inline constexpr int kMapChunkRows = 65536;
+
+// The rows of one map: source_vertices empty at the vertex level (row r is vertex r).
+struct MapRows {
+  std::vector<int> source_vertices;
+  DenseMap target_vertices;
+};
+
+// phi_ij at `level`, from the cache (vertices) or the index (samples). Slow at the
+// vertex level the first time: call from the pool.
+absl::StatusOr<MapRows> ComputeMapRows(const LoadedVersion& version, int i, int j,
+                                       v1::MapLevel level, DenseMapCache& cache);
+
+class MapStream final : public StreamWriter<v1::MapChunk> {
+ public:
+  MapStream(grpc::CallbackServerContext* context, const ServiceContext& service,
+            VersionPtr version, std::vector<std::pair<int, int>> pairs,
+            v1::MapLevel level);
+
+ private:
+  Produced Next(v1::MapChunk* out) override;
+  grpc::Status Work() override;
+
+  const ServiceContext& service_;
+  const VersionPtr version_;
+  const std::vector<std::pair<int, int>> pairs_;
+  const v1::MapLevel level_;
+  size_t pair_ = 0;  // the pair being sent
+  bool have_rows_ = false;
+  MapRows rows_;
+  size_t next_row_ = 0;
+};
+
+}  // namespace cmaps::server
+
+#endif  // CMAPS_SERVER_MAP_STREAM_H_

@@ -1,0 +1,226 @@
+#include "maps_service.h"
+
+#include <set>
+
+#include "absl/strings/str_cat.h"
+#include "cmaps/network/cycle_errors.h"
+#include "grpc_status.h"
+#include "map_stream.h"
+#include "point_lookup.h"
+#include "refused.h"
+
+namespace cmaps::server {
+namespace {
+
+using MapWriter = grpc::ServerWriteReactor<v1::MapChunk>;
+
+grpc::Status CheckLevel(v1::MapLevel level) {
+  if (level == v1::MAP_LEVEL_SAMPLES || level == v1::MAP_LEVEL_VERTICES) {
+    return grpc::Status::OK;
+  }
+  return grpc::Status(grpc::StatusCode::INVALID_ARGUMENT,
+                      "level: must be MAP_LEVEL_SAMPLES or MAP_LEVEL_VERTICES");
+}
+
+// The pair's shape indices, or NOT_FOUND naming the field.
+absl::StatusOr<std::pair<int, int>> ResolvePair(const LoadedVersion& version,
+                                                const v1::ShapePair& pair,
+                                                const std::string& field) {
+  absl::StatusOr<int> i = version.FindShape(pair.source(), field + ".source");
+  if (!i.ok()) return i.status();
+  absl::StatusOr<int> j = version.FindShape(pair.target(), field + ".target");
+  if (!j.ok()) return j.status();
+  return std::make_pair(*i, *j);
+}
+
+void FillStats(const QualityStats& stats, v1::StatPair* out) {
+  out->set_mean(stats.mean);
+  out->set_max(stats.max);
+}
+
+// StreamCycleErrors: computes the cycles on the pool, then streams them in chunks.
+class CycleErrorStream final : public StreamWriter<v1::CycleErrorChunk> {
+ public:
+  static constexpr int kCyclesPerChunk = 4096;
+
+  CycleErrorStream(grpc::CallbackServerContext* context, const ServiceContext& service,
+                   VersionPtr version, int shape, int max_cycles)
+      : StreamWriter(context, service.pool),
+        version_(std::move(version)),
+        shape_(shape),
+        max_cycles_(max_cycles) {
+    Start();
+  }
+
+ private:
+  grpc::Status Work() override {
+    absl::StatusOr<std::vector<CycleError>> errors =
+        CycleErrorsFrom(version_->network(), version_->collection().shapes,
+                        version_->collection().sigma, shape_, max_cycles_);
+    if (!errors.ok()) return ToGrpcStatus(errors.status());
+    errors_ = *std::move(errors);
+    computed_ = true;
+    return grpc::Status::OK;
+  }
+
+  Produced Next(v1::CycleErrorChunk* out) override {
+    if (!computed_) return Produced::kNeedsWork;
+    if (sent_all_) return Produced::kEnd;
+    out->Clear();
+    out->set_version(version_->version());
+    const size_t end = std::min(errors_.size(), next_ + kCyclesPerChunk);
+    for (; next_ < end; ++next_) {
+      v1::CycleError* cycle = out->add_cycles();
+      for (const int s : errors_[next_].shapes)
+        cycle->add_shapes(version_->shape(s).name);
+      cycle->set_mean_error(errors_[next_].mean);
+      cycle->set_max_error(errors_[next_].max);
+    }
+    sent_all_ = next_ == errors_.size();
+    out->set_last(sent_all_);
+    return Produced::kMessage;
+  }
+
+  const VersionPtr version_;
+  const int shape_;
+  const int max_cycles_;
+  bool computed_ = false;
+  bool sent_all_ = false;
+  std::vector<CycleError> errors_;
+  size_t next_ = 0;
+};
+
+}  // namespace
+
+MapWriter* MapsService::GetMap(grpc::CallbackServerContext* context,
+                               const v1::GetMapRequest* request) {
+  if (grpc::Status s = service_.auth->Check(*context, Access::kRead); !s.ok()) {
+    return new RefusedWrite<v1::MapChunk>(s);
+  }
+  if (grpc::Status s = CheckLevel(request->level()); !s.ok()) {
+    return new RefusedWrite<v1::MapChunk>(s);
+  }
+  absl::StatusOr<VersionPtr> version = service_.registry->Resolve(request->ref());
+  if (!version.ok())
+    return new RefusedWrite<v1::MapChunk>(ToGrpcStatus(version.status()));
+  absl::StatusOr<int> i = (*version)->FindShape(request->source(), "source");
+  if (!i.ok()) return new RefusedWrite<v1::MapChunk>(ToGrpcStatus(i.status()));
+  absl::StatusOr<int> j = (*version)->FindShape(request->target(), "target");
+  if (!j.ok()) return new RefusedWrite<v1::MapChunk>(ToGrpcStatus(j.status()));
+  return new MapStream(context, service_, *std::move(version), {{*i, *j}},
+                       request->level());
+}
+
+MapWriter* MapsService::GetMaps(grpc::CallbackServerContext* context,
+                                const v1::GetMapsRequest* request) {
+  if (grpc::Status s = service_.auth->Check(*context, Access::kRead); !s.ok()) {
+    return new RefusedWrite<v1::MapChunk>(s);
+  }
+  if (grpc::Status s = CheckLevel(request->level()); !s.ok()) {
+    return new RefusedWrite<v1::MapChunk>(s);
+  }
+  absl::StatusOr<VersionPtr> version = service_.registry->Resolve(request->ref());
+  if (!version.ok())
+    return new RefusedWrite<v1::MapChunk>(ToGrpcStatus(version.status()));
+  std::vector<std::pair<int, int>> pairs;
+  if (request->pairs().empty()) {
+    const int n = (*version)->num_shapes();
+    for (int i = 0; i < n; ++i) {
+      for (int j = 0; j < n; ++j) {
+        if (i != j) pairs.emplace_back(i, j);
+      }
+    }
+  }
+  std::set<std::pair<int, int>> seen;
+  for (int k = 0; k < request->pairs_size(); ++k) {
+    absl::StatusOr<std::pair<int, int>> ij =
+        ResolvePair(**version, request->pairs(k), absl::StrCat("pairs[", k, "]"));
+    if (!ij.ok()) return new RefusedWrite<v1::MapChunk>(ToGrpcStatus(ij.status()));
+    if (seen.insert(*ij).second) pairs.push_back(*ij);
+  }
+  return new MapStream(context, service_, *std::move(version), std::move(pairs),
+                       request->level());
+}
+
+grpc::ServerUnaryReactor* MapsService::LookupPoints(
+    grpc::CallbackServerContext* context, const v1::LookupPointsRequest* request,
+    v1::LookupPointsResponse* response) {
+  if (grpc::Status s = service_.auth->Check(*context, Access::kRead); !s.ok()) {
+    return FinishUnary(context, s);
+  }
+  absl::StatusOr<VersionPtr> version = service_.registry->Resolve(request->ref());
+  if (!version.ok()) return FinishUnary(context, ToGrpcStatus(version.status()));
+  // Microseconds per point: answered in the reaction.
+  return FinishUnary(context,
+                     server::LookupPoints(**version, *request,
+                                          service_.limits().max_lookup_points, response));
+}
+
+grpc::ServerBidiReactor<v1::LookupPointsRequest, v1::StreamLookupResponse>*
+MapsService::StreamLookup(grpc::CallbackServerContext* context) {
+  if (grpc::Status s = service_.auth->Check(*context, Access::kRead); !s.ok()) {
+    return new RefusedBidi<v1::LookupPointsRequest, v1::StreamLookupResponse>(s);
+  }
+  return new LookupStream(context, service_);
+}
+
+grpc::ServerUnaryReactor* MapsService::GetCycleStats(
+    grpc::CallbackServerContext* context, const v1::GetCycleStatsRequest* request,
+    v1::CycleStats* response) {
+  if (grpc::Status s = service_.auth->Check(*context, Access::kRead); !s.ok()) {
+    return FinishUnary(context, s);
+  }
+  absl::StatusOr<VersionPtr> version = service_.registry->Resolve(request->ref());
+  if (!version.ok()) return FinishUnary(context, ToGrpcStatus(version.status()));
+  grpc::ServerUnaryReactor* reactor = context->DefaultReactor();
+  // The first call evaluates every map (tens of ms): on the pool.
+  const bool queued =
+      service_.pool->TrySubmit([reactor, response, version = *std::move(version)] {
+        const absl::StatusOr<QualityReport> quality = version->Quality();
+        if (!quality.ok()) {
+          reactor->Finish(ToGrpcStatus(quality.status()));
+          return;
+        }
+        response->set_version(version->version());
+        FillStats(quality->neighbor, response->mutable_neighbor());
+        FillStats(quality->cycle, response->mutable_cycle());
+        response->set_qual_nb(quality->qual_nb);
+        response->set_qual_cycle(quality->qual_cycle);
+        response->set_num_two_cycles(quality->num_two_cycles);
+        response->set_num_three_cycles(quality->num_three_cycles);
+        response->set_cycles_sampled(quality->cycles_sampled);
+        response->set_sigma(quality->sigma);
+        for (size_t i = 0; i < quality->per_shape.size(); ++i) {
+          v1::ShapeCycleStats* shape = response->add_shapes();
+          shape->set_shape(version->shape(static_cast<int>(i)).name);
+          FillStats(quality->per_shape[i].neighbor, shape->mutable_neighbor());
+          FillStats(quality->per_shape[i].cycle, shape->mutable_cycle());
+        }
+        reactor->Finish(grpc::Status::OK);
+      });
+  if (!queued) {
+    reactor->Finish(grpc::Status(grpc::StatusCode::RESOURCE_EXHAUSTED,
+                                 "the server is busy; retry later"));
+  }
+  return reactor;
+}
+
+grpc::ServerWriteReactor<v1::CycleErrorChunk>* MapsService::StreamCycleErrors(
+    grpc::CallbackServerContext* context, const v1::StreamCycleErrorsRequest* request) {
+  using Refused = RefusedWrite<v1::CycleErrorChunk>;
+  if (grpc::Status s = service_.auth->Check(*context, Access::kRead); !s.ok()) {
+    return new Refused(s);
+  }
+  absl::StatusOr<VersionPtr> version = service_.registry->Resolve(request->ref());
+  if (!version.ok()) return new Refused(ToGrpcStatus(version.status()));
+  absl::StatusOr<int> shape = (*version)->FindShape(request->shape(), "shape");
+  if (!shape.ok()) return new Refused(ToGrpcStatus(shape.status()));
+  if (request->max_cycles() < 0) {
+    return new Refused(grpc::Status(grpc::StatusCode::INVALID_ARGUMENT,
+                                    "max_cycles: must be >= 0 (0: the default 10,000)"));
+  }
+  const int max_cycles = request->max_cycles() == 0 ? 10'000 : request->max_cycles();
+  return new CycleErrorStream(context, service_, *std::move(version), *shape, max_cycles);
+}
+
+}  // namespace cmaps::server

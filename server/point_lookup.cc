@@ -1,0 +1,130 @@
+#include "point_lookup.h"
+
+#include "absl/strings/str_cat.h"
+#include "grpc_status.h"
+
+namespace cmaps::server {
+
+grpc::Status LookupPoints(const LoadedVersion& version,
+                          const v1::LookupPointsRequest& request, int max_points,
+                          v1::LookupPointsResponse* response) {
+  const absl::StatusOr<int> i = version.FindShape(request.source(), "source");
+  if (!i.ok()) return ToGrpcStatus(i.status());
+  const absl::StatusOr<int> j = version.FindShape(request.target(), "target");
+  if (!j.ok()) return ToGrpcStatus(j.status());
+  if (request.vertices_size() > max_points) {
+    return grpc::Status(grpc::StatusCode::RESOURCE_EXHAUSTED,
+                        absl::StrCat("vertices: ", request.vertices_size(),
+                                     " points, more than the limit of ", max_points));
+  }
+  const Shape& source = version.shape(*i);
+  const Shape& target = version.shape(*j);
+  for (int k = 0; k < request.vertices_size(); ++k) {
+    const int v = request.vertices(k);
+    if (v < 0 || v >= source.mesh.num_vertices()) {
+      return grpc::Status(
+          grpc::StatusCode::INVALID_ARGUMENT,
+          absl::StrCat("vertices[", k, "]: ", v, " is not a vertex of ", source.name,
+                       " (0..", source.mesh.num_vertices() - 1, ")"));
+    }
+  }
+  response->set_version(version.version());
+  response->mutable_images()->Reserve(request.vertices_size());
+  for (const int v : request.vertices()) {
+    const int sample = source.vertex_to_sample[v];
+    const absl::StatusOr<PointLookup> found =
+        version.network().Lookup(*i, sample, *j, request.with_route());
+    if (!found.ok()) return ToGrpcStatus(found.status());
+    v1::PointImage* image = response->add_images();
+    image->set_source_vertex(v);
+    image->set_source_sample(sample);
+    image->set_target_sample(found->image == kUnmapped ? -1 : found->image);
+    image->set_target_vertex(found->image == kUnmapped ? -1
+                                                       : target.samples[found->image]);
+    image->set_distance(found->distance);
+    for (const int shape : found->route) image->add_route(version.shape(shape).name);
+  }
+  return grpc::Status::OK;
+}
+
+LookupStream::LookupStream(grpc::CallbackServerContext* context,
+                           const ServiceContext& service)
+    : context_(context), service_(service) {
+  std::unique_lock lock(mutex_);
+  Continue(lock);
+}
+
+v1::StreamLookupResponse LookupStream::Answer(const v1::LookupPointsRequest& request) {
+  v1::StreamLookupResponse answer;
+  answer.set_request_id(request.request_id());
+  VersionPtr version;
+  if (const auto found = pinned_.find(request.ref().collection());
+      found != pinned_.end() && (request.ref().version() == 0 ||
+                                 request.ref().version() == found->second->version())) {
+    version = found->second;
+  } else {
+    absl::StatusOr<VersionPtr> resolved = service_.registry->Resolve(request.ref());
+    if (!resolved.ok()) {
+      ToItemStatus(ToGrpcStatus(resolved.status()), answer.mutable_status());
+      return answer;
+    }
+    version = *std::move(resolved);
+    pinned_.try_emplace(request.ref().collection(), version);
+  }
+  answer.set_version(version->version());
+  const grpc::Status status = LookupPoints(
+      *version, request, service_.limits().max_lookup_points, answer.mutable_response());
+  if (!status.ok()) {
+    answer.clear_response();
+    ToItemStatus(status, answer.mutable_status());
+  }
+  return answer;
+}
+
+void LookupStream::OnReadDone(bool ok) {
+  // Lookups take microseconds per point: answered here, in the reaction.
+  std::optional<v1::StreamLookupResponse> answer;
+  if (ok) answer = Answer(request_);
+  std::unique_lock lock(mutex_);
+  reading_ = false;
+  if (!ok) {
+    reads_done_ = true;
+  } else {
+    pending_.push_back(*std::move(answer));
+  }
+  Continue(lock);
+}
+
+void LookupStream::OnWriteDone(bool ok) {
+  std::unique_lock lock(mutex_);
+  writing_ = false;
+  pending_.pop_front();
+  if (!ok) failed_ = true;
+  Continue(lock);
+}
+
+void LookupStream::Continue(std::unique_lock<std::mutex>& lock) {
+  if (finished_) return;
+  if (failed_ || context_->IsCancelled()) {
+    if (reading_ || writing_) return;  // finish once the operation in flight ends
+    finished_ = true;
+    lock.unlock();
+    Finish(grpc::Status(grpc::StatusCode::CANCELLED, "the stream was cancelled"));
+    return;
+  }
+  if (!writing_ && !pending_.empty()) {
+    writing_ = true;
+    StartWrite(&pending_.front());
+  }
+  if (!reading_ && !reads_done_ && pending_.size() < kMaxPending) {
+    reading_ = true;
+    StartRead(&request_);
+  }
+  if (reads_done_ && !reading_ && !writing_ && pending_.empty()) {
+    finished_ = true;
+    lock.unlock();
+    Finish(grpc::Status::OK);
+  }
+}
+
+}  // namespace cmaps::server

@@ -1,0 +1,57 @@
+// LookupPoints and StreamLookup: images of source vertices through their nearest
+// samples (eq 15), as `cmaps lookup --vertex` computes them.
+#ifndef CMAPS_SERVER_POINT_LOOKUP_H_
+#define CMAPS_SERVER_POINT_LOOKUP_H_
+
+#include <map>
+#include <string>
+
+#include "cmaps/v1/maps.pb.h"
+#include "collection_registry.h"
+#include "service_context.h"
+
+namespace cmaps::server {
+
+// Answers `request` from `version`. Every vertex id is checked before any is looked
+// up, so a bad request answers nothing but its error.
+grpc::Status LookupPoints(const LoadedVersion& version,
+                          const v1::LookupPointsRequest& request, int max_points,
+                          v1::LookupPointsResponse* response);
+
+// StreamLookup: reads a request, answers it, reads the next. Up to kMaxPending answers
+// wait for their write while the next requests are read, so a client that pipelines
+// its requests is not held to one round trip each, and memory stays bounded.
+class LookupStream final
+    : public grpc::ServerBidiReactor<v1::LookupPointsRequest, v1::StreamLookupResponse> {
+ public:
+  LookupStream(grpc::CallbackServerContext* context, const ServiceContext& service);
+
+ private:
+  static constexpr size_t kMaxPending = 8;
+
+  void OnReadDone(bool ok) override;
+  void OnWriteDone(bool ok) override;
+  void OnDone() override { delete this; }
+
+  v1::StreamLookupResponse Answer(const v1::LookupPointsRequest& request);
+  // mutex_ held. Starts the next write or read, or finishes, as the state allows.
+  void Continue(std::unique_lock<std::mutex>& lock);
+
+  grpc::CallbackServerContext* const context_;
+  const ServiceContext& service_;
+  // The version each collection is answered from, fixed at its first request.
+  std::map<std::string, VersionPtr, std::less<>> pinned_;
+
+  std::mutex mutex_;
+  v1::LookupPointsRequest request_;
+  std::deque<v1::StreamLookupResponse> pending_;  // front: being written when writing_
+  bool reading_ = false;
+  bool writing_ = false;
+  bool reads_done_ = false;
+  bool failed_ = false;
+  bool finished_ = false;
+};
+
+}  // namespace cmaps::server
+
+#endif  // CMAPS_SERVER_POINT_LOOKUP_H_

@@ -1,0 +1,44 @@
+// Everything `cmaps-server` can be told on its command line, with the defaults it
+// uses. Limits bound what one client can make the server hold or do.
+#ifndef CMAPS_SERVER_SERVER_OPTIONS_H_
+#define CMAPS_SERVER_SERVER_OPTIONS_H_
+
+#include <cstdint>
+#include <filesystem>
+#include <string>
+
+#include "absl/status/status.h"
+
+namespace cmaps::server {
+
+struct ServerLimits {
+  int64_t max_upload_bytes = int64_t{1} << 30;     // one build's uploaded files, in all
+  int max_shapes = 1000;                           // meshes per build
+  int max_vertices = 1'000'000;                    // per mesh
+  int max_concurrent_builds = 1;                   // builds running at once
+  int max_queued_builds = 8;                       // builds waiting (and running)
+  int max_concurrent_streams = 256;                // per connection (HTTP/2 streams)
+  int max_message_bytes = 4 << 20;                 // largest request message
+  int max_lookup_points = 1'000'000;               // points in one lookup request
+  int64_t dense_cache_bytes = int64_t{256} << 20;  // dense maps kept for reuse
+  absl::Status Validate() const;
+};
+
+struct ServerOptions {
+  std::string listen = "127.0.0.1:50051";  // host:port; port 0 picks a free one
+  std::filesystem::path data_dir;          // collections and job records live here
+  std::filesystem::path write_token_file;  // bearer token for mutating RPCs (optional)
+  std::filesystem::path read_token_file;   // bearer token for reads (optional)
+  std::filesystem::path tls_cert_file;     // PEM; TLS when given with tls_key_file
+  std::filesystem::path tls_key_file;
+  int worker_threads = 2;              // pool for dense maps, transfers and statistics
+  int keep_versions = 2;               // versions of a collection kept on disk and loaded
+  double grace_seconds = 10.0;         // SIGTERM: time in-flight RPCs get to finish
+  int max_connection_age_seconds = 0;  // 0: connections live for ever
+  ServerLimits limits;
+  absl::Status Validate() const;
+};
+
+}  // namespace cmaps::server
+
+#endif  // CMAPS_SERVER_SERVER_OPTIONS_H_
