@@ -10,25 +10,38 @@ set(CMAPS_PROTO_FILES ${CMAPS_PROTO_FILES} PARENT_SCOPE)
 set(generated_dir ${CMAKE_CURRENT_BINARY_DIR}/generated)
 file(MAKE_DIRECTORY ${generated_dir})
 
-set(generated_sources)
-foreach(proto ${CMAPS_PROTO_FILES})
-  get_filename_component(stem ${proto} NAME_WE)
-  set(out ${generated_dir}/cmaps/v1/${stem})
-  list(APPEND generated_sources ${out}.pb.cc ${out}.grpc.pb.cc)
-  add_custom_command(
-    OUTPUT ${out}.pb.cc ${out}.pb.h ${out}.grpc.pb.cc ${out}.grpc.pb.h
-    COMMAND protobuf::protoc
-      --proto_path=${CMAKE_CURRENT_SOURCE_DIR}
-      --cpp_out=${generated_dir} --grpc_out=${generated_dir}
-      --plugin=protoc-gen-grpc=$<TARGET_FILE:gRPC::grpc_cpp_plugin>
-      ${proto}
-    DEPENDS ${proto} ${CMAPS_PROTO_FILES}
-    COMMENT "protoc ${stem}.proto"
-    VERBATIM)
-endforeach()
+# cmaps_generate_protos(<out variable> <proto files>): the C++ sources of each file.
+function(cmaps_generate_protos out_variable)
+  set(sources)
+  foreach(proto ${ARGN})
+    file(RELATIVE_PATH relative ${CMAKE_CURRENT_SOURCE_DIR} ${proto})
+    string(REGEX REPLACE "\\.proto$" "" out ${generated_dir}/${relative})
+    list(APPEND sources ${out}.pb.cc ${out}.grpc.pb.cc)
+    add_custom_command(
+      OUTPUT ${out}.pb.cc ${out}.pb.h ${out}.grpc.pb.cc ${out}.grpc.pb.h
+      COMMAND protobuf::protoc
+        --proto_path=${CMAKE_CURRENT_SOURCE_DIR}
+        --cpp_out=${generated_dir} --grpc_out=${generated_dir}
+        --plugin=protoc-gen-grpc=$<TARGET_FILE:gRPC::grpc_cpp_plugin>
+        ${proto}
+      DEPENDS ${ARGN}
+      COMMENT "protoc ${relative}"
+      VERBATIM)
+  endforeach()
+  set(${out_variable} ${sources} PARENT_SCOPE)
+endfunction()
 
+cmaps_generate_protos(generated_sources ${CMAPS_PROTO_FILES})
 add_library(cmaps_proto STATIC ${generated_sources})
 add_library(cmaps::proto ALIAS cmaps_proto)
 target_include_directories(cmaps_proto SYSTEM PUBLIC ${generated_dir})
 target_link_libraries(cmaps_proto PUBLIC protobuf::libprotobuf gRPC::grpc++)
 set_target_properties(cmaps_proto PROPERTIES POSITION_INDEPENDENT_CODE ON)
+
+# cmaps::health_proto: client stubs of grpc.health.v1 (Debian ships none), for tests,
+# the load generator and other clients; the server uses gRPC's built-in service.
+cmaps_generate_protos(health_sources ${CMAKE_CURRENT_SOURCE_DIR}/grpc/health/v1/health.proto)
+add_library(cmaps_health_proto STATIC ${health_sources})
+add_library(cmaps::health_proto ALIAS cmaps_health_proto)
+target_include_directories(cmaps_health_proto SYSTEM PUBLIC ${generated_dir})
+target_link_libraries(cmaps_health_proto PUBLIC protobuf::libprotobuf gRPC::grpc++)

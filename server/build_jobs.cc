@@ -70,33 +70,40 @@ absl::StatusOr<std::shared_ptr<BuildJob>> BuildJobs::Start(BuildRequest request)
 }
 
 void BuildJobs::Run(const std::shared_ptr<BuildJob>& job, BuildRequest& request) {
+  // The outcome is known before it is told, so that a client that sees the job end can
+  // start the next build of the collection at once.
+  const auto release = [&] {
+    std::lock_guard lock(mutex_);
+    building_.erase(job->collection());
+    --unfinished_;
+  };
   if (job->Cancelled()) {
+    release();
     job->MarkFailed(v1::JOB_STATE_CANCELLED,
                     absl::CancelledError("cancelled while queued"));
-  } else {
-    job->MarkRunning();
     WriteRecord(*job);
-    BuildSummary summary;
-    absl::StatusOr<BuiltCollection> built =
-        BuildCollectionFromBytes(request.input, request.options, *job, &summary);
-    request.input = {};  // the uploaded bytes are no longer needed
-    // The summary describes the collection, which Commit hands to the registry.
-    const std::string summary_json =
-        built.ok() ? BuildSummaryJson(summary, *built) : std::string();
-    absl::StatusOr<uint64_t> version =
-        built.ok() ? Commit(job->collection(), *std::move(built)) : built.status();
-    if (version.ok()) {
-      job->MarkSucceeded(*version, summary_json);
-    } else if (job->Cancelled() || absl::IsCancelled(version.status())) {
-      job->MarkFailed(v1::JOB_STATE_CANCELLED, absl::CancelledError("build cancelled"));
-    } else {
-      job->MarkFailed(v1::JOB_STATE_FAILED, version.status());
-    }
+    return;
+  }
+  job->MarkRunning();
+  WriteRecord(*job);
+  BuildSummary summary;
+  absl::StatusOr<BuiltCollection> built =
+      BuildCollectionFromBytes(request.input, request.options, *job, &summary);
+  request.input = {};  // the uploaded bytes are no longer needed
+  // The summary describes the collection, which Commit hands to the registry.
+  const std::string summary_json =
+      built.ok() ? BuildSummaryJson(summary, *built) : std::string();
+  const absl::StatusOr<uint64_t> version =
+      built.ok() ? Commit(job->collection(), *std::move(built)) : built.status();
+  release();
+  if (version.ok()) {
+    job->MarkSucceeded(*version, summary_json);
+  } else if (job->Cancelled() || absl::IsCancelled(version.status())) {
+    job->MarkFailed(v1::JOB_STATE_CANCELLED, absl::CancelledError("build cancelled"));
+  } else {
+    job->MarkFailed(v1::JOB_STATE_FAILED, version.status());
   }
   WriteRecord(*job);
-  std::lock_guard lock(mutex_);
-  building_.erase(job->collection());
-  --unfinished_;
 }
 
 absl::StatusOr<uint64_t> BuildJobs::Commit(const std::string& collection,

@@ -1,0 +1,10 @@
+# The service against a real server on loopback. One process for the whole suite (the
+# suite builds its collection once): registered as one ctest test, not per case.
+add_executable(server_test server_test.cc server_fixture.cc test_collection.cc)
+target_link_libraries(server_test PRIVATE cmaps::server cmaps::health_proto cmaps::collection
+                                          cmaps::maps GTest::gmock GTest::gtest_main)
+target_include_directories(server_test PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+set_target_properties(server_test PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
+cmaps_target_defaults(server_test)
+add_test(NAME server_test COMMAND server_test)
+set_tests_properties(server_test PROPERTIES TIMEOUT 600)
