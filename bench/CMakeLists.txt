@@ -22,3 +22,6 @@ cmaps_cc_bench(NAME network_bench SRCS network_bench.cc DEPS cmaps::network benc
 # corrupted ground-truth maps or the built-in matcher): stage times, memory, accuracy.
 cmaps_cc_bench(NAME collection_bench SRCS collection_bench.cc
   DEPS cmaps::pipeline cmaps::maps cmaps::eval)
+# The service on the default collection, server in-process on loopback: build over RPC,
+# dense GetMap latency (first and cached), sample-map throughput, RSS.
+cmaps_cc_bench(NAME service_bench SRCS service_bench.cc DEPS cmaps::server cmaps::collection)
