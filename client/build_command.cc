@@ -5,6 +5,7 @@
 #include "absl/strings/str_cat.h"
 #include "cmaps/pipeline/build_pipeline.h"
 #include "cmaps/pipeline/shape_files.h"
+#include "cmaps/pipeline/snapshot_conversion.h"
 #include "cmaps/pipeline/summary_json.h"
 #include "cmaps/store/snapshot_file.h"
 #include "command_line.h"

@@ -9,6 +9,7 @@
 #include "cmaps/pipeline/build_pipeline.h"
 #include "cmaps/pipeline/collection_evaluation.h"
 #include "cmaps/pipeline/shape_files.h"
+#include "cmaps/pipeline/snapshot_conversion.h"
 #include "cmaps/pipeline/summary_json.h"
 #include "command_line.h"
 #include "commands.h"

@@ -11,6 +11,7 @@
 #include "cmaps/base/status_macros.h"
 #include "cmaps/pipeline/build_pipeline.h"
 #include "cmaps/pipeline/dense_maps.h"
+#include "cmaps/pipeline/snapshot_conversion.h"
 #include "cmaps/store/snapshot_file.h"
 #include "command_line.h"
 #include "commands.h"

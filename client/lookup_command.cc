@@ -6,6 +6,7 @@
 #include "absl/strings/str_join.h"
 #include "cmaps/base/status_macros.h"
 #include "cmaps/pipeline/build_pipeline.h"
+#include "cmaps/pipeline/snapshot_conversion.h"
 #include "command_line.h"
 #include "commands.h"
 

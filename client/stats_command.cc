@@ -6,6 +6,7 @@
 #include "cmaps/base/status_macros.h"
 #include "cmaps/network/quality.h"
 #include "cmaps/pipeline/build_pipeline.h"
+#include "cmaps/pipeline/snapshot_conversion.h"
 #include "cmaps/pipeline/summary_json.h"
 #include "command_line.h"
 #include "commands.h"

@@ -15,6 +15,7 @@
 #include "cmaps/maps/initial_map_csv.h"
 #include "cmaps/mesh/off_writer.h"
 #include "cmaps/pipeline/collection_evaluation.h"
+#include "cmaps/pipeline/snapshot_conversion.h"
 #include "test_meshes.h"
 
 namespace cmaps {

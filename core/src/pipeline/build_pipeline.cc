@@ -11,14 +11,9 @@
 #include "cmaps/base/status_macros.h"
 #include "cmaps/maps/initial_map_csv.h"
 #include "cmaps/mesh/mesh_validation.h"
-#include "cmaps/network/network_codec.h"
-#include "cmaps/store/model_graph_codec.h"
-#include "cmaps/store/shape_codec.h"
 
 namespace cmaps {
 namespace {
-
-constexpr char kNetworkSectionTag[] = "NETW";
 
 class StageTimer {
  public:
@@ -229,37 +224,6 @@ absl::Status BuildMaps(BuiltCollection& collection, ModelGraph initial,
   collection.initial = std::move(initial);
   collection.maps = std::move(maps);
   return absl::OkStatus();
-}
-
-SnapshotFile ToSnapshot(const BuiltCollection& collection) {
-  SnapshotFile file;
-  file.SetSection(kShapesSectionTag, EncodeShapes(collection.shapes));
-  if (collection.initial) {
-    file.SetSection(kModelGraphSectionTag, EncodeModelGraph(*collection.initial));
-  }
-  if (collection.maps) {
-    file.SetSection(kNetworkSectionTag, EncodeNetwork(collection.maps->network));
-  }
-  return file;
-}
-
-absl::StatusOr<BuiltCollection> FromSnapshot(const SnapshotFile& file) {
-  const std::string* shapes = file.FindSection(kShapesSectionTag);
-  if (shapes == nullptr) return absl::DataLossError("snapshot has no shape section");
-  BuiltCollection collection;
-  CMAPS_ASSIGN_OR_RETURN(collection.shapes, DecodeShapes(*shapes));
-  collection.sigma = CollectionSigma(collection.shapes);
-  if (const std::string* initial = file.FindSection(kModelGraphSectionTag)) {
-    CMAPS_ASSIGN_OR_RETURN(collection.initial,
-                           DecodeModelGraph(*initial, collection.shapes));
-  }
-  if (const std::string* network = file.FindSection(kNetworkSectionTag)) {
-    ConsistentMaps maps;
-    CMAPS_ASSIGN_OR_RETURN(maps.network, DecodeNetwork(*network, collection.shapes));
-    maps.bases = maps.network.base_shapes();
-    collection.maps = std::move(maps);
-  }
-  return collection;
 }
 
 }  // namespace cmaps

@@ -21,6 +21,9 @@
 
 namespace cmaps {
 
+// The snapshot section (store/snapshot_file.h) that holds EncodeNetwork's bytes.
+inline constexpr char kNetworkSectionTag[] = "NETW";
+
 std::string EncodeNetwork(const Network& network);
 
 // DataLoss for truncated or malformed bytes, InvalidArgument when the bytes do not fit

@@ -28,8 +28,8 @@
 #include "cmaps/mesh/mesh_io.h"
 #include "cmaps/pipeline/consistent_maps.h"
 #include "cmaps/pipeline/progress.h"
+#include "cmaps/pipeline/snapshot_conversion.h"  // ToSnapshot, FromSnapshot
 #include "cmaps/shape/shape.h"
-#include "cmaps/store/snapshot_file.h"
 
 namespace cmaps {
 
@@ -110,10 +110,6 @@ absl::StatusOr<BuiltCollection> BuildCollectionFromBytes(const CollectionBytes& 
 absl::Status BuildMaps(BuiltCollection& collection, ModelGraph initial,
                        const ConsistentMapsOptions& options, ProgressSink& progress,
                        BuildSummary* summary);
-
-// The snapshot of a built collection (docs/SNAPSHOT.md), and back.
-SnapshotFile ToSnapshot(const BuiltCollection& collection);
-absl::StatusOr<BuiltCollection> FromSnapshot(const SnapshotFile& file);
 
 }  // namespace cmaps
 
