@@ -36,12 +36,12 @@
 #include "absl/strings/match.h"
 #include "absl/strings/numbers.h"
 #include "absl/strings/string_view.h"
+#include "cmaps/base/progress.h"
 #include "cmaps/eval/ground_truth.h"
 #include "cmaps/maps/initial_map_csv.h"
 #include "cmaps/maps/synthetic_initial_maps.h"
 #include "cmaps/pipeline/build_pipeline.h"
 #include "cmaps/pipeline/collection_evaluation.h"
-#include "cmaps/pipeline/progress.h"
 #include "synthetic_maps_flags.h"
 
 namespace {

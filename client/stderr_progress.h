@@ -7,7 +7,7 @@
 #include <mutex>
 #include <string>
 
-#include "cmaps/pipeline/progress.h"
+#include "cmaps/base/progress.h"
 
 namespace cmaps::cli {
 

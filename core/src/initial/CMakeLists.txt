@@ -3,5 +3,5 @@
 cmaps_cc_library(NAME initial
   SRCS laplacian.cc spectral_basis.cc descriptors.cc shape_spectrum.cc functional_map.cc
        pairwise_matcher.cc initial_maps.cc dense_map.cc
-  DEPS cmaps::shape cmaps::maps cmaps::mesh Eigen3::Eigen absl::status absl::statusor
+  DEPS cmaps::base cmaps::shape cmaps::maps cmaps::mesh Eigen3::Eigen absl::status absl::statusor
        absl::strings absl::str_format absl::flat_hash_map OpenMP::OpenMP_CXX)

@@ -20,10 +20,10 @@
 
 #include "absl/status/status.h"
 #include "absl/status/statusor.h"
+#include "cmaps/base/progress.h"
 #include "cmaps/initial/pairwise_matcher.h"
 #include "cmaps/initial/shape_spectrum.h"
 #include "cmaps/maps/model_graph.h"
-#include "cmaps/pipeline/progress.h"
 #include "cmaps/shape/shape.h"
 
 namespace cmaps {

@@ -23,11 +23,11 @@
 
 #include "absl/status/status.h"
 #include "absl/status/statusor.h"
+#include "cmaps/base/progress.h"
 #include "cmaps/initial/initial_maps.h"
 #include "cmaps/maps/model_graph.h"
 #include "cmaps/mesh/mesh_io.h"
 #include "cmaps/pipeline/consistent_maps.h"
-#include "cmaps/pipeline/progress.h"
 #include "cmaps/pipeline/snapshot_conversion.h"  // ToSnapshot, FromSnapshot
 #include "cmaps/shape/shape.h"
 

@@ -29,11 +29,11 @@
 #include <vector>
 
 #include "absl/status/statusor.h"
+#include "cmaps/base/progress.h"
 #include "cmaps/eval/error_summary.h"
 #include "cmaps/eval/ground_truth.h"
 #include "cmaps/pipeline/build_pipeline.h"
 #include "cmaps/pipeline/dense_maps.h"
-#include "cmaps/pipeline/progress.h"
 
 namespace cmaps {
 

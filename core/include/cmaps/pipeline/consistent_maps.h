@@ -26,10 +26,10 @@
 
 #include "absl/status/status.h"
 #include "absl/status/statusor.h"
+#include "cmaps/base/progress.h"
 #include "cmaps/maps/model_graph.h"
 #include "cmaps/network/network.h"
 #include "cmaps/network/quality.h"
-#include "cmaps/pipeline/progress.h"
 #include "cmaps/shape/shape.h"
 #include "cmaps/sync/diffusion.h"
 #include "cmaps/sync/joint_optimization.h"

@@ -32,11 +32,11 @@
 
 #include "absl/status/status.h"
 #include "absl/status/statusor.h"
+#include "cmaps/base/progress.h"
 #include "cmaps/initial/dense_map.h"
 #include "cmaps/initial/shape_spectrum.h"
 #include "cmaps/maps/point_map.h"
 #include "cmaps/pipeline/build_pipeline.h"
-#include "cmaps/pipeline/progress.h"
 #include "cmaps/shape/shape.h"
 
 namespace cmaps {

@@ -1,8 +1,8 @@
 // Progress of long work, reported by core stages to whoever drives them (the CLI's
 // stderr display, the server's progress stream). Implementations must be thread-safe:
 // stages report from OpenMP workers.
-#ifndef CMAPS_PIPELINE_PROGRESS_H_
-#define CMAPS_PIPELINE_PROGRESS_H_
+#ifndef CMAPS_BASE_PROGRESS_H_
+#define CMAPS_BASE_PROGRESS_H_
 
 #include <string_view>
 
@@ -31,4 +31,4 @@ class NullProgress final : public ProgressSink {
 
 }  // namespace cmaps
 
-#endif  // CMAPS_PIPELINE_PROGRESS_H_
+#endif  // CMAPS_BASE_PROGRESS_H_
