@@ -10,18 +10,52 @@ function(cmaps_target_defaults target)
   endif()
 endfunction()
 
-# cmaps_cc_library(NAME n SRCS ... DEPS ...) -> target cmaps_n, alias cmaps::n.
+# cmaps_cc_library(NAME n [HDRS ...] [SRCS ...] [DEPS ...] [INCLUDE_DIR dir] [GENERATED])
+#   -> target cmaps_n, alias cmaps::n.
+# HDRS are the library's public headers, written as they are included: relative to
+# INCLUDE_DIR (default core/include, so `cmaps/base/progress.h`), which becomes the
+# public include directory. Without SRCS the library is header-only (INTERFACE).
+# Core libraries (the default INCLUDE_DIR) also see core/src privately, for internal/.
+# GENERATED: code from a generator (protoc): its headers are included as system
+# headers and it is compiled without the project's warnings.
 function(cmaps_cc_library)
-  cmake_parse_arguments(CC "" "NAME" "SRCS;DEPS" ${ARGN})
+  cmake_parse_arguments(CC "GENERATED" "NAME;INCLUDE_DIR" "HDRS;SRCS;DEPS" ${ARGN})
   set(target cmaps_${CC_NAME})
-  add_library(${target} STATIC ${CC_SRCS})
+  set(include_dir ${PROJECT_SOURCE_DIR}/core/include)
+  if(CC_INCLUDE_DIR)
+    set(include_dir ${CC_INCLUDE_DIR})
+  endif()
+  set(headers)
+  foreach(header ${CC_HDRS})
+    cmake_path(ABSOLUTE_PATH header BASE_DIRECTORY ${include_dir})
+    list(APPEND headers ${header})
+  endforeach()
+  set(system)
+  if(CC_GENERATED)
+    set(system SYSTEM)
+  endif()
+  if(CC_SRCS)
+    set(scope PUBLIC)
+    add_library(${target} STATIC ${CC_SRCS})
+    set_target_properties(${target} PROPERTIES POSITION_INDEPENDENT_CODE ON)
+    if(NOT CC_GENERATED)
+      cmaps_target_defaults(${target})
+    endif()
+    if(NOT CC_INCLUDE_DIR)
+      target_include_directories(${target} PRIVATE ${PROJECT_SOURCE_DIR}/core/src)
+    endif()
+  else()
+    set(scope INTERFACE)
+    add_library(${target} INTERFACE)
+  endif()
   add_library(cmaps::${CC_NAME} ALIAS ${target})
-  target_include_directories(${target} PUBLIC
-    $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/core/include>
-    PRIVATE ${PROJECT_SOURCE_DIR}/core/src)
-  target_link_libraries(${target} PUBLIC ${CC_DEPS})
-  set_target_properties(${target} PROPERTIES POSITION_INDEPENDENT_CODE ON)
-  cmaps_target_defaults(${target})
+  if(headers)
+    target_sources(${target} ${scope} FILE_SET HEADERS BASE_DIRS ${include_dir}
+                   FILES ${headers})
+  endif()
+  target_include_directories(${target} ${system} ${scope}
+    $<BUILD_INTERFACE:${include_dir}>)
+  target_link_libraries(${target} ${scope} ${CC_DEPS})
 endfunction()
 
 # cmaps_cc_test(NAME n SRCS ... DEPS ...): one GoogleTest binary, tests discovered.

@@ -1,3 +1,10 @@
 # cmaps::base: small helpers every area may use (status macros, atomic file writes,
 # the progress interface).
-cmaps_cc_library(NAME base SRCS atomic_file.cc DEPS absl::status absl::strings)
+cmaps_cc_library(
+  NAME base
+  HDRS
+    cmaps/base/atomic_file.h
+    cmaps/base/progress.h
+    cmaps/base/status_macros.h
+  SRCS atomic_file.cc
+  DEPS absl::status absl::strings)

@@ -1,5 +1,8 @@
 # cmaps::collection: the default collection (generated figures with ground truth).
-cmaps_cc_library(NAME collection
+cmaps_cc_library(
+  NAME collection
+  HDRS
+    cmaps/collection/default_collection.h
   SRCS
     default_collection.cc
     internal/figure.cc

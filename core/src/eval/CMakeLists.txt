@@ -1,5 +1,12 @@
 # cmaps::eval: ground truth I/O, map errors against it, summaries and curve plots.
-cmaps_cc_library(NAME eval
+cmaps_cc_library(
+  NAME eval
+  HDRS
+    cmaps/eval/curve_plot.h
+    cmaps/eval/error_summary.h
+    cmaps/eval/ground_truth.h
+    cmaps/eval/map_evaluation.h
+    cmaps/eval/side_labels.h
   SRCS
     ground_truth.cc
     side_labels.cc

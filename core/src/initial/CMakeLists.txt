@@ -1,6 +1,16 @@
 # cmaps::initial: spectral per-shape data, the pairwise functional-map matcher and the
 # construction of the model graph M_init from meshes alone.
-cmaps_cc_library(NAME initial
+cmaps_cc_library(
+  NAME initial
+  HDRS
+    cmaps/initial/dense_map.h
+    cmaps/initial/descriptors.h
+    cmaps/initial/functional_map.h
+    cmaps/initial/initial_maps.h
+    cmaps/initial/laplacian.h
+    cmaps/initial/pairwise_matcher.h
+    cmaps/initial/shape_spectrum.h
+    cmaps/initial/spectral_basis.h
   SRCS laplacian.cc spectral_basis.cc descriptors.cc shape_spectrum.cc functional_map.cc
        pairwise_matcher.cc initial_maps.cc dense_map.cc
   DEPS cmaps::base cmaps::shape cmaps::maps cmaps::mesh Eigen3::Eigen absl::status absl::statusor

@@ -1,6 +1,15 @@
 # cmaps::maps: point and soft maps, the model graph M_init, vertex-level initial maps
 # and their CSV format, and synthetic (corrupted ground-truth) initial maps.
-cmaps_cc_library(NAME maps
+cmaps_cc_library(
+  NAME maps
+  HDRS
+    cmaps/maps/corruption.h
+    cmaps/maps/initial_map_csv.h
+    cmaps/maps/model_graph.h
+    cmaps/maps/pair_selection.h
+    cmaps/maps/point_map.h
+    cmaps/maps/synthetic_initial_maps.h
+    cmaps/maps/vertex_map.h
   SRCS point_map.cc
        model_graph.cc
        vertex_map.cc

@@ -1,6 +1,12 @@
 # cmaps::mesh: triangle meshes, their loading (own strict readers; mesh_io.h says why not
 # OpenMesh's, which tests/mesh uses as the reference) and validation.
-cmaps_cc_library(NAME mesh
+cmaps_cc_library(
+  NAME mesh
+  HDRS
+    cmaps/mesh/mesh_io.h
+    cmaps/mesh/mesh_validation.h
+    cmaps/mesh/off_writer.h
+    cmaps/mesh/triangle_mesh.h
   SRCS
     triangle_mesh.cc
     off_writer.cc

@@ -2,6 +2,12 @@
 # M_seed (MST + greedy), the query index (eq 15), quality (eqs 16-17), snapshot encoding.
 cmaps_cc_library(
   NAME network
+  HDRS
+    cmaps/network/edge_weights.h
+    cmaps/network/network.h
+    cmaps/network/network_codec.h
+    cmaps/network/quality.h
+    cmaps/network/query_index.h
   SRCS
     edge_weights.cc
     query_index.cc

@@ -1,5 +1,14 @@
 # cmaps::pipeline: the whole build job (load .. index) and its snapshot, as library calls.
-cmaps_cc_library(NAME pipeline
+cmaps_cc_library(
+  NAME pipeline
+  HDRS
+    cmaps/pipeline/build_pipeline.h
+    cmaps/pipeline/collection_evaluation.h
+    cmaps/pipeline/consistent_maps.h
+    cmaps/pipeline/dense_maps.h
+    cmaps/pipeline/shape_files.h
+    cmaps/pipeline/snapshot_conversion.h
+    cmaps/pipeline/summary_json.h
   SRCS shape_files.cc build_pipeline.cc snapshot_conversion.cc consistent_maps.cc summary_json.cc
        collection_evaluation.cc dense_maps.cc
   DEPS cmaps::base cmaps::mesh cmaps::shape cmaps::maps cmaps::eval cmaps::sync cmaps::network cmaps::initial cmaps::store

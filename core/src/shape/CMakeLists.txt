@@ -1,5 +1,11 @@
 # cmaps::shape: geodesics, farthest-point sampling, preprocessing of a shape, kNN graphs.
-cmaps_cc_library(NAME shape
+cmaps_cc_library(
+  NAME shape
+  HDRS
+    cmaps/shape/farthest_point_sampling.h
+    cmaps/shape/geodesic_distance.h
+    cmaps/shape/knn_graph.h
+    cmaps/shape/shape.h
   SRCS geodesic_distance.cc
        farthest_point_sampling.cc
        knn_graph.cc

@@ -1,4 +1,10 @@
 # cmaps::store: the snapshot container and the encodings of shapes and the model graph.
-cmaps_cc_library(NAME store
+cmaps_cc_library(
+  NAME store
+  HDRS
+    cmaps/store/byte_io.h
+    cmaps/store/model_graph_codec.h
+    cmaps/store/shape_codec.h
+    cmaps/store/snapshot_file.h
   SRCS snapshot_file.cc shape_codec.cc model_graph_codec.cc
   DEPS cmaps::base cmaps::shape cmaps::maps absl::status absl::statusor absl::strings)

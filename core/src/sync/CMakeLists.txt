@@ -2,6 +2,10 @@
 # optimisation (Sec. 4). Add new sources to SRCS; private helpers live in internal/.
 cmaps_cc_library(
   NAME sync
+  HDRS
+    cmaps/sync/diffusion.h
+    cmaps/sync/joint_optimization.h
+    cmaps/sync/sharpening.h
   SRCS
     sharpening.cc
     diffusion.cc
