@@ -32,19 +32,12 @@ Builds the consistent-map network of a shape collection and writes it to FILE.
   --summary FILE         write a JSON summary: stage_seconds, base_shapes, quality
   --quiet                no progress display on stderr
 
-Without --initial-maps the build stops after preprocessing (the built-in pairwise
-matcher has not landed yet) and says so.
+Without --initial-maps the built-in matcher computes the initial maps from the meshes
+alone (WKS descriptors, an orientation-aware term and ZoomOut; initial/initial_maps.h).
 Exit status: 0 success, 1 bad input or failed work, 2 usage error.
 )";
 
 namespace {
-
-const std::vector<FlagSpec> kBuildFlags = {
-    {"shapes", true, true},  {"out", true},     {"initial-maps", true},
-    {"samples", true},       {"metric", true},  {"max-bases", true},
-    {"skip-invalid", false}, {"summary", true}, {"quiet", false},
-    {"help", false},
-};
 
 // Fills `options` from the flags; an error is a usage error.
 absl::Status ReadOptions(const ParsedFlags& flags, BuildOptions* options) {
@@ -73,56 +66,39 @@ absl::Status ReadOptions(const ParsedFlags& flags, BuildOptions* options) {
 
 }  // namespace
 
-int RunBuild(const std::vector<std::string>& args) {
-  const absl::StatusOr<ParsedFlags> flags = ParseFlags(args, kBuildFlags);
-  if (!flags.ok())
-    return UsageError("build", std::string(flags.status().message()), kBuildHelp);
-  if (flags->Has("help")) {
-    std::fputs(kBuildHelp, stdout);
-    return kExitOk;
-  }
-  if (!flags->Has("shapes"))
-    return UsageError("build", "--shapes is required", kBuildHelp);
-  const std::optional<std::string> out = flags->Get("out");
-  if (!out) return UsageError("build", "--out is required", kBuildHelp);
+int RunBuild(const Command& command, const ParsedFlags& flags) {
+  const std::string out = *flags.Get("out");
   BuildOptions options;
-  if (const absl::Status status = ReadOptions(*flags, &options); !status.ok()) {
-    return UsageError("build", std::string(status.message()), kBuildHelp);
+  if (const absl::Status status = ReadOptions(flags, &options); !status.ok()) {
+    return UsageError(command, status.message());
   }
 
   const absl::StatusOr<std::vector<std::filesystem::path>> files =
-      ExpandShapePaths(flags->GetAll("shapes"));
-  if (!files.ok()) return Failure("build", files.status().message());
-  StderrProgress progress(flags->Has("quiet"));
+      ExpandShapePaths(flags.GetAll("shapes"));
+  if (!files.ok()) return Failure(command, files.status().message());
+  StderrProgress progress(flags.Has("quiet"));
   BuildSummary summary;
   const absl::StatusOr<BuiltCollection> collection =
       BuildCollection(*files, options, progress, &summary);
-  if (!collection.ok()) return Failure("build", collection.status().message());
+  if (!collection.ok()) return Failure(command, collection.status().message());
   for (const SkippedInput& skipped : summary.skipped) {
     std::printf("skipped %s: %s\n", skipped.file.c_str(), skipped.reason.c_str());
   }
   for (const std::string& note : summary.input_notes)
     std::printf("note: %s\n", note.c_str());
 
-  if (const absl::Status written = ToSnapshot(*collection).WriteAtomically(*out);
+  if (const absl::Status written = ToSnapshot(*collection).WriteAtomically(out);
       !written.ok()) {
-    return Failure("build", written.message());
+    return Failure(command, written.message());
   }
-  if (const std::optional<std::string> path = flags->Get("summary")) {
+  if (const std::optional<std::string> path = flags.Get("summary")) {
     const absl::Status written =
         WriteFileAtomically(*path, BuildSummaryJson(summary, *collection));
-    if (!written.ok()) return Failure("build", written.message());
+    if (!written.ok()) return Failure(command, written.message());
   }
   std::printf("%s\n", summary.BriefReport().c_str());
-  if (collection->maps) {
-    std::printf("%s\n", summary.maps.BriefReport().c_str());
-  } else {
-    std::printf(
-        "stopped after '%s': no initial maps given (--initial-maps), and the built-in "
-        "matcher has not landed yet\n",
-        summary.completed_stage.c_str());
-  }
-  std::printf("wrote %s\n", out->c_str());
+  std::printf("%s\n", summary.maps.BriefReport().c_str());
+  std::printf("wrote %s\n", out.c_str());
   return kExitOk;
 }
 

@@ -30,64 +30,48 @@ against the ground truth (geodesic error / sqrt(area), vertices snapped to sampl
 vertices` writes), without snapping: about a minute more for the 12 default figures.
 )";
 
-namespace {
-
-const std::vector<FlagSpec> kDemoFlags = {
-    {"dir", true},    {"shapes", true}, {"seed", true},  {"samples", true},
-    {"dense", false}, {"quiet", false}, {"help", false},
-};
-
-}  // namespace
-
-int RunDemo(const std::vector<std::string>& args) {
-  const absl::StatusOr<ParsedFlags> flags = ParseFlags(args, kDemoFlags);
-  if (!flags.ok())
-    return UsageError("demo", std::string(flags.status().message()), kDemoHelp);
-  if (flags->Has("help")) {
-    std::fputs(kDemoHelp, stdout);
-    return kExitOk;
-  }
+int RunDemo(const Command& command, const ParsedFlags& flags) {
   DefaultCollectionOptions generator;
-  const absl::StatusOr<int> shapes = flags->GetInt("shapes", generator.num_shapes, 8, 20);
-  const absl::StatusOr<int> seed = flags->GetInt("seed", 2012, 0, 1 << 30);
-  const absl::StatusOr<int> samples = flags->GetInt("samples", 512, 16, 8192);
+  const absl::StatusOr<int> shapes = flags.GetInt("shapes", generator.num_shapes, 8, 20);
+  const absl::StatusOr<int> seed = flags.GetInt("seed", 2012, 0, 1 << 30);
+  const absl::StatusOr<int> samples = flags.GetInt("samples", 512, 16, 8192);
   for (const absl::Status& status : {shapes.status(), seed.status(), samples.status()}) {
-    if (!status.ok()) return UsageError("demo", std::string(status.message()), kDemoHelp);
+    if (!status.ok()) return UsageError(command, status.message());
   }
   generator.num_shapes = *shapes;
   generator.seed = static_cast<uint64_t>(*seed);
-  const std::filesystem::path dir = flags->Get("dir").value_or("build/demo");
+  const std::filesystem::path dir = flags.Get("dir").value_or("build/demo");
 
   const absl::StatusOr<GeneratedCollection> generated =
       GenerateDefaultCollection(generator);
-  if (!generated.ok()) return Failure("demo", generated.status().message());
+  if (!generated.ok()) return Failure(command, generated.status().message());
   std::error_code error;
   std::filesystem::create_directories(dir, error);
-  if (error) return Failure("demo", absl::StrCat("cannot create ", dir.string()));
+  if (error) return Failure(command, absl::StrCat("cannot create ", dir.string()));
   if (absl::Status status = WriteCollection(*generated, dir); !status.ok()) {
-    return Failure("demo", status.message());
+    return Failure(command, status.message());
   }
   std::printf("default collection: %zu figures with ground truth written to %s\n",
               generated->meshes.size(), dir.c_str());
 
   const absl::StatusOr<std::vector<std::filesystem::path>> files =
       ExpandShapePaths(std::vector<std::string>{dir.string()});
-  if (!files.ok()) return Failure("demo", files.status().message());
+  if (!files.ok()) return Failure(command, files.status().message());
   BuildOptions options;
   options.preprocess.num_samples = *samples;
-  StderrProgress progress(flags->Has("quiet"));
+  StderrProgress progress(flags.Has("quiet"));
   BuildSummary summary;
   const absl::StatusOr<BuiltCollection> collection =
       BuildCollection(*files, options, progress, &summary);
-  if (!collection.ok()) return Failure("demo", collection.status().message());
+  if (!collection.ok()) return Failure(command, collection.status().message());
   const std::filesystem::path out = dir / "collection.cmaps";
   if (absl::Status status = ToSnapshot(*collection).WriteAtomically(out); !status.ok()) {
-    return Failure("demo", status.message());
+    return Failure(command, status.message());
   }
   if (absl::Status status = WriteFileAtomically(dir / "summary.json",
                                                 BuildSummaryJson(summary, *collection));
       !status.ok()) {
-    return Failure("demo", status.message());
+    return Failure(command, status.message());
   }
 
   // Ground truth in the order the build read the shapes (sorted file names).
@@ -100,10 +84,10 @@ int RunDemo(const std::vector<std::string>& args) {
     }
   }
   CollectionEvaluationOptions evaluation;
-  evaluation.dense_vertex_maps = flags->Has("dense");
+  evaluation.dense_vertex_maps = flags.Has("dense");
   const absl::StatusOr<CollectionAccuracy> accuracy =
       EvaluateCollection(*collection, ground_truth, evaluation, &progress);
-  if (!accuracy.ok()) return Failure("demo", accuracy.status().message());
+  if (!accuracy.ok()) return Failure(command, accuracy.status().message());
 
   std::printf("\n%s\n%s\n", summary.BriefReport().c_str(),
               summary.maps.BriefReport().c_str());

@@ -48,11 +48,6 @@ pairs listed in --pairs (one "source,target" pair of shape names per line).
 
 namespace {
 
-const std::vector<FlagSpec> kExportFlags = {
-    {"network", true}, {"level", true}, {"initial", false},
-    {"pairs", true},   {"out", true},   {"help", false},
-};
-
 absl::StatusOr<std::vector<std::pair<int, int>>> ReadPairs(
     const std::string& path, const BuiltCollection& collection) {
   std::ifstream in(path);
@@ -91,8 +86,7 @@ absl::Status Export(const ParsedFlags& flags) {
     return absl::FailedPreconditionError("the snapshot holds no initial maps");
   }
   if (!initial && !collection.maps) {
-    return absl::FailedPreconditionError(
-        "the snapshot holds no network (the build stopped after preprocessing)");
+    return absl::FailedPreconditionError("the snapshot holds no network section");
   }
   const int n = static_cast<int>(collection.shapes.size());
   std::vector<std::pair<int, int>> pairs;
@@ -188,19 +182,9 @@ absl::Status Export(const ParsedFlags& flags) {
 
 }  // namespace
 
-int RunExport(const std::vector<std::string>& args) {
-  const absl::StatusOr<ParsedFlags> flags = ParseFlags(args, kExportFlags);
-  if (!flags.ok())
-    return UsageError("export", std::string(flags.status().message()), kExportHelp);
-  if (flags->Has("help")) {
-    std::fputs(kExportHelp, stdout);
-    return kExitOk;
-  }
-  if (!flags->Has("network") || !flags->Has("out")) {
-    return UsageError("export", "--network and --out are required", kExportHelp);
-  }
-  const absl::Status status = Export(*flags);
-  return status.ok() ? kExitOk : Failure("export", status.message());
+int RunExport(const Command& command, const ParsedFlags& flags) {
+  const absl::Status status = Export(flags);
+  return status.ok() ? kExitOk : Failure(command, status.message());
 }
 
 }  // namespace cmaps::cli

@@ -23,18 +23,12 @@ A vertex is looked up through its nearest sample.
 
 namespace {
 
-const std::vector<FlagSpec> kLookupFlags = {
-    {"network", true},      {"source", true},       {"target", true},
-    {"vertex", true, true}, {"sample", true, true}, {"help", false},
-};
-
 absl::Status Lookup(const ParsedFlags& flags) {
   CMAPS_ASSIGN_OR_RETURN(const SnapshotFile file,
                          SnapshotFile::Read(*flags.Get("network")));
   CMAPS_ASSIGN_OR_RETURN(const BuiltCollection collection, FromSnapshot(file));
   if (!collection.maps) {
-    return absl::FailedPreconditionError(
-        "the snapshot holds no network (the build stopped after preprocessing)");
+    return absl::FailedPreconditionError("the snapshot holds no network section");
   }
   const int i = collection.FindShape(flags.Get("source").value_or(""));
   const int j = collection.FindShape(flags.Get("target").value_or(""));
@@ -78,21 +72,9 @@ absl::Status Lookup(const ParsedFlags& flags) {
 
 }  // namespace
 
-int RunLookup(const std::vector<std::string>& args) {
-  const absl::StatusOr<ParsedFlags> flags = ParseFlags(args, kLookupFlags);
-  if (!flags.ok())
-    return UsageError("lookup", std::string(flags.status().message()), kLookupHelp);
-  if (flags->Has("help")) {
-    std::fputs(kLookupHelp, stdout);
-    return kExitOk;
-  }
-  if (!flags->Has("network") || !flags->Has("source") || !flags->Has("target") ||
-      (!flags->Has("vertex") && !flags->Has("sample"))) {
-    return UsageError("lookup", "--network, --source, --target and a point are required",
-                      kLookupHelp);
-  }
-  const absl::Status status = Lookup(*flags);
-  return status.ok() ? kExitOk : Failure("lookup", status.message());
+int RunLookup(const Command& command, const ParsedFlags& flags) {
+  const absl::Status status = Lookup(flags);
+  return status.ok() ? kExitOk : Failure(command, status.message());
 }
 
 }  // namespace cmaps::cli

@@ -23,9 +23,6 @@ mean and max of the per-point terms), and the base shapes.
 
 namespace {
 
-const std::vector<FlagSpec> kStatsFlags = {
-    {"network", true}, {"json", false}, {"help", false}};
-
 std::string QualityJson(const BuiltCollection& collection, const QualityReport& q) {
   std::string json = absl::StrFormat("{\n  \"shapes\": %d,\n  \"base_shapes\": [",
                                      static_cast<int>(collection.shapes.size()));
@@ -76,34 +73,24 @@ std::string QualityTable(const BuiltCollection& collection, const QualityReport&
   return table;
 }
 
-int RunStats(const std::vector<std::string>& args) {
-  const absl::StatusOr<ParsedFlags> flags = ParseFlags(args, kStatsFlags);
-  if (!flags.ok())
-    return UsageError("stats", std::string(flags.status().message()), kStatsHelp);
-  if (flags->Has("help")) {
-    std::fputs(kStatsHelp, stdout);
-    return kExitOk;
-  }
-  if (!flags->Has("network"))
-    return UsageError("stats", "--network is required", kStatsHelp);
+int RunStats(const Command& command, const ParsedFlags& flags) {
   const auto run = [&]() -> absl::Status {
     CMAPS_ASSIGN_OR_RETURN(const SnapshotFile file,
-                           SnapshotFile::Read(*flags->Get("network")));
+                           SnapshotFile::Read(*flags.Get("network")));
     CMAPS_ASSIGN_OR_RETURN(const BuiltCollection collection, FromSnapshot(file));
     if (!collection.maps) {
-      return absl::FailedPreconditionError(
-          "the snapshot holds no network (the build stopped after preprocessing)");
+      return absl::FailedPreconditionError("the snapshot holds no network section");
     }
     CMAPS_ASSIGN_OR_RETURN(
         const QualityReport quality,
         EvaluateQuality(collection.maps->network, collection.shapes, collection.sigma));
-    std::fputs(flags->Has("json") ? QualityJson(collection, quality).c_str()
-                                  : QualityTable(collection, quality).c_str(),
+    std::fputs(flags.Has("json") ? QualityJson(collection, quality).c_str()
+                                 : QualityTable(collection, quality).c_str(),
                stdout);
     return absl::OkStatus();
   };
   const absl::Status status = run();
-  return status.ok() ? kExitOk : Failure("stats", status.message());
+  return status.ok() ? kExitOk : Failure(command, status.message());
 }
 
 }  // namespace cmaps::cli

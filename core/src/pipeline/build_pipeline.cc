@@ -126,7 +126,6 @@ absl::StatusOr<BuiltCollection> Build(size_t count, const MeshLoader& load_mesh,
     summary->num_samples = std::max(summary->num_samples, shape.num_samples());
   }
   summary->sigma = collection.sigma;
-  if (options.stop_after_preprocess) return collection;
 
   ModelGraph initial;
   {

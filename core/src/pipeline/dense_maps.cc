@@ -141,7 +141,7 @@ namespace {
 absl::Status CheckHasMaps(const BuiltCollection& collection, DenseMapSource source) {
   if (source == DenseMapSource::kNetwork && !collection.maps) {
     return absl::FailedPreconditionError(
-        "the collection has no network (the build stopped after preprocessing)");
+        "the collection has no network");
   }
   if (source == DenseMapSource::kInitial && !collection.initial) {
     return absl::FailedPreconditionError("the collection has no initial maps");

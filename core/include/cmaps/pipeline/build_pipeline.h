@@ -43,7 +43,6 @@ struct BuildOptions {
   // pairwise matcher computes M_init from the meshes.
   std::optional<std::filesystem::path> initial_maps_csv;
   InitialMapOptions initial;
-  bool stop_after_preprocess = false;  // only load and preprocess
   ConsistentMapsOptions maps;
   absl::Status Validate() const;
 };
