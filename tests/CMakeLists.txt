@@ -11,3 +11,8 @@ add_subdirectory(network)
 add_subdirectory(initial)
 add_subdirectory(pipeline)
 add_subdirectory(client)
+
+# Every Options struct of core: defaults validate, and none is left out (the test reads
+# core/include).
+cmaps_cc_test(NAME options_test SRCS options_test.cc DEPS cmaps::pipeline cmaps::collection)
+target_compile_definitions(options_test PRIVATE CMAPS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
