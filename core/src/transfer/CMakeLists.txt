@@ -1,2 +1,6 @@
 # cmaps::transfer: per-vertex attributes and their transfer through dense vertex maps.
-cmaps_cc_library(NAME transfer SRCS attributes.cc DEPS absl::status absl::statusor absl::strings)
+cmaps_cc_library(
+  NAME transfer
+  HDRS cmaps/transfer/attributes.h
+  SRCS attributes.cc
+  DEPS absl::status absl::statusor absl::strings)

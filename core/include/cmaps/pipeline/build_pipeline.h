@@ -23,13 +23,13 @@
 
 #include "absl/status/status.h"
 #include "absl/status/statusor.h"
+#include "cmaps/base/progress.h"
 #include "cmaps/initial/initial_maps.h"
 #include "cmaps/maps/model_graph.h"
 #include "cmaps/mesh/mesh_io.h"
 #include "cmaps/pipeline/consistent_maps.h"
-#include "cmaps/pipeline/progress.h"
+#include "cmaps/pipeline/snapshot_conversion.h"  // ToSnapshot, FromSnapshot
 #include "cmaps/shape/shape.h"
-#include "cmaps/store/snapshot_file.h"
 
 namespace cmaps {
 
@@ -43,7 +43,6 @@ struct BuildOptions {
   // pairwise matcher computes M_init from the meshes.
   std::optional<std::filesystem::path> initial_maps_csv;
   InitialMapOptions initial;
-  bool stop_after_preprocess = false;  // only load and preprocess
   ConsistentMapsOptions maps;
   absl::Status Validate() const;
 };
@@ -110,10 +109,6 @@ absl::StatusOr<BuiltCollection> BuildCollectionFromBytes(const CollectionBytes& 
 absl::Status BuildMaps(BuiltCollection& collection, ModelGraph initial,
                        const ConsistentMapsOptions& options, ProgressSink& progress,
                        BuildSummary* summary);
-
-// The snapshot of a built collection (docs/SNAPSHOT.md), and back.
-SnapshotFile ToSnapshot(const BuiltCollection& collection);
-absl::StatusOr<BuiltCollection> FromSnapshot(const SnapshotFile& file);
 
 }  // namespace cmaps
 
