@@ -16,7 +16,7 @@
 
 #include "absl/strings/string_view.h"
 #include "cmaps/pipeline/build_pipeline.h"
-#include "cmaps/pipeline/progress.h"
+#include "cmaps/base/progress.h"
 #include "cmaps/v1/collections.pb.h"
 
 namespace cmaps::server {

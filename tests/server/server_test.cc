@@ -150,6 +150,31 @@ TEST_F(ServerTest, VertexMapEqualsTheLibrarysDenseMap) {
   EXPECT_EQ(second.target_vertices, first.target_vertices);
 }
 
+TEST_F(ServerTest, DeadlinesAndCancellationEndTheCallNotTheServer) {
+  // An uncached dense map takes far longer than 1 ms to compute.
+  {
+    grpc::ClientContext context;
+    context.set_deadline(std::chrono::system_clock::now() + std::chrono::milliseconds(1));
+    auto reader =
+        stubs_->maps->GetMap(&context, MapRequest(4, 5, v1::MAP_LEVEL_VERTICES));
+    v1::MapChunk chunk;
+    while (reader->Read(&chunk)) {
+    }
+    EXPECT_EQ(reader->Finish().error_code(), grpc::StatusCode::DEADLINE_EXCEEDED);
+  }
+  {
+    grpc::ClientContext context;
+    auto reader =
+        stubs_->maps->GetMap(&context, MapRequest(5, 4, v1::MAP_LEVEL_VERTICES));
+    context.TryCancel();
+    v1::MapChunk chunk;
+    while (reader->Read(&chunk)) {
+    }
+    EXPECT_EQ(reader->Finish().error_code(), grpc::StatusCode::CANCELLED);
+  }
+  EXPECT_TRUE(ReadMap(*stubs_, MapRequest(0, 1, v1::MAP_LEVEL_SAMPLES)).status.ok());
+}
+
 TEST_F(ServerTest, GetMapsStreamsEachDistinctPairOnce) {
   v1::GetMapsRequest request;
   *request.mutable_ref() = Ref("demo");

@@ -6,7 +6,6 @@ cmaps_cc_library(
     cmaps/pipeline/collection_evaluation.h
     cmaps/pipeline/consistent_maps.h
     cmaps/pipeline/dense_maps.h
-    cmaps/pipeline/progress.h
     cmaps/pipeline/shape_files.h
     cmaps/pipeline/snapshot_conversion.h
     cmaps/pipeline/summary_json.h
