@@ -15,8 +15,8 @@
 #include <vector>
 
 #include "absl/strings/string_view.h"
-#include "cmaps/pipeline/build_pipeline.h"
 #include "cmaps/base/progress.h"
+#include "cmaps/pipeline/build_pipeline.h"
 #include "cmaps/v1/collections.pb.h"
 
 namespace cmaps::server {

@@ -140,8 +140,7 @@ namespace {
 // FailedPrecondition unless the collection holds the maps of `source`.
 absl::Status CheckHasMaps(const BuiltCollection& collection, DenseMapSource source) {
   if (source == DenseMapSource::kNetwork && !collection.maps) {
-    return absl::FailedPreconditionError(
-        "the collection has no network");
+    return absl::FailedPreconditionError("the collection has no network");
   }
   if (source == DenseMapSource::kInitial && !collection.initial) {
     return absl::FailedPreconditionError("the collection has no initial maps");
