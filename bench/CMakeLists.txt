@@ -25,3 +25,7 @@ cmaps_cc_bench(NAME collection_bench SRCS collection_bench.cc
 # The service on the default collection, server in-process on loopback: build over RPC,
 # dense GetMap latency (first and cached), sample-map throughput, RSS.
 cmaps_cc_bench(NAME service_bench SRCS service_bench.cc DEPS cmaps::server cmaps::collection)
+# Dense vertex maps from the snapshot's per-shape data: first request of a loaded
+# snapshot, per-pair time at 5k vertices (1 and 2 threads), optionally the method before.
+cmaps_cc_bench(NAME dense_maps_bench SRCS dense_maps_bench.cc
+  DEPS cmaps::pipeline cmaps::collection)

@@ -103,20 +103,23 @@ absl::Status Export(const ParsedFlags& flags) {
     }
   }
 
-  // Dense maps: the spectra first (the slow part), before any file is opened.
+  // Dense maps: the snapshot's per-shape data; for a snapshot written without them,
+  // computed first (the slow part: one eigensolve per shape), before any file is opened.
   const bool dense = level == "vertices" && !initial;
   StderrProgress progress;
   DenseMapsOptions dense_options;
-  CollectionSpectra spectra;
-  if (dense) {
+  std::optional<CollectionDenseData> computed;
+  if (dense && !collection.dense_data) {
     std::vector<std::pair<int, int>> off_diagonal;
     for (const auto& pair : pairs) {
       if (pair.first != pair.second) off_diagonal.push_back(pair);
     }
     CMAPS_ASSIGN_OR_RETURN(
-        spectra, ComputeCollectionSpectra(collection, ShapesOfPairs(off_diagonal),
-                                          dense_options, progress));
+        computed, ComputeCollectionDenseData(collection, ShapesOfPairs(off_diagonal),
+                                             dense_options, progress));
   }
+  const CollectionDenseData* dense_data =
+      computed ? &*computed : (collection.dense_data ? &*collection.dense_data : nullptr);
 
   const std::string out_path = *flags.Get("out");
   const std::string temp = TemporaryPathFor(out_path).string();
@@ -132,7 +135,7 @@ absl::Status Export(const ParsedFlags& flags) {
   };
   if (dense) {
     const absl::Status status = ForEachDenseNetworkMap(
-        collection, spectra, pairs, dense_options, progress,
+        collection, *dense_data, pairs, dense_options, progress,
         [&](int p, const std::vector<int>& map) {
           const Shape& source = collection.shapes[pairs[p].first];
           const Shape& target = collection.shapes[pairs[p].second];

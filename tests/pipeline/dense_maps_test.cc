@@ -95,10 +95,10 @@ class DenseMapsTest : public testing::Test {
     collection_->maps->network = *std::move(network);
     NullProgress progress;
     const std::vector<int> all = {0, 1, 2};
-    absl::StatusOr<CollectionSpectra> spectra =
-        ComputeCollectionSpectra(*collection_, all, TestOptions(), progress);
-    ASSERT_TRUE(spectra.ok()) << spectra.status();
-    spectra_ = new CollectionSpectra(*std::move(spectra));
+    absl::StatusOr<CollectionDenseData> data =
+        ComputeCollectionDenseData(*collection_, all, TestOptions(), progress);
+    ASSERT_TRUE(data.ok()) << data.status();
+    data_ = new CollectionDenseData(*std::move(data));
     // All pairs in parallel (ForEachGivesEveryPairInOrder checks some against single
     // DenseNetworkMap calls).
     std::vector<std::pair<int, int>> pairs;
@@ -106,7 +106,7 @@ class DenseMapsTest : public testing::Test {
       for (int j = 0; j < kShapes; ++j) pairs.emplace_back(i, j);
     }
     const absl::Status status =
-        ForEachDenseNetworkMap(*collection_, *spectra_, pairs, TestOptions(), progress,
+        ForEachDenseNetworkMap(*collection_, *data_, pairs, TestOptions(), progress,
                                [&](int p, const std::vector<int>& map) {
                                  dense_[pairs[p].first][pairs[p].second] = map;
                                  return absl::OkStatus();
@@ -114,7 +114,7 @@ class DenseMapsTest : public testing::Test {
     ASSERT_TRUE(status.ok()) << status;
   }
   static void TearDownTestSuite() {
-    delete spectra_;
+    delete data_;
     delete collection_;
     delete generated_;
   }
@@ -137,14 +137,14 @@ class DenseMapsTest : public testing::Test {
   static GeneratedCollection* generated_;
   static BuiltCollection* collection_;
   static std::vector<ShapeGroundTruth> ground_truth_;
-  static CollectionSpectra* spectra_;
+  static CollectionDenseData* data_;
   static std::vector<int> dense_[kShapes][kShapes];  // DenseNetworkMap(i, j)
 };
 
 GeneratedCollection* DenseMapsTest::generated_ = nullptr;
 BuiltCollection* DenseMapsTest::collection_ = nullptr;
 std::vector<ShapeGroundTruth> DenseMapsTest::ground_truth_;
-CollectionSpectra* DenseMapsTest::spectra_ = nullptr;
+CollectionDenseData* DenseMapsTest::data_ = nullptr;
 std::vector<int> DenseMapsTest::dense_[kShapes][kShapes];
 
 TEST_F(DenseMapsTest, DenseMapOfExactSampleMapBeatsTheSnappingFloor) {
@@ -188,20 +188,20 @@ TEST_F(DenseMapsTest, EveryVertexGetsAnImageInRange) {
 }
 
 TEST_F(DenseMapsTest, BadIndicesAndMissingInputsAreErrors) {
-  EXPECT_EQ(DenseNetworkMap(*collection_, *spectra_, -1, 0).status().code(),
+  EXPECT_EQ(DenseNetworkMap(*collection_, *data_, -1, 0).status().code(),
             absl::StatusCode::kInvalidArgument);
-  EXPECT_EQ(DenseNetworkMap(*collection_, *spectra_, 0, kShapes).status().code(),
+  EXPECT_EQ(DenseNetworkMap(*collection_, *data_, 0, kShapes).status().code(),
             absl::StatusCode::kInvalidArgument);
-  const CollectionSpectra none;
+  const CollectionDenseData none;
   EXPECT_EQ(DenseNetworkMap(*collection_, none, 0, 1).status().code(),
             absl::StatusCode::kFailedPrecondition);
   BuiltCollection no_network;
   no_network.shapes = collection_->shapes;
-  EXPECT_EQ(DenseNetworkMap(no_network, *spectra_, 0, 1).status().code(),
+  EXPECT_EQ(DenseNetworkMap(no_network, *data_, 0, 1).status().code(),
             absl::StatusCode::kFailedPrecondition);
   NullProgress progress;
   const std::vector<int> bad = {0, 7};
-  EXPECT_EQ(ComputeCollectionSpectra(*collection_, bad, DenseMapsOptions{}, progress)
+  EXPECT_EQ(ComputeCollectionDenseData(*collection_, bad, DenseMapsOptions{}, progress)
                 .status()
                 .code(),
             absl::StatusCode::kInvalidArgument);
@@ -212,13 +212,13 @@ TEST_F(DenseMapsTest, ForEachGivesEveryPairInOrder) {
   EXPECT_EQ(ShapesOfPairs(pairs), (std::vector<int>{0, 1, 2}));
   // One single call against the parallel set-up (each costs ~0.2 s).
   const absl::StatusOr<std::vector<int>> single =
-      DenseNetworkMap(*collection_, *spectra_, 2, 1, TestOptions().dense);
+      DenseNetworkMap(*collection_, *data_, 2, 1, TestOptions().dense);
   ASSERT_TRUE(single.ok()) << single.status();
   EXPECT_EQ(*single, dense_[2][1]);
   NullProgress progress;
   std::vector<int> order;
   const absl::Status status = ForEachDenseNetworkMap(
-      *collection_, *spectra_, pairs, TestOptions(), progress,
+      *collection_, *data_, pairs, TestOptions(), progress,
       [&](int p, const std::vector<int>& map) {
         order.push_back(p);
         EXPECT_EQ(map, dense_[pairs[p].first][pairs[p].second]) << p;
@@ -229,7 +229,7 @@ TEST_F(DenseMapsTest, ForEachGivesEveryPairInOrder) {
   // An error of the consumer stops the work and comes back.
   int calls = 0;
   const absl::Status stopped =
-      ForEachDenseNetworkMap(*collection_, *spectra_, pairs, TestOptions(), progress,
+      ForEachDenseNetworkMap(*collection_, *data_, pairs, TestOptions(), progress,
                              [&](int, const std::vector<int>&) {
                                ++calls;
                                return absl::DataLossError("disk full");
@@ -249,13 +249,13 @@ class CancelAtOnce final : public ProgressSink {
 TEST_F(DenseMapsTest, CancellationStopsBothStages) {
   CancelAtOnce cancel;
   const std::vector<int> shapes = {0};
-  EXPECT_EQ(ComputeCollectionSpectra(*collection_, shapes, DenseMapsOptions{}, cancel)
+  EXPECT_EQ(ComputeCollectionDenseData(*collection_, shapes, DenseMapsOptions{}, cancel)
                 .status()
                 .code(),
             absl::StatusCode::kCancelled);
   const std::vector<std::pair<int, int>> pairs = {{0, 1}};
   EXPECT_EQ(ForEachDenseNetworkMap(
-                *collection_, *spectra_, pairs, DenseMapsOptions{}, cancel,
+                *collection_, *data_, pairs, DenseMapsOptions{}, cancel,
                 [](int, const std::vector<int>&) { return absl::OkStatus(); })
                 .code(),
             absl::StatusCode::kCancelled);
@@ -278,9 +278,9 @@ TEST_F(DenseMapsTest, VerticesOffTheMainComponentTakeTheirSamplesImage) {
   preprocess.num_samples = kSamples;
   const absl::StatusOr<Shape> source = PreprocessShape(mesh, preprocess);
   ASSERT_TRUE(source.ok()) << source.status();
-  const absl::StatusOr<ShapeSpectrum> spectrum =
-      ComputeShapeSpectrum(*source, TestOptions().spectrum);
-  ASSERT_TRUE(spectrum.ok()) << spectrum.status();
+  const absl::StatusOr<DenseShapeData> source_data = ComputeDenseShapeData(
+      *source, TestOptions().spectrum, TestOptions().dense.zoomout.final_size);
+  ASSERT_TRUE(source_data.ok()) << source_data.status();
   const Shape& target = collection_->shapes[2];
   // Exact map from the modified shape: its first nv vertices are those of shape 1.
   PointMap map(source->num_samples());
@@ -295,7 +295,7 @@ TEST_F(DenseMapsTest, VerticesOffTheMainComponentTakeTheirSamplesImage) {
   }
   map[source->vertex_to_sample[nv + 3]] = kUnmapped;  // then the sample's dense image
   const absl::StatusOr<std::vector<int>> dense = DenseVertexMap(
-      *source, *spectrum, target, *spectra_->Find(2), map, TestOptions().dense);
+      *source, *source_data, target, *data_->Find(2), map, TestOptions().dense);
   ASSERT_TRUE(dense.ok()) << dense.status();
   ASSERT_EQ(static_cast<int>(dense->size()), nv + 4);
   const int unmapped_sample = source->vertex_to_sample[nv + 3];
@@ -365,17 +365,16 @@ TEST_F(DenseMapsTest, InitialMapsGetTheirOwnDenseRow) {
   EXPECT_LT(accuracy->initial_dense.plain.mean, 0.8 * accuracy->initial.plain.mean);
 
   NullProgress progress;
-  const absl::StatusOr<CollectionSpectra> spectra = ComputeCollectionSpectra(
+  const absl::StatusOr<CollectionDenseData> data = ComputeCollectionDenseData(
       collection, std::vector<int>{0, 1, 2}, TestOptions(), progress);
-  ASSERT_TRUE(spectra.ok());
-  EXPECT_EQ(DenseInitialMap(collection, *spectra, 0, 1).status().code(),
+  ASSERT_TRUE(data.ok());
+  EXPECT_EQ(DenseInitialMap(collection, *data, 0, 1).status().code(),
             absl::StatusCode::kNotFound);
-  const absl::StatusOr<std::vector<int>> dense =
-      DenseInitialMap(collection, *spectra, 1, 2);
+  const absl::StatusOr<std::vector<int>> dense = DenseInitialMap(collection, *data, 1, 2);
   ASSERT_TRUE(dense.ok()) << dense.status();
   EXPECT_EQ(static_cast<int>(dense->size()), collection.shapes[1].mesh.num_vertices());
   BuiltCollection without = *collection_;
-  EXPECT_EQ(DenseInitialMap(without, *spectra, 1, 2).status().code(),
+  EXPECT_EQ(DenseInitialMap(without, *data, 1, 2).status().code(),
             absl::StatusCode::kFailedPrecondition);
 }
 

@@ -4,6 +4,7 @@ cmaps_cc_library(
   NAME initial
   HDRS
     cmaps/initial/dense_map.h
+    cmaps/initial/dense_shape_data.h
     cmaps/initial/descriptors.h
     cmaps/initial/functional_map.h
     cmaps/initial/initial_maps.h
@@ -12,6 +13,10 @@ cmaps_cc_library(
     cmaps/initial/shape_spectrum.h
     cmaps/initial/spectral_basis.h
   SRCS laplacian.cc spectral_basis.cc descriptors.cc shape_spectrum.cc functional_map.cc
-       pairwise_matcher.cc initial_maps.cc dense_map.cc
+       pairwise_matcher.cc initial_maps.cc dense_map.cc dense_shape_data.cc
+       internal/nearest_rows.cc
   DEPS cmaps::base cmaps::shape cmaps::maps cmaps::mesh Eigen3::Eigen absl::status absl::statusor
        absl::strings absl::str_format absl::flat_hash_map OpenMP::OpenMP_CXX)
+# The nearest-neighbour kernel's multiply-adds may be fused (its AVX2 + FMA clone);
+# -std=c++20 otherwise turns contraction off in GCC.
+set_source_files_properties(internal/nearest_rows.cc PROPERTIES COMPILE_OPTIONS -ffp-contract=fast)

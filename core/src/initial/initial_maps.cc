@@ -166,7 +166,8 @@ absl::StatusOr<std::vector<ShapeSpectrum>> ComputeSpectra(std::span<const Shape>
 absl::StatusOr<ModelGraph> ComputeInitialMaps(std::span<const Shape> shapes,
                                               const InitialMapOptions& options,
                                               ProgressSink* progress,
-                                              InitialMapSummary* summary) {
+                                              InitialMapSummary* summary,
+                                              std::vector<ShapeSpectrum>* spectra_out) {
   CMAPS_RETURN_IF_ERROR(options.Validate());
   if (shapes.size() < 2) return absl::InvalidArgumentError("need at least 2 shapes");
   const auto start = std::chrono::steady_clock::now();
@@ -183,6 +184,7 @@ absl::StatusOr<ModelGraph> ComputeInitialMaps(std::span<const Shape> shapes,
         std::max(local.max_eigensolve_seconds, s.basis.seconds);
   }
   if (summary != nullptr) *summary = local;
+  if (spectra_out != nullptr && graph.ok()) *spectra_out = std::move(spectra);
   return graph;
 }
 

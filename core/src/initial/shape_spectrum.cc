@@ -63,6 +63,47 @@ Eigen::MatrixXd OrientationOperator(const CotanLaplacian& laplacian,
   return averaged.transpose() * s;
 }
 
+void SelectZoomOutPoints(const CotanLaplacian& laplacian, int num_mesh_vertices,
+                         std::span<const int> samples, int num_points,
+                         std::vector<int>* points, std::vector<int>* sample_local) {
+  const int nc = laplacian.num_vertices();
+  points->clear();
+  sample_local->assign(samples.size(), -1);
+  if (nc == 0) return;
+  std::vector<double> nearest(nc, std::numeric_limits<double>::infinity());
+  std::vector<uint8_t> taken(nc, 0);
+  auto take = [&](int c) {
+    taken[c] = 1;
+    points->push_back(c);
+    const Eigen::RowVector3d p = laplacian.vertices.row(c);
+    for (int u = 0; u < nc; ++u) {
+      nearest[u] = std::min(nearest[u], (laplacian.vertices.row(u) - p).squaredNorm());
+    }
+  };
+  // The samples first, then Euclidean farthest points.
+  for (size_t i = 0; i < samples.size(); ++i) {
+    const int v = samples[i];
+    if (v < 0 || v >= num_mesh_vertices) continue;
+    const int c = laplacian.vertex_to_component[v];
+    (*sample_local)[i] = c;
+    if (c >= 0 && !taken[c] && static_cast<int>(points->size()) < num_points) take(c);
+  }
+  if (points->empty()) take(0);
+  const int target_points = std::min(num_points, nc);
+  while (static_cast<int>(points->size()) < target_points) {
+    int best = -1;
+    double best_distance = -1.0;
+    for (int u = 0; u < nc; ++u) {
+      if (!taken[u] && nearest[u] > best_distance) {
+        best = u;
+        best_distance = nearest[u];
+      }
+    }
+    if (best < 0) break;
+    take(best);
+  }
+}
+
 absl::StatusOr<ShapeSpectrum> ComputeShapeSpectrum(const TriangleMesh& mesh,
                                                    std::span<const int> samples,
                                                    const SpectrumOptions& options) {
@@ -95,42 +136,8 @@ absl::StatusOr<ShapeSpectrum> ComputeShapeSpectrum(const TriangleMesh& mesh,
                                                  out.descriptors.col(j));
   }
 
-  // ZoomOut points: the samples first, then Euclidean farthest points.
-  out.sample_local.resize(samples.size(), -1);
-  std::vector<double> nearest(nc, std::numeric_limits<double>::infinity());
-  std::vector<uint8_t> taken(nc, 0);
-  auto take = [&](int c) {
-    taken[c] = 1;
-    out.points.push_back(c);
-    const Eigen::RowVector3d p = out.laplacian.vertices.row(c);
-    for (int u = 0; u < nc; ++u) {
-      nearest[u] =
-          std::min(nearest[u], (out.laplacian.vertices.row(u) - p).squaredNorm());
-    }
-  };
-  for (size_t i = 0; i < samples.size(); ++i) {
-    const int v = samples[i];
-    if (v < 0 || v >= mesh.num_vertices()) continue;
-    const int c = out.laplacian.vertex_to_component[v];
-    out.sample_local[i] = c;
-    if (c >= 0 && !taken[c] && static_cast<int>(out.points.size()) < options.num_points) {
-      take(c);
-    }
-  }
-  if (out.points.empty()) take(0);
-  const int target_points = std::min(options.num_points, nc);
-  while (static_cast<int>(out.points.size()) < target_points) {
-    int best = -1;
-    double best_distance = -1.0;
-    for (int u = 0; u < nc; ++u) {
-      if (!taken[u] && nearest[u] > best_distance) {
-        best = u;
-        best_distance = nearest[u];
-      }
-    }
-    if (best < 0) break;
-    take(best);
-  }
+  SelectZoomOutPoints(out.laplacian, mesh.num_vertices(), samples, options.num_points,
+                      &out.points, &out.sample_local);
   return out;
 }
 

@@ -5,12 +5,13 @@ cmaps_cc_library(
     cmaps/pipeline/build_pipeline.h
     cmaps/pipeline/collection_evaluation.h
     cmaps/pipeline/consistent_maps.h
+    cmaps/pipeline/dense_data_codec.h
     cmaps/pipeline/dense_maps.h
     cmaps/pipeline/progress.h
     cmaps/pipeline/shape_files.h
     cmaps/pipeline/snapshot_conversion.h
     cmaps/pipeline/summary_json.h
   SRCS shape_files.cc build_pipeline.cc snapshot_conversion.cc consistent_maps.cc summary_json.cc
-       collection_evaluation.cc dense_maps.cc
+       collection_evaluation.cc dense_maps.cc dense_data_codec.cc
   DEPS cmaps::base cmaps::mesh cmaps::shape cmaps::maps cmaps::eval cmaps::sync cmaps::network cmaps::initial cmaps::store
        absl::str_format OpenMP::OpenMP_CXX)

@@ -11,6 +11,7 @@
 #include "cmaps/base/status_macros.h"
 #include "cmaps/maps/initial_map_csv.h"
 #include "cmaps/mesh/mesh_validation.h"
+#include "cmaps/pipeline/dense_maps.h"
 
 namespace cmaps {
 namespace {
@@ -98,6 +99,35 @@ absl::StatusOr<std::vector<Shape>> PreprocessAll(std::vector<TriangleMesh> meshe
   return shapes;
 }
 
+// What dense maps need of the matcher's spectra, taken before they are freed.
+CollectionDenseData DenseDataFromSpectra(std::span<const ShapeSpectrum> spectra) {
+  CollectionDenseData data;
+  const int size = DenseMapOptions{}.zoomout.final_size;
+  for (const ShapeSpectrum& spectrum : spectra) {
+    data.shapes.push_back(DenseShapeDataFromSpectrum(spectrum, size));
+  }
+  return data;
+}
+
+// The "spectra" stage: the matcher's data when it ran (the same values a fresh
+// computation gives), else computed.
+absl::StatusOr<CollectionDenseData> BuildDenseData(
+    const BuiltCollection& collection, std::optional<CollectionDenseData> matcher_data,
+    const BuildOptions& options, ProgressSink& progress) {
+  const int n = static_cast<int>(collection.shapes.size());
+  if (matcher_data && static_cast<int>(matcher_data->shapes.size()) == n) {
+    progress.BeginStage("spectra", n);
+    progress.Advance(n);
+    return *std::move(matcher_data);
+  }
+  DenseMapsOptions dense;
+  dense.spectrum = options.initial.spectrum;
+  dense.num_threads = options.initial.num_threads;
+  std::vector<int> all(n);
+  for (int s = 0; s < n; ++s) all[s] = s;
+  return ComputeCollectionDenseData(collection, all, dense, progress);
+}
+
 // The whole job, whatever the inputs are read from.
 absl::StatusOr<BuiltCollection> Build(size_t count, const MeshLoader& load_mesh,
                                       const std::function<std::string(size_t)>& name,
@@ -128,6 +158,7 @@ absl::StatusOr<BuiltCollection> Build(size_t count, const MeshLoader& load_mesh,
   summary->sigma = collection.sigma;
 
   ModelGraph initial;
+  std::optional<CollectionDenseData> matcher_data;  // from the matcher's spectra
   {
     StageTimer timer("initial_maps", summary);
     if (load_initial_maps != nullptr) {
@@ -136,13 +167,22 @@ absl::StatusOr<BuiltCollection> Build(size_t count, const MeshLoader& load_mesh,
       CMAPS_ASSIGN_OR_RETURN(initial, (*load_initial_maps)(collection.shapes));
     } else {
       summary->initial_maps_source = "matcher";
+      std::vector<ShapeSpectrum> spectra;
       CMAPS_ASSIGN_OR_RETURN(
-          initial, ComputeInitialMaps(collection.shapes, options.initial, &progress,
-                                      &summary->matcher));
+          initial,
+          ComputeInitialMaps(collection.shapes, options.initial, &progress,
+                             &summary->matcher, options.dense_data ? &spectra : nullptr));
+      if (!spectra.empty()) matcher_data = DenseDataFromSpectra(spectra);
     }
   }
   CMAPS_RETURN_IF_ERROR(
       BuildMaps(collection, std::move(initial), options.maps, progress, summary));
+  if (options.dense_data) {
+    StageTimer timer("spectra", summary);
+    CMAPS_ASSIGN_OR_RETURN(
+        collection.dense_data,
+        BuildDenseData(collection, std::move(matcher_data), options, progress));
+  }
   return collection;
 }
 

@@ -90,7 +90,7 @@ struct DenseSet {
 // and every set).
 absl::Status AddDenseMapsInto(const BuiltCollection& collection,
                               std::span<const ShapeGroundTruth> ground_truth,
-                              const CollectionSpectra& spectra,
+                              const CollectionDenseData& data,
                               std::span<const DenseSet> sets, int j,
                               const CollectionEvaluationOptions& options,
                               ProgressSink& progress) {
@@ -139,7 +139,7 @@ absl::Status AddDenseMapsInto(const BuiltCollection& collection,
     images.resize(first + pairs.size());
     owner.insert(owner.end(), pairs.size(), set.into);
     CMAPS_RETURN_IF_ERROR(
-        ForEachDenseMap(collection, spectra, pairs, set.source, options.dense, progress,
+        ForEachDenseMap(collection, data, pairs, set.source, options.dense, progress,
                         [&](int p, const std::vector<int>& map) {
                           const std::vector<int>& source_points =
                               ground_truth[pairs[p].first].template_to_vertex;
@@ -301,17 +301,21 @@ absl::StatusOr<CollectionAccuracy> EvaluateCollection(
   if (options.dense_vertex_maps) {
     NullProgress null_progress;
     ProgressSink& sink = progress != nullptr ? *progress : null_progress;
-    std::vector<int> all(n);
-    for (int s = 0; s < n; ++s) all[s] = s;
-    CMAPS_ASSIGN_OR_RETURN(
-        const CollectionSpectra spectra,
-        ComputeCollectionSpectra(collection, all, options.dense, sink));
+    // The collection's own data when it has them (a build, a snapshot), else computed.
+    std::optional<CollectionDenseData> computed;
+    if (!collection.dense_data) {
+      std::vector<int> all(n);
+      for (int s = 0; s < n; ++s) all[s] = s;
+      CMAPS_ASSIGN_OR_RETURN(
+          computed, ComputeCollectionDenseData(collection, all, options.dense, sink));
+    }
+    const CollectionDenseData& data = computed ? *computed : *collection.dense_data;
     Accumulators dense, initial_dense;
     std::vector<DenseSet> sets = {{DenseMapSource::kNetwork, &dense}};
     if (collection.initial) sets.push_back({DenseMapSource::kInitial, &initial_dense});
     for (int j = 0; j < n; ++j) {
       CMAPS_RETURN_IF_ERROR(
-          AddDenseMapsInto(collection, ground_truth, spectra, sets, j, options, sink));
+          AddDenseMapsInto(collection, ground_truth, data, sets, j, options, sink));
     }
     accuracy.consistent_dense = dense.Result();
     accuracy.initial_dense = initial_dense.Result();

@@ -19,13 +19,6 @@ absl::Status DenseMapsOptions::Validate() const {
   return absl::OkStatus();
 }
 
-const ShapeSpectrum* CollectionSpectra::Find(int shape) const {
-  if (shape < 0 || shape >= static_cast<int>(spectra.size()) || !spectra[shape]) {
-    return nullptr;
-  }
-  return &*spectra[shape];
-}
-
 std::vector<int> ShapesOfPairs(std::span<const std::pair<int, int>> pairs) {
   std::vector<int> shapes;
   for (const auto& [i, j] : pairs) {
@@ -37,7 +30,7 @@ std::vector<int> ShapesOfPairs(std::span<const std::pair<int, int>> pairs) {
   return shapes;
 }
 
-absl::StatusOr<CollectionSpectra> ComputeCollectionSpectra(
+absl::StatusOr<CollectionDenseData> ComputeCollectionDenseData(
     const BuiltCollection& collection, std::span<const int> shapes,
     const DenseMapsOptions& options, ProgressSink& progress) {
   CMAPS_RETURN_IF_ERROR(options.Validate());
@@ -52,8 +45,8 @@ absl::StatusOr<CollectionSpectra> ComputeCollectionSpectra(
   std::sort(todo.begin(), todo.end());
   todo.erase(std::unique(todo.begin(), todo.end()), todo.end());
   const int count = static_cast<int>(todo.size());
-  CollectionSpectra out;
-  out.spectra.resize(n);
+  CollectionDenseData out;
+  out.shapes.resize(n);
   std::vector<absl::Status> errors(count);
   std::atomic<int> done{0};
   std::atomic<bool> cancelled{false};
@@ -65,12 +58,12 @@ absl::StatusOr<CollectionSpectra> ComputeCollectionSpectra(
       continue;
     }
     const Shape& shape = collection.shapes[todo[t]];
-    absl::StatusOr<ShapeSpectrum> spectrum =
-        ComputeShapeSpectrum(shape, options.spectrum);
-    if (spectrum.ok()) {
-      out.spectra[todo[t]] = *std::move(spectrum);
+    absl::StatusOr<DenseShapeData> data =
+        ComputeDenseShapeData(shape, options.spectrum, options.dense.zoomout.final_size);
+    if (data.ok()) {
+      out.shapes[todo[t]] = *std::move(data);
     } else {
-      errors[t] = spectrum.status();
+      errors[t] = data.status();
     }
     const int finished = ++done;
 #pragma omp critical(cmaps_dense_progress)
@@ -87,17 +80,27 @@ absl::StatusOr<CollectionSpectra> ComputeCollectionSpectra(
   return out;
 }
 
+absl::Status AddDenseData(BuiltCollection& collection, const DenseMapsOptions& options,
+                          ProgressSink& progress) {
+  if (collection.dense_data) return absl::OkStatus();
+  std::vector<int> all(collection.shapes.size());
+  for (size_t s = 0; s < all.size(); ++s) all[s] = static_cast<int>(s);
+  CMAPS_ASSIGN_OR_RETURN(collection.dense_data,
+                         ComputeCollectionDenseData(collection, all, options, progress));
+  return absl::OkStatus();
+}
+
 absl::StatusOr<std::vector<int>> DenseVertexMap(const Shape& source,
-                                                const ShapeSpectrum& source_spectrum,
+                                                const DenseShapeData& source_data,
                                                 const Shape& target,
-                                                const ShapeSpectrum& target_spectrum,
+                                                const DenseShapeData& target_data,
                                                 const PointMap& sample_map,
                                                 const DenseMapOptions& options) {
   InitialMap map;
   map.map = sample_map;
-  CMAPS_ASSIGN_OR_RETURN(const VertexMap dense,
-                         DenseMapFromSampleMap(source, source_spectrum, target,
-                                               target_spectrum, map, options));
+  CMAPS_ASSIGN_OR_RETURN(
+      const VertexMap dense,
+      DenseMapFromSampleMap(source, source_data, target, target_data, map, options));
   const int nv = source.mesh.num_vertices();
   const int nt = target.mesh.num_vertices();
   if (static_cast<int>(source.vertex_to_sample.size()) != nv) {
@@ -164,7 +167,7 @@ absl::StatusOr<PointMap> SampleMapOf(const BuiltCollection& collection,
 }
 
 absl::StatusOr<std::vector<int>> DenseMapOf(const BuiltCollection& collection,
-                                            const CollectionSpectra& spectra,
+                                            const CollectionDenseData& data,
                                             DenseMapSource which, int i, int j,
                                             const DenseMapOptions& options) {
   const int n = static_cast<int>(collection.shapes.size());
@@ -180,41 +183,49 @@ absl::StatusOr<std::vector<int>> DenseMapOf(const BuiltCollection& collection,
     for (int v = 0; v < source.mesh.num_vertices(); ++v) identity[v] = v;
     return identity;
   }
-  const ShapeSpectrum* source_spectrum = spectra.Find(i);
-  const ShapeSpectrum* target_spectrum = spectra.Find(j);
-  if (source_spectrum == nullptr || target_spectrum == nullptr) {
+  const DenseShapeData* source_data = data.Find(i);
+  const DenseShapeData* target_data = data.Find(j);
+  if (source_data == nullptr || target_data == nullptr) {
     return absl::FailedPreconditionError(absl::StrCat(
-        "no spectrum of shape ", (source_spectrum == nullptr ? source : target).name));
+        "no dense-map data of shape ", (source_data == nullptr ? source : target).name,
+        " (a snapshot written without them: see AddDenseData)"));
   }
   CMAPS_ASSIGN_OR_RETURN(const PointMap phi, SampleMapOf(collection, which, i, j));
-  return DenseVertexMap(source, *source_spectrum, target, *target_spectrum, phi, options);
+  return DenseVertexMap(source, *source_data, target, *target_data, phi, options);
 }
 
 }  // namespace
 
-absl::StatusOr<std::vector<int>> DenseNetworkMap(const BuiltCollection& collection,
-                                                 const CollectionSpectra& spectra, int i,
+absl::StatusOr<std::vector<int>> DenseNetworkMap(const BuiltCollection& collection, int i,
                                                  int j, const DenseMapOptions& options) {
-  return DenseMapOf(collection, spectra, DenseMapSource::kNetwork, i, j, options);
+  static const CollectionDenseData* const kNone = new CollectionDenseData;
+  return DenseMapOf(collection, collection.dense_data ? *collection.dense_data : *kNone,
+                    DenseMapSource::kNetwork, i, j, options);
+}
+
+absl::StatusOr<std::vector<int>> DenseNetworkMap(const BuiltCollection& collection,
+                                                 const CollectionDenseData& data, int i,
+                                                 int j, const DenseMapOptions& options) {
+  return DenseMapOf(collection, data, DenseMapSource::kNetwork, i, j, options);
 }
 
 absl::StatusOr<std::vector<int>> DenseInitialMap(const BuiltCollection& collection,
-                                                 const CollectionSpectra& spectra, int i,
+                                                 const CollectionDenseData& data, int i,
                                                  int j, const DenseMapOptions& options) {
-  return DenseMapOf(collection, spectra, DenseMapSource::kInitial, i, j, options);
+  return DenseMapOf(collection, data, DenseMapSource::kInitial, i, j, options);
 }
 
 absl::Status ForEachDenseNetworkMap(
-    const BuiltCollection& collection, const CollectionSpectra& spectra,
+    const BuiltCollection& collection, const CollectionDenseData& data,
     std::span<const std::pair<int, int>> pairs, const DenseMapsOptions& options,
     ProgressSink& progress,
     const std::function<absl::Status(int pair, const std::vector<int>& map)>& consume) {
-  return ForEachDenseMap(collection, spectra, pairs, DenseMapSource::kNetwork, options,
+  return ForEachDenseMap(collection, data, pairs, DenseMapSource::kNetwork, options,
                          progress, consume);
 }
 
 absl::Status ForEachDenseMap(
-    const BuiltCollection& collection, const CollectionSpectra& spectra,
+    const BuiltCollection& collection, const CollectionDenseData& data,
     std::span<const std::pair<int, int>> pairs, DenseMapSource source,
     const DenseMapsOptions& options, ProgressSink& progress,
     const std::function<absl::Status(int pair, const std::vector<int>& map)>& consume) {
@@ -237,7 +248,7 @@ absl::Status ForEachDenseMap(
         continue;
       }
       const auto [i, j] = pairs[start + b];
-      maps[b] = DenseMapOf(collection, spectra, source, i, j, options.dense);
+      maps[b] = DenseMapOf(collection, data, source, i, j, options.dense);
       const int finished = ++done;
 #pragma omp critical(cmaps_dense_progress)
       progress.Advance(finished);

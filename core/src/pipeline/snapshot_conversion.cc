@@ -6,6 +6,7 @@
 #include "cmaps/base/status_macros.h"
 #include "cmaps/network/network_codec.h"
 #include "cmaps/pipeline/build_pipeline.h"
+#include "cmaps/pipeline/dense_data_codec.h"
 #include "cmaps/store/model_graph_codec.h"
 #include "cmaps/store/shape_codec.h"
 
@@ -19,6 +20,9 @@ SnapshotFile ToSnapshot(const BuiltCollection& collection) {
   }
   if (collection.maps) {
     file.SetSection(kNetworkSectionTag, EncodeNetwork(collection.maps->network));
+  }
+  if (collection.dense_data) {
+    file.SetSection(kDenseDataSectionTag, EncodeDenseData(*collection.dense_data));
   }
   return file;
 }
@@ -38,6 +42,10 @@ absl::StatusOr<BuiltCollection> FromSnapshot(const SnapshotFile& file) {
     CMAPS_ASSIGN_OR_RETURN(maps.network, DecodeNetwork(*network, collection.shapes));
     maps.bases = maps.network.base_shapes();
     collection.maps = std::move(maps);
+  }
+  if (const std::string* dense = file.FindSection(kDenseDataSectionTag)) {
+    CMAPS_ASSIGN_OR_RETURN(collection.dense_data,
+                           DecodeDenseData(*dense, collection.shapes));
   }
   return collection;
 }

@@ -68,11 +68,12 @@ absl::StatusOr<std::vector<ShapeSpectrum>> ComputeSpectra(
 
 // The whole stage. Needs at least 2 shapes; fails on bad options, a shape whose
 // spectrum cannot be computed, cancellation, or when the resulting graph is not
-// connected (too many pairs failed). `progress` and `summary` may be null.
-absl::StatusOr<ModelGraph> ComputeInitialMaps(std::span<const Shape> shapes,
-                                              const InitialMapOptions& options,
-                                              ProgressSink* progress = nullptr,
-                                              InitialMapSummary* summary = nullptr);
+// connected (too many pairs failed). `progress` and `summary` may be null; `spectra`,
+// when not null, receives the shapes' spectra (for per-shape data the caller keeps).
+absl::StatusOr<ModelGraph> ComputeInitialMaps(
+    std::span<const Shape> shapes, const InitialMapOptions& options,
+    ProgressSink* progress = nullptr, InitialMapSummary* summary = nullptr,
+    std::vector<ShapeSpectrum>* spectra = nullptr);
 // The same from precomputed spectra (spectra[i] of shapes[i]).
 absl::StatusOr<ModelGraph> ComputeInitialMaps(std::span<const Shape> shapes,
                                               std::span<const ShapeSpectrum> spectra,

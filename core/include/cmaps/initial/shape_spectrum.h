@@ -62,6 +62,14 @@ inline absl::StatusOr<ShapeSpectrum> ComputeShapeSpectrum(
   return ComputeShapeSpectrum(shape.mesh, shape.samples, options);
 }
 
+// The ZoomOut points of ShapeSpectrum::points (the local ids of the samples on the main
+// component, then Euclidean farthest points of the component, up to num_points in all)
+// and the samples' local ids (-1 off the component or out of range); also used by
+// dense_shape_data.h, so both compute the same points.
+void SelectZoomOutPoints(const CotanLaplacian& laplacian, int num_mesh_vertices,
+                         std::span<const int> samples, int num_points,
+                         std::vector<int>* points, std::vector<int>* sample_local);
+
 // The reduced orientation operator of `function` (#Vc values) in the first k basis
 // functions; exposed for tests.
 Eigen::MatrixXd OrientationOperator(const CotanLaplacian& laplacian,

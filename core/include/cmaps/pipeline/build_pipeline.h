@@ -9,6 +9,9 @@
 //   joint_maps   joint point-to-point optimisation (Sec. 4)
 //   network      M_seed and the correspondence network G (Sec. 5)
 //   index        the query index of the final network
+//   spectra      the per-shape data of dense vertex maps (pipeline/dense_maps.h), kept
+//                in the snapshot; from the matcher's own spectra when it ran, so this
+//                stage then only copies them
 //
 // BuildSummary::stage_seconds uses these names, in this order.
 #ifndef CMAPS_PIPELINE_BUILD_PIPELINE_H_
@@ -24,6 +27,7 @@
 #include "absl/status/status.h"
 #include "absl/status/statusor.h"
 #include "cmaps/base/progress.h"
+#include "cmaps/initial/dense_shape_data.h"
 #include "cmaps/initial/initial_maps.h"
 #include "cmaps/maps/model_graph.h"
 #include "cmaps/mesh/mesh_io.h"
@@ -44,6 +48,10 @@ struct BuildOptions {
   std::optional<std::filesystem::path> initial_maps_csv;
   InitialMapOptions initial;
   ConsistentMapsOptions maps;
+  // Compute the dense-map data of every shape (stage "spectra", with the spectrum
+  // options of `initial` and a basis of DenseMapOptions{}.zoomout.final_size
+  // functions), so that dense maps of the snapshot need no eigensolve.
+  bool dense_data = true;
   absl::Status Validate() const;
 };
 
@@ -72,6 +80,9 @@ struct BuiltCollection {
   double sigma = 0.0;
   std::optional<ModelGraph> initial;   // M_init, once built
   std::optional<ConsistentMaps> maps;  // the network, once built
+  // Per-shape data of dense vertex maps (pipeline/dense_maps.h), every shape; absent
+  // when built with dense_data off or read from a snapshot written without it.
+  std::optional<CollectionDenseData> dense_data;
 
   int FindShape(std::string_view name) const;  // -1 when absent
 };

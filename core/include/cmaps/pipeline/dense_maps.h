@@ -11,16 +11,18 @@
 // sample-level answer; when that sample is unmapped, the dense image of the sample's own
 // vertex (on the main component by construction). So every vertex gets an image.
 //
-// Spectra are computed with the matcher's options (SpectrumOptions{}, the defaults of
-// BuildOptions::initial.spectrum), so the basis is the one the initial maps used. The
-// snapshot does not hold spectra: they are recomputed, once per shape involved.
+// Per-shape data (initial/dense_shape_data.h: the eigenbasis cut to the ZoomOut size,
+// the ZoomOut points, local ids) is computed with the matcher's options
+// (SpectrumOptions{}, the defaults of BuildOptions::initial.spectrum), so the basis is
+// the one the initial maps used. A build computes it for every shape and the snapshot
+// keeps it (BuiltCollection::dense_data, section DENS of docs/SNAPSHOT.md), so a dense
+// map at query time never solves an eigenproblem; for a snapshot written without it,
+// ComputeCollectionDenseData (or AddDenseData) computes it, once per shape involved.
 //
-// Cost: per shape one spectrum (the eigensolve of 100 pairs dominates) held in memory
-// (basis #V x 100 doubles plus the matcher's small operators, ~3 MB at 3k vertices);
-// per pair ZoomOut (16 refits on 1000 points) and a nearest-neighbour search of
-// #V_i x #V_j in 100 dimensions, ~4 GFlop at 3k vertices. Measured (cmaps export
-// --level vertices, the 12-shape default collection, 1.5k-5k vertices, 2 cores shared
-// with another job): 12 spectra 2.2 s, 132 pairs 27 s, 134 MB peak.
+// Cost: per shape one eigensolve (100 pairs) at build time, kept as #Vc x 100 floats
+// (2 MB at 5k vertices); per pair ZoomOut (16 refits on 1000 points) and a
+// nearest-neighbour search of #V_i x #V_j in 100 dimensions (2.5 GMAC at 5k), measured
+// in docs/RESULTS.md ("Dense maps").
 #ifndef CMAPS_PIPELINE_DENSE_MAPS_H_
 #define CMAPS_PIPELINE_DENSE_MAPS_H_
 
@@ -34,6 +36,7 @@
 #include "absl/status/statusor.h"
 #include "cmaps/base/progress.h"
 #include "cmaps/initial/dense_map.h"
+#include "cmaps/initial/dense_shape_data.h"
 #include "cmaps/initial/shape_spectrum.h"
 #include "cmaps/maps/point_map.h"
 #include "cmaps/pipeline/build_pipeline.h"
@@ -43,55 +46,63 @@ namespace cmaps {
 
 struct DenseMapsOptions {
   SpectrumOptions spectrum;  // the matcher's defaults (BuildOptions::initial.spectrum)
-  DenseMapOptions dense;     // k = 20 fit, ZoomOut to 100
-  int num_threads = 2;       // OpenMP threads over shapes (spectra) and pairs (maps)
+  DenseMapOptions dense;     // k = 20 fit, ZoomOut to 100; also the basis size kept
+  int num_threads = 2;       // OpenMP threads over shapes (data) and pairs (maps)
   absl::Status Validate() const;
-};
-
-// Spectra of some shapes of a collection, one slot per shape (empty when not computed).
-struct CollectionSpectra {
-  std::vector<std::optional<ShapeSpectrum>> spectra;
-  // nullptr when `shape` is out of range or its spectrum was not computed.
-  const ShapeSpectrum* Find(int shape) const;
 };
 
 // The distinct shapes of `pairs` (both ends), increasing.
 std::vector<int> ShapesOfPairs(std::span<const std::pair<int, int>> pairs);
 
-// Spectra of collection.shapes[s] for every s in `shapes` (duplicates allowed), in
-// parallel over shapes (options.num_threads), stage "spectra" of `progress`, which is
-// polled for cancellation between shapes. Fails (InvalidArgument) on an index out of
-// range or bad options, Cancelled, or with the first failing shape's error naming it.
-absl::StatusOr<CollectionSpectra> ComputeCollectionSpectra(
+// Dense-map data of collection.shapes[s] for every s in `shapes` (duplicates allowed),
+// in parallel over shapes (options.num_threads), stage "spectra" of `progress`, which
+// is polled for cancellation between shapes. The basis keeps
+// options.dense.zoomout.final_size functions. Fails (InvalidArgument) on an index out
+// of range or bad options, Cancelled, or with the first failing shape's error naming it.
+absl::StatusOr<CollectionDenseData> ComputeCollectionDenseData(
     const BuiltCollection& collection, std::span<const int> shapes,
     const DenseMapsOptions& options, ProgressSink& progress);
+
+// For a collection without dense-map data (a snapshot written without it): computes it
+// for every shape and sets collection.dense_data; does nothing when it is there. Fails
+// as ComputeCollectionDenseData does (and leaves the collection unchanged).
+absl::Status AddDenseData(BuiltCollection& collection, const DenseMapsOptions& options,
+                          ProgressSink& progress);
 
 // Any sample map made dense: #V_source entries, a target vertex id in [0, #V_target)
 // for every source vertex (the rule above for vertices off the main component).
 // `sample_map`: M_source entries, target sample indices or kUnmapped (at least 4
 // mapped). Fails (InvalidArgument) as DenseMapFromSampleMap does.
 absl::StatusOr<std::vector<int>> DenseVertexMap(const Shape& source,
-                                                const ShapeSpectrum& source_spectrum,
+                                                const DenseShapeData& source_data,
                                                 const Shape& target,
-                                                const ShapeSpectrum& target_spectrum,
+                                                const DenseShapeData& target_data,
                                                 const PointMap& sample_map,
                                                 const DenseMapOptions& options = {});
 
-// phi_ij of collection.maps->network made dense (DenseVertexMap of MapSamples(i, j)):
-// #V_i entries in [0, #V_j). i == j is the identity (no spectrum needed). Fails with
-// FailedPrecondition when the collection has no network or a needed spectrum is
-// missing, InvalidArgument on an index out of range.
+// phi_ij of collection.maps->network made dense (DenseVertexMap of MapSamples(i, j))
+// from the collection's own dense-map data (collection.dense_data, built and kept in
+// the snapshot): #V_i entries in [0, #V_j). i == j is the identity (no data needed).
+// Fails with FailedPrecondition when the collection has no network or no dense-map
+// data for shape i or j (AddDenseData computes it), InvalidArgument on an index out of
+// range or data that do not fit the shapes. Thread-safe on a const collection.
+absl::StatusOr<std::vector<int>> DenseNetworkMap(const BuiltCollection& collection, int i,
+                                                 int j,
+                                                 const DenseMapOptions& options = {});
+
+// The same with the data given apart from the collection (`data`, e.g. computed by
+// ComputeCollectionDenseData for a few shapes).
 absl::StatusOr<std::vector<int>> DenseNetworkMap(const BuiltCollection& collection,
-                                                 const CollectionSpectra& spectra, int i,
+                                                 const CollectionDenseData& data, int i,
                                                  int j,
                                                  const DenseMapOptions& options = {});
 
 // The initial map X_ij^init of collection.initial made dense, as DenseNetworkMap does
 // for phi_ij (so that initial and consistent maps are compared at the same level).
 // Fails with NotFound when M_init has no map i -> j, FailedPrecondition without
-// M_init or a needed spectrum, InvalidArgument on an index out of range.
+// M_init or needed data, InvalidArgument on an index out of range.
 absl::StatusOr<std::vector<int>> DenseInitialMap(const BuiltCollection& collection,
-                                                 const CollectionSpectra& spectra, int i,
+                                                 const CollectionDenseData& data, int i,
                                                  int j,
                                                  const DenseMapOptions& options = {});
 
@@ -107,14 +118,14 @@ enum class DenseMapSource {
 // for p = 0, 1, ... in order from the calling thread; an error it returns stops the
 // work and is returned. Fails as DenseNetworkMap does (naming the pair) or Cancelled.
 absl::Status ForEachDenseNetworkMap(
-    const BuiltCollection& collection, const CollectionSpectra& spectra,
+    const BuiltCollection& collection, const CollectionDenseData& data,
     std::span<const std::pair<int, int>> pairs, const DenseMapsOptions& options,
     ProgressSink& progress,
     const std::function<absl::Status(int pair, const std::vector<int>& map)>& consume);
 
 // As ForEachDenseNetworkMap, for the maps of `source`.
 absl::Status ForEachDenseMap(
-    const BuiltCollection& collection, const CollectionSpectra& spectra,
+    const BuiltCollection& collection, const CollectionDenseData& data,
     std::span<const std::pair<int, int>> pairs, DenseMapSource source,
     const DenseMapsOptions& options, ProgressSink& progress,
     const std::function<absl::Status(int pair, const std::vector<int>& map)>& consume);
