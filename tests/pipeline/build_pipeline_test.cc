@@ -15,6 +15,8 @@
 #include "cmaps/maps/initial_map_csv.h"
 #include "cmaps/mesh/off_writer.h"
 #include "cmaps/pipeline/collection_evaluation.h"
+#include "cmaps/pipeline/dense_data_codec.h"
+#include "cmaps/pipeline/dense_maps.h"
 #include "cmaps/pipeline/snapshot_conversion.h"
 #include "test_meshes.h"
 
@@ -117,7 +119,7 @@ TEST(BuildPipelineTest, ExactInitialMapsGiveTheGroundTruth) {
       Build(c, WriteInitialMaps(c, 0.0, dir / "maps.csv"), &summary);
   ASSERT_TRUE(built.ok()) << built.status();
   ASSERT_TRUE(built->maps.has_value());
-  EXPECT_EQ(summary.completed_stage, "index");
+  EXPECT_EQ(summary.completed_stage, "spectra");  // the dense-map data, last
   EXPECT_EQ(summary.initial_maps, kShapes * (kShapes - 1));
   const absl::StatusOr<CollectionAccuracy> accuracy =
       EvaluateCollection(*built, c.ground_truth);
@@ -175,6 +177,111 @@ TEST(BuildPipelineTest, SnapshotRoundTripAnswersTheSameQueries) {
                 *built->maps->network.MapSamples(i, j));
     }
   }
+}
+
+void ExpectSameData(const CollectionDenseData& a, const CollectionDenseData& b) {
+  ASSERT_EQ(a.shapes.size(), b.shapes.size());
+  for (size_t s = 0; s < a.shapes.size(); ++s) {
+    ASSERT_EQ(a.shapes[s].has_value(), b.shapes[s].has_value()) << s;
+    if (!a.shapes[s]) continue;
+    EXPECT_EQ(a.shapes[s]->basis, b.shapes[s]->basis) << s;  // bit for bit
+    EXPECT_EQ(a.shapes[s]->points, b.shapes[s]->points) << s;
+    EXPECT_EQ(a.shapes[s]->sample_local, b.shapes[s]->sample_local) << s;
+    EXPECT_EQ(a.shapes[s]->component_vertices, b.shapes[s]->component_vertices) << s;
+  }
+}
+
+// The build keeps the dense-map data (from the matcher's spectra), the snapshot gives
+// them back, and dense maps from them are those of freshly computed spectra.
+TEST(BuildPipelineTest, DenseDataAreKeptAndGiveTheMapsOfFreshSpectra) {
+  const fs::path dir = fs::path(testing::TempDir()) / "pipeline_dense_data";
+  const TestCollection c = MakeCollection(dir);
+  const std::vector<fs::path> files(c.files.begin(), c.files.begin() + 3);
+  BuildOptions options;
+  options.preprocess.num_samples = 64;  // the matcher makes M_init
+  NullProgress progress;
+  BuildSummary summary;
+  const absl::StatusOr<BuiltCollection> built =
+      BuildCollection(files, options, progress, &summary);
+  ASSERT_TRUE(built.ok()) << built.status();
+  EXPECT_EQ(summary.completed_stage, "spectra");
+  ASSERT_TRUE(built->dense_data.has_value());
+  ASSERT_EQ(built->dense_data->shapes.size(), 3u);
+
+  const absl::StatusOr<SnapshotFile> file =
+      SnapshotFile::Parse(ToSnapshot(*built).Serialize());
+  ASSERT_TRUE(file.ok()) << file.status();
+  ASSERT_NE(file->FindSection(kDenseDataSectionTag), nullptr);
+  const absl::StatusOr<BuiltCollection> loaded = FromSnapshot(*file);
+  ASSERT_TRUE(loaded.ok()) << loaded.status();
+  ASSERT_TRUE(loaded->dense_data.has_value());
+  ExpectSameData(*loaded->dense_data, *built->dense_data);
+
+  // Fresh: every eigensolve again, from the loaded shapes.
+  const absl::StatusOr<CollectionDenseData> fresh = ComputeCollectionDenseData(
+      *loaded, std::vector<int>{0, 1, 2}, DenseMapsOptions{}, progress);
+  ASSERT_TRUE(fresh.ok()) << fresh.status();
+  ExpectSameData(*fresh, *loaded->dense_data);
+  for (const auto& [i, j] : {std::pair{0, 1}, std::pair{2, 0}, std::pair{1, 2}}) {
+    const absl::StatusOr<std::vector<int>> stored = DenseNetworkMap(*loaded, i, j);
+    const absl::StatusOr<std::vector<int>> computed =
+        DenseNetworkMap(*loaded, *fresh, i, j);
+    ASSERT_TRUE(stored.ok()) << stored.status();
+    ASSERT_TRUE(computed.ok()) << computed.status();
+    EXPECT_EQ(*stored, *computed) << i << " -> " << j;
+    EXPECT_EQ(static_cast<int>(stored->size()), loaded->shapes[i].mesh.num_vertices());
+    // The dense map follows the network: most vertices land within 2 sigma of their
+    // true image (exact would be perm[j][blob vertex]).
+    int close = 0;
+    const Shape& target = loaded->shapes[j];
+    for (size_t v = 0; v < stored->size(); ++v) {
+      int blob = 0;
+      while (c.perm[i][blob] != static_cast<int>(v)) ++blob;
+      const int truth = c.perm[j][blob];
+      close += (target.mesh.vertices.row((*stored)[v]) - target.mesh.vertices.row(truth))
+                   .norm() < 2.0 * loaded->sigma * target.scale;
+    }
+    EXPECT_GE(close, 0.8 * stored->size()) << i << " -> " << j;
+  }
+}
+
+// A snapshot written without the data (older, or built with dense_data off): dense
+// maps fail with FailedPrecondition until AddDenseData computes them.
+TEST(BuildPipelineTest, SnapshotsWithoutDenseDataNeedThemComputed) {
+  const fs::path dir = fs::path(testing::TempDir()) / "pipeline_no_dense_data";
+  const TestCollection c = MakeCollection(dir);
+  BuildOptions options;
+  options.preprocess.num_samples = 64;
+  options.initial_maps_csv = WriteInitialMaps(c, 0.1, dir / "maps.csv");
+  options.dense_data = false;
+  NullProgress progress;
+  BuildSummary summary;
+  const absl::StatusOr<BuiltCollection> built =
+      BuildCollection(c.files, options, progress, &summary);
+  ASSERT_TRUE(built.ok()) << built.status();
+  EXPECT_FALSE(built->dense_data.has_value());
+  EXPECT_EQ(summary.completed_stage, "index");
+  const SnapshotFile file = ToSnapshot(*built);
+  EXPECT_EQ(file.FindSection(kDenseDataSectionTag), nullptr);
+  absl::StatusOr<BuiltCollection> loaded = FromSnapshot(file);
+  ASSERT_TRUE(loaded.ok()) << loaded.status();
+  EXPECT_FALSE(loaded->dense_data.has_value());
+  EXPECT_EQ(DenseNetworkMap(*loaded, 0, 1).status().code(),
+            absl::StatusCode::kFailedPrecondition);
+  EXPECT_TRUE(DenseNetworkMap(*loaded, 1, 1).ok());  // the identity needs none
+  EXPECT_EQ(DenseNetworkMap(*loaded, 0, kShapes).status().code(),
+            absl::StatusCode::kInvalidArgument);
+  ASSERT_TRUE(AddDenseData(*loaded, DenseMapsOptions{}, progress).ok());
+  ASSERT_TRUE(loaded->dense_data.has_value());
+  EXPECT_TRUE(DenseNetworkMap(*loaded, 0, 1).ok());
+
+  // Built from a CSV with the data on: the "spectra" stage computes them, the same.
+  options.dense_data = true;
+  const absl::StatusOr<BuiltCollection> with =
+      BuildCollection(c.files, options, progress, &summary);
+  ASSERT_TRUE(with.ok()) << with.status();
+  ASSERT_TRUE(with->dense_data.has_value());
+  ExpectSameData(*with->dense_data, *loaded->dense_data);
 }
 
 TEST(BuildPipelineTest, BadInitialMapsFailNamingTheLine) {
