@@ -34,11 +34,11 @@ pairs listed in --pairs (one "source,target" pair of shape names per line).
                      s -> phi_ij(s), refined by ZoomOut, and each vertex takes its
                      nearest target vertex in the spectral embedding (images are any
                      vertices, not only samples). Vertices off the main component take
-                     the image of their nearest sample. Cost: one spectrum per shape
-                     involved, then one ZoomOut per pair; the 132 pairs of the
-                     12-shape default collection (1.5k-5k vertices) took 2 s of spectra
-                     and 27 s of maps on 2 busy cores, 134 MB peak (samples: 0.5 s).
-                     Progress on stderr.
+                     the image of their nearest sample. Cost: one ZoomOut and one
+                     nearest-neighbour search per pair, about 0.1 s of CPU at 5k
+                     vertices, from the per-shape data the build keeps in the
+                     snapshot (a snapshot without them first computes them: one
+                     eigensolve per shape involved). Progress on stderr.
   --initial          the initial maps of the model graph instead (always samples level,
                      whatever --level says; only the pairs with an initial map, only
                      their mapped samples)

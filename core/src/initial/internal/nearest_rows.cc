@@ -5,43 +5,49 @@
 #include <cstdint>
 #include <cstring>
 #include <limits>
+#include <utility>
 
 namespace cmaps::internal {
 namespace {
 
-constexpr int kPanel = 16;        // points per panel: two vectors of 8 floats
-constexpr int kRows = 4;          // queries per micro-kernel: 8 accumulators
-constexpr int kChunkPanels = 16;  // 256 points (100 KB at k = 100) stay in L2 while
-                                  // every query passes over them
-constexpr int kQueryBlock = 64;   // queries per OpenMP work item
+constexpr int kRows = 4;           // queries per micro-kernel: 8 accumulators
+constexpr int kChunkPoints = 256;  // points (100 KB at k = 100) that stay in L2 while
+                                   // every query passes over them
+constexpr int kQueryBlock = 64;    // queries per OpenMP work item
 
 typedef float Vec8 __attribute__((vector_size(32)));
+typedef float Vec16 __attribute__((vector_size(64)));
 
-// By pointer and reference, never by value: a 32-byte vector passed by value would
-// change the calling convention between the two versions of the kernel.
-inline void Load(const float* p, Vec8& v) { std::memcpy(&v, p, sizeof(v)); }
+// By pointer and reference, never by value: a vector passed by value would change the
+// calling convention between the versions of the kernel.
+template <typename Vec>
+inline void Load(const float* p, Vec& v) {
+  std::memcpy(&v, p, sizeof(v));
+}
 
-// Points in panels of kPanel: value d of point l of panel p at (p * k + d) * kPanel + l,
-// padded with zero points of infinite norm (they never win).
+// Points in panels of `panel` points: value d of point l of panel p at
+// (p * k + d) * panel + l, padded with zero points of infinite norm (they never win).
 struct PackedPoints {
   std::vector<float> panels;
   std::vector<float> norms;
+  int panel = 0;
   int num_panels = 0;
 };
 
-PackedPoints Pack(const RowMatrixXf& points) {
+PackedPoints Pack(const RowMatrixXf& points, int panel) {
   const int64_t n = points.rows(), k = points.cols();
   PackedPoints out;
-  out.num_panels = static_cast<int>((n + kPanel - 1) / kPanel);
-  out.panels.assign(static_cast<size_t>(out.num_panels) * k * kPanel, 0.0f);
-  out.norms.assign(static_cast<size_t>(out.num_panels) * kPanel,
+  out.panel = panel;
+  out.num_panels = static_cast<int>((n + panel - 1) / panel);
+  out.panels.assign(static_cast<size_t>(out.num_panels) * k * panel, 0.0f);
+  out.norms.assign(static_cast<size_t>(out.num_panels) * panel,
                    std::numeric_limits<float>::infinity());
   for (int64_t t = 0; t < n; ++t) {
-    const int64_t p = t / kPanel, l = t % kPanel;
+    const int64_t p = t / panel, l = t % panel;
     float norm = 0.0f;
     for (int64_t d = 0; d < k; ++d) {
       const float y = points(t, d);
-      out.panels[(p * k + d) * kPanel + l] = y;
+      out.panels[(p * k + d) * panel + l] = y;
       norm += y * y;
     }
     out.norms[t] = norm;
@@ -49,17 +55,19 @@ PackedPoints Pack(const RowMatrixXf& points) {
   return out;
 }
 
-// Folds the 16 scores of one query (two vectors) into its running minimum; the first
+// Folds the scores of one query (two vectors) into its running minimum; the first
 // index wins among equal scores, so the result does not depend on the blocking.
-inline void Update(const Vec8& lo, const Vec8& hi, int first_index, float& best_value,
+template <typename Vec>
+inline void Update(const Vec& lo, const Vec& hi, int first_index, float& best_value,
                    int& best_index) {
-  float scores[kPanel];
+  constexpr int kLanes = sizeof(Vec) / sizeof(float);
+  float scores[2 * kLanes];
   std::memcpy(scores, &lo, sizeof(lo));
-  std::memcpy(scores + 8, &hi, sizeof(hi));
+  std::memcpy(scores + kLanes, &hi, sizeof(hi));
   float low = scores[0];
-  for (int l = 1; l < kPanel; ++l) low = std::min(low, scores[l]);
+  for (int l = 1; l < 2 * kLanes; ++l) low = std::min(low, scores[l]);
   if (!(low < best_value)) return;
-  for (int l = 0; l < kPanel; ++l) {
+  for (int l = 0; l < 2 * kLanes; ++l) {
     if (scores[l] == low) {
       best_value = low;
       best_index = first_index + l;
@@ -68,12 +76,21 @@ inline void Update(const Vec8& lo, const Vec8& hi, int first_index, float& best_
   }
 }
 
-// Queries [begin, end) of `queries` (rows of k floats, end - begin a multiple of kRows).
-__attribute__((target_clones("arch=x86-64-v3", "default"))) void SearchBlock(
-    const float* queries, int k, int begin, int end, const float* panels,
-    const float* norms, int num_panels, float* best_value, int* best_index) {
-  for (int c0 = 0; c0 < num_panels; c0 += kChunkPanels) {
-    const int c1 = std::min(num_panels, c0 + kChunkPanels);
+// Queries [begin, end) of `queries` (rows of k floats, end - begin a multiple of
+// kRows) against panels of 2 vectors of points.
+template <typename Vec>
+__attribute__((always_inline)) inline void SearchBlock(const float* queries, int k,
+                                                       int begin, int end,
+                                                       const PackedPoints& packed,
+                                                       float* best_value,
+                                                       int* best_index) {
+  constexpr int kLanes = sizeof(Vec) / sizeof(float);
+  constexpr int kPanel = 2 * kLanes;
+  const int chunk_panels = std::max(1, kChunkPoints / kPanel);
+  const float* panels = packed.panels.data();
+  const float* norms = packed.norms.data();
+  for (int c0 = 0; c0 < packed.num_panels; c0 += chunk_panels) {
+    const int c1 = std::min(packed.num_panels, c0 + chunk_panels);
     for (int q = begin; q < end; q += kRows) {
       const float* x0 = queries + static_cast<int64_t>(q) * k;
       const float* x1 = x0 + k;
@@ -81,11 +98,11 @@ __attribute__((target_clones("arch=x86-64-v3", "default"))) void SearchBlock(
       const float* x3 = x2 + k;
       for (int p = c0; p < c1; ++p) {
         const float* panel = panels + static_cast<int64_t>(p) * k * kPanel;
-        Vec8 a0 = {}, b0 = {}, a1 = {}, b1 = {}, a2 = {}, b2 = {}, a3 = {}, b3 = {};
+        Vec a0 = {}, b0 = {}, a1 = {}, b1 = {}, a2 = {}, b2 = {}, a3 = {}, b3 = {};
         for (int d = 0; d < k; ++d) {
-          Vec8 lo, hi;
+          Vec lo, hi;
           Load(panel + d * kPanel, lo);
-          Load(panel + d * kPanel + 8, hi);
+          Load(panel + d * kPanel + kLanes, hi);
           a0 += x0[d] * lo;
           b0 += x0[d] * hi;
           a1 += x1[d] * lo;
@@ -95,14 +112,14 @@ __attribute__((target_clones("arch=x86-64-v3", "default"))) void SearchBlock(
           a3 += x3[d] * lo;
           b3 += x3[d] * hi;
         }
-        Vec8 nlo, nhi;
+        Vec nlo, nhi;
         Load(norms + p * kPanel, nlo);
-        Load(norms + p * kPanel + 8, nhi);
+        Load(norms + p * kPanel + kLanes, nhi);
         const int first = p * kPanel;
-        const Vec8 s0 = nlo - 2.0f * a0, t0 = nhi - 2.0f * b0;
-        const Vec8 s1 = nlo - 2.0f * a1, t1 = nhi - 2.0f * b1;
-        const Vec8 s2 = nlo - 2.0f * a2, t2 = nhi - 2.0f * b2;
-        const Vec8 s3 = nlo - 2.0f * a3, t3 = nhi - 2.0f * b3;
+        const Vec s0 = nlo - 2.0f * a0, t0 = nhi - 2.0f * b0;
+        const Vec s1 = nlo - 2.0f * a1, t1 = nhi - 2.0f * b1;
+        const Vec s2 = nlo - 2.0f * a2, t2 = nhi - 2.0f * b2;
+        const Vec s3 = nlo - 2.0f * a3, t3 = nhi - 2.0f * b3;
         Update(s0, t0, first, best_value[q], best_index[q]);
         Update(s1, t1, first, best_value[q + 1], best_index[q + 1]);
         Update(s2, t2, first, best_value[q + 2], best_index[q + 2]);
@@ -112,6 +129,48 @@ __attribute__((target_clones("arch=x86-64-v3", "default"))) void SearchBlock(
   }
 }
 
+// The three versions: AVX-512 (16 floats per vector, panels of 32 points), AVX2 + FMA
+// (8 floats, panels of 16) and the x86-64 baseline (SSE2: the 8-float vectors split in
+// two). Same arithmetic in each but for fused multiply-adds.
+#if defined(__x86_64__)
+__attribute__((target("arch=x86-64-v4"))) void SearchAvx512(const float* queries, int k,
+                                                            int begin, int end,
+                                                            const PackedPoints& packed,
+                                                            float* best_value,
+                                                            int* best_index) {
+  SearchBlock<Vec16>(queries, k, begin, end, packed, best_value, best_index);
+}
+__attribute__((target("arch=x86-64-v3"))) void SearchAvx2(const float* queries, int k,
+                                                          int begin, int end,
+                                                          const PackedPoints& packed,
+                                                          float* best_value,
+                                                          int* best_index) {
+  SearchBlock<Vec8>(queries, k, begin, end, packed, best_value, best_index);
+}
+#endif
+void SearchBaseline(const float* queries, int k, int begin, int end,
+                    const PackedPoints& packed, float* best_value, int* best_index) {
+  SearchBlock<Vec8>(queries, k, begin, end, packed, best_value, best_index);
+}
+
+using SearchFunction = void (*)(const float*, int, int, int, const PackedPoints&, float*,
+                                int*);
+
+// The best version this CPU runs, and its panel width.
+std::pair<SearchFunction, int> ChooseSearch() {
+#if defined(__x86_64__)
+  __builtin_cpu_init();
+  if (__builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512vl") &&
+      __builtin_cpu_supports("avx512bw") && __builtin_cpu_supports("avx512dq")) {
+    return {&SearchAvx512, 32};
+  }
+  if (__builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma")) {
+    return {&SearchAvx2, 16};
+  }
+#endif
+  return {&SearchBaseline, 16};
+}
+
 }  // namespace
 
 std::vector<int> NearestRowsFloat(const RowMatrixXf& queries, const RowMatrixXf& points,
@@ -119,8 +178,9 @@ std::vector<int> NearestRowsFloat(const RowMatrixXf& queries, const RowMatrixXf&
   const int m = static_cast<int>(queries.rows());
   if (points.rows() == 0 || queries.cols() != points.cols())
     return std::vector<int>(m, -1);
+  static const std::pair<SearchFunction, int> search = ChooseSearch();
   const int k = static_cast<int>(points.cols());
-  const PackedPoints packed = Pack(points);
+  const PackedPoints packed = Pack(points, search.second);
   // Queries padded with zero rows to a multiple of kRows.
   const int padded = (m + kRows - 1) / kRows * kRows;
   std::vector<float> rows(static_cast<size_t>(padded) * k, 0.0f);
@@ -133,8 +193,8 @@ std::vector<int> NearestRowsFloat(const RowMatrixXf& queries, const RowMatrixXf&
   for (int b = 0; b < blocks; ++b) {
     const int begin = b * kQueryBlock;
     const int end = std::min(padded, begin + kQueryBlock);
-    SearchBlock(rows.data(), k, begin, end, packed.panels.data(), packed.norms.data(),
-                packed.num_panels, best_value.data(), best_index.data());
+    search.first(rows.data(), k, begin, end, packed, best_value.data(),
+                 best_index.data());
   }
   best_index.resize(m);
   return best_index;

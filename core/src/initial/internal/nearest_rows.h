@@ -2,14 +2,15 @@
 // of dense vertex maps (dense_map.h): for every query row, the point row at the
 // smallest Euclidean distance, as argmin_t |y_t|^2 - 2 <q, y_t> in single precision.
 //
-// A register-blocked kernel (4 queries by 16 points, the points packed in panels of 16
-// so that one dimension of 16 points is one contiguous load) that keeps only the
-// running minimum of each query, never the m by n score matrix. It is compiled twice
-// (GCC/Clang target_clones): for x86-64-v3 (AVX2 + FMA, 8 floats per instruction) and
-// for the baseline x86-64 (SSE2) that shipped builds target, chosen once at load time
-// by the CPU; no -march flag is needed. The two versions round differently (fused
-// multiply-add), so an image can differ between machines where two points are at equal
-// distance up to float rounding (relative 1e-6).
+// A register-blocked kernel (4 queries by 2 vectors of points, the points packed in
+// panels so that one dimension of a panel is one contiguous load) that keeps only the
+// running minimum of each query, never the m by n score matrix. It is compiled in three
+// versions, chosen once at run time by the CPU: AVX-512 (16 floats per instruction),
+// AVX2 + FMA (8) and the baseline x86-64 (SSE2) that shipped builds target, so no
+// -march flag is needed. The versions round differently (fused multiply-adds), so an
+// image can differ between machines where two points are at equal distance up to float
+// rounding (relative 1e-6); on one machine the result is deterministic and does not
+// depend on the number of threads.
 #ifndef CMAPS_INITIAL_INTERNAL_NEAREST_ROWS_H_
 #define CMAPS_INITIAL_INTERNAL_NEAREST_ROWS_H_
 
