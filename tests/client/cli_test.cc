@@ -18,6 +18,7 @@ namespace {
 
 namespace fs = std::filesystem;
 using ::testing::HasSubstr;
+using ::testing::Not;
 
 struct CommandResult {
   int exit_status;
@@ -164,7 +165,9 @@ TEST_F(CliTest, ExportVerticesGivesEveryVertexADenseImage) {
                              pairs.string() + " --out ";
   const CommandResult run = RunCmaps(common + dense.string() + " --level vertices");
   ASSERT_EQ(run.exit_status, 0) << run.output;
-  EXPECT_THAT(run.output, HasSubstr("spectra"));
+  // The snapshot's per-shape data: no eigensolve ("spectra" stage) at export time.
+  EXPECT_THAT(run.output, HasSubstr("dense maps"));
+  EXPECT_THAT(run.output, Not(HasSubstr("spectra")));
   ASSERT_EQ(RunCmaps(common + samples.string() + " --level samples").exit_status, 0);
 
   const int source_vertices = OffVertexCount(shapes() / "figure_00.off");

@@ -19,9 +19,9 @@ class DenseDataCodecTest : public testing::Test {
   static void SetUpTestSuite() {
     PreprocessOptions preprocess;
     preprocess.num_samples = 40;
-    for (int levels : {2, 3}) {
-      absl::StatusOr<Shape> shape = PreprocessShape(
-          testing_meshes::Sphere(levels, "s" + std::to_string(levels)), preprocess);
+    for (const auto& [levels, name] : {std::pair{2, "small"}, std::pair{3, "large"}}) {
+      absl::StatusOr<Shape> shape =
+          PreprocessShape(testing_meshes::Sphere(levels, name), preprocess);
       ASSERT_TRUE(shape.ok()) << shape.status();
       shapes_->push_back(*std::move(shape));
     }

@@ -2,7 +2,7 @@
 //   {"shapes": n, "samples": M, "sigma": s, "initial_maps": m,
 //    "completed_stage": "...",
 //    "stage_seconds": {"load": .., "preprocess": .., "initial_maps": .., "soft_maps": ..,
-//                      "joint_maps": .., "network": .., "index": ..},
+//                      "joint_maps": .., "network": .., "index": .., "spectra": ..},
 //    "base_shapes": ["name", ...],
 //    "quality": {"neighbor_mean": .., "neighbor_max": .., "cycle_mean": ..,
 //                "cycle_max": .., "qual_nb": .., "qual_cycle": .., "num_bases": ..,
