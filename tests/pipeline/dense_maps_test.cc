@@ -238,6 +238,28 @@ TEST_F(DenseMapsTest, ForEachGivesEveryPairInOrder) {
   EXPECT_EQ(calls, 1);
 }
 
+// The former entry points (full spectra) give exactly the maps of the data.
+TEST_F(DenseMapsTest, SpectraEntryPointsGiveTheMapsOfTheData) {
+  NullProgress progress;
+  const absl::StatusOr<CollectionSpectra> spectra = ComputeCollectionSpectra(
+      *collection_, std::vector<int>{1, 2}, TestOptions(), progress);
+  ASSERT_TRUE(spectra.ok()) << spectra.status();
+  EXPECT_EQ(spectra->Find(0), nullptr);
+  const absl::StatusOr<std::vector<int>> map =
+      DenseNetworkMap(*collection_, *spectra, 2, 1, TestOptions().dense);
+  ASSERT_TRUE(map.ok()) << map.status();
+  EXPECT_EQ(*map, dense_[2][1]);
+  EXPECT_EQ(DenseNetworkMap(*collection_, *spectra, 0, 1).status().code(),
+            absl::StatusCode::kFailedPrecondition);
+  const absl::StatusOr<PointMap> phi = collection_->maps->network.MapSamples(1, 2);
+  ASSERT_TRUE(phi.ok());
+  const absl::StatusOr<std::vector<int>> vertex_map =
+      DenseVertexMap(collection_->shapes[1], *spectra->Find(1), collection_->shapes[2],
+                     *spectra->Find(2), *phi, TestOptions().dense);
+  ASSERT_TRUE(vertex_map.ok()) << vertex_map.status();
+  EXPECT_EQ(*vertex_map, dense_[1][2]);
+}
+
 class CancelAtOnce final : public ProgressSink {
  public:
   void BeginStage(std::string_view, int) override {}

@@ -30,9 +30,14 @@ std::vector<int> ShapesOfPairs(std::span<const std::pair<int, int>> pairs) {
   return shapes;
 }
 
-absl::StatusOr<CollectionDenseData> ComputeCollectionDenseData(
+namespace {
+
+// `compute(shape)` for every shape of `shapes` (see ComputeCollectionDenseData), into
+// one slot per collection shape.
+template <typename T, typename Compute>
+absl::StatusOr<std::vector<std::optional<T>>> ComputePerShape(
     const BuiltCollection& collection, std::span<const int> shapes,
-    const DenseMapsOptions& options, ProgressSink& progress) {
+    const DenseMapsOptions& options, ProgressSink& progress, const Compute& compute) {
   CMAPS_RETURN_IF_ERROR(options.Validate());
   const int n = static_cast<int>(collection.shapes.size());
   std::vector<int> todo(shapes.begin(), shapes.end());
@@ -45,8 +50,7 @@ absl::StatusOr<CollectionDenseData> ComputeCollectionDenseData(
   std::sort(todo.begin(), todo.end());
   todo.erase(std::unique(todo.begin(), todo.end()), todo.end());
   const int count = static_cast<int>(todo.size());
-  CollectionDenseData out;
-  out.shapes.resize(n);
+  std::vector<std::optional<T>> out(n);
   std::vector<absl::Status> errors(count);
   std::atomic<int> done{0};
   std::atomic<bool> cancelled{false};
@@ -57,13 +61,11 @@ absl::StatusOr<CollectionDenseData> ComputeCollectionDenseData(
       cancelled.store(true);
       continue;
     }
-    const Shape& shape = collection.shapes[todo[t]];
-    absl::StatusOr<DenseShapeData> data =
-        ComputeDenseShapeData(shape, options.spectrum, options.dense.zoomout.final_size);
-    if (data.ok()) {
-      out.shapes[todo[t]] = *std::move(data);
+    absl::StatusOr<T> result = compute(collection.shapes[todo[t]]);
+    if (result.ok()) {
+      out[todo[t]] = *std::move(result);
     } else {
-      errors[t] = data.status();
+      errors[t] = result.status();
     }
     const int finished = ++done;
 #pragma omp critical(cmaps_dense_progress)
@@ -77,6 +79,40 @@ absl::StatusOr<CollectionDenseData> ComputeCollectionDenseData(
                                        errors[t].message()));
     }
   }
+  return out;
+}
+
+}  // namespace
+
+absl::StatusOr<CollectionDenseData> ComputeCollectionDenseData(
+    const BuiltCollection& collection, std::span<const int> shapes,
+    const DenseMapsOptions& options, ProgressSink& progress) {
+  CollectionDenseData out;
+  CMAPS_ASSIGN_OR_RETURN(
+      out.shapes, ComputePerShape<DenseShapeData>(
+                      collection, shapes, options, progress, [&](const Shape& shape) {
+                        return ComputeDenseShapeData(shape, options.spectrum,
+                                                     options.dense.zoomout.final_size);
+                      }));
+  return out;
+}
+
+const ShapeSpectrum* CollectionSpectra::Find(int shape) const {
+  if (shape < 0 || shape >= static_cast<int>(spectra.size()) || !spectra[shape]) {
+    return nullptr;
+  }
+  return &*spectra[shape];
+}
+
+absl::StatusOr<CollectionSpectra> ComputeCollectionSpectra(
+    const BuiltCollection& collection, std::span<const int> shapes,
+    const DenseMapsOptions& options, ProgressSink& progress) {
+  CollectionSpectra out;
+  CMAPS_ASSIGN_OR_RETURN(
+      out.spectra, ComputePerShape<ShapeSpectrum>(
+                       collection, shapes, options, progress, [&](const Shape& shape) {
+                         return ComputeShapeSpectrum(shape, options.spectrum);
+                       }));
   return out;
 }
 
@@ -136,6 +172,18 @@ absl::StatusOr<std::vector<int>> DenseVertexMap(const Shape& source,
     }
   }
   return out;
+}
+
+absl::StatusOr<std::vector<int>> DenseVertexMap(const Shape& source,
+                                                const ShapeSpectrum& source_spectrum,
+                                                const Shape& target,
+                                                const ShapeSpectrum& target_spectrum,
+                                                const PointMap& sample_map,
+                                                const DenseMapOptions& options) {
+  const int size = options.zoomout.final_size;
+  return DenseVertexMap(source, DenseShapeDataFromSpectrum(source_spectrum, size), target,
+                        DenseShapeDataFromSpectrum(target_spectrum, size), sample_map,
+                        options);
 }
 
 namespace {
@@ -206,6 +254,20 @@ absl::StatusOr<std::vector<int>> DenseNetworkMap(const BuiltCollection& collecti
 absl::StatusOr<std::vector<int>> DenseNetworkMap(const BuiltCollection& collection,
                                                  const CollectionDenseData& data, int i,
                                                  int j, const DenseMapOptions& options) {
+  return DenseMapOf(collection, data, DenseMapSource::kNetwork, i, j, options);
+}
+
+absl::StatusOr<std::vector<int>> DenseNetworkMap(const BuiltCollection& collection,
+                                                 const CollectionSpectra& spectra, int i,
+                                                 int j, const DenseMapOptions& options) {
+  // Only the two shapes' data, converted.
+  CollectionDenseData data;
+  data.shapes.resize(spectra.spectra.size());
+  for (const int s : {i, j}) {
+    if (const ShapeSpectrum* spectrum = spectra.Find(s)) {
+      data.shapes[s] = DenseShapeDataFromSpectrum(*spectrum, options.zoomout.final_size);
+    }
+  }
   return DenseMapOf(collection, data, DenseMapSource::kNetwork, i, j, options);
 }
 

@@ -80,6 +80,33 @@ absl::StatusOr<std::vector<int>> DenseVertexMap(const Shape& source,
                                                 const PointMap& sample_map,
                                                 const DenseMapOptions& options = {});
 
+// The former entry points, from full spectra (kept for callers that hold them): each
+// converts the spectra with DenseShapeDataFromSpectrum (cut to
+// options.zoomout.final_size functions) and gives exactly the map of the data.
+struct CollectionSpectra {
+  std::vector<std::optional<ShapeSpectrum>> spectra;
+  // nullptr when `shape` is out of range or its spectrum was not computed.
+  const ShapeSpectrum* Find(int shape) const;
+};
+
+// Full spectra of collection.shapes[s] for every s in `shapes`, as
+// ComputeCollectionDenseData computes the data (same stage, options and errors).
+absl::StatusOr<CollectionSpectra> ComputeCollectionSpectra(
+    const BuiltCollection& collection, std::span<const int> shapes,
+    const DenseMapsOptions& options, ProgressSink& progress);
+
+absl::StatusOr<std::vector<int>> DenseVertexMap(const Shape& source,
+                                                const ShapeSpectrum& source_spectrum,
+                                                const Shape& target,
+                                                const ShapeSpectrum& target_spectrum,
+                                                const PointMap& sample_map,
+                                                const DenseMapOptions& options = {});
+
+absl::StatusOr<std::vector<int>> DenseNetworkMap(const BuiltCollection& collection,
+                                                 const CollectionSpectra& spectra, int i,
+                                                 int j,
+                                                 const DenseMapOptions& options = {});
+
 // phi_ij of collection.maps->network made dense (DenseVertexMap of MapSamples(i, j))
 // from the collection's own dense-map data (collection.dense_data, built and kept in
 // the snapshot): #V_i entries in [0, #V_j). i == j is the identity (no data needed).
