@@ -34,11 +34,11 @@ pairs listed in --pairs (one "source,target" pair of shape names per line).
                      s -> phi_ij(s), refined by ZoomOut, and each vertex takes its
                      nearest target vertex in the spectral embedding (images are any
                      vertices, not only samples). Vertices off the main component take
-                     the image of their nearest sample. Cost: one spectrum per shape
-                     involved, then one ZoomOut per pair; the 132 pairs of the
-                     12-shape default collection (1.5k-5k vertices) took 2 s of spectra
-                     and 27 s of maps on 2 busy cores, 134 MB peak (samples: 0.5 s).
-                     Progress on stderr.
+                     the image of their nearest sample. Cost: one ZoomOut and one
+                     nearest-neighbour search per pair, about 0.1 s of CPU at 5k
+                     vertices, from the per-shape data the build keeps in the
+                     snapshot (a snapshot without them first computes them: one
+                     eigensolve per shape involved). Progress on stderr.
   --initial          the initial maps of the model graph instead (always samples level,
                      whatever --level says; only the pairs with an initial map, only
                      their mapped samples)
@@ -103,20 +103,23 @@ absl::Status Export(const ParsedFlags& flags) {
     }
   }
 
-  // Dense maps: the spectra first (the slow part), before any file is opened.
+  // Dense maps: the snapshot's per-shape data; for a snapshot written without them,
+  // computed first (the slow part: one eigensolve per shape), before any file is opened.
   const bool dense = level == "vertices" && !initial;
   StderrProgress progress;
   DenseMapsOptions dense_options;
-  CollectionSpectra spectra;
-  if (dense) {
+  std::optional<CollectionDenseData> computed;
+  if (dense && !collection.dense_data) {
     std::vector<std::pair<int, int>> off_diagonal;
     for (const auto& pair : pairs) {
       if (pair.first != pair.second) off_diagonal.push_back(pair);
     }
     CMAPS_ASSIGN_OR_RETURN(
-        spectra, ComputeCollectionSpectra(collection, ShapesOfPairs(off_diagonal),
-                                          dense_options, progress));
+        computed, ComputeCollectionDenseData(collection, ShapesOfPairs(off_diagonal),
+                                             dense_options, progress));
   }
+  const CollectionDenseData* dense_data =
+      computed ? &*computed : (collection.dense_data ? &*collection.dense_data : nullptr);
 
   const std::string out_path = *flags.Get("out");
   const std::string temp = TemporaryPathFor(out_path).string();
@@ -132,7 +135,7 @@ absl::Status Export(const ParsedFlags& flags) {
   };
   if (dense) {
     const absl::Status status = ForEachDenseNetworkMap(
-        collection, spectra, pairs, dense_options, progress,
+        collection, *dense_data, pairs, dense_options, progress,
         [&](int p, const std::vector<int>& map) {
           const Shape& source = collection.shapes[pairs[p].first];
           const Shape& target = collection.shapes[pairs[p].second];
