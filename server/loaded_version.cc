@@ -20,8 +20,7 @@ LoadedVersion::LoadedVersion(std::string name, uint64_t version,
       version_(version),
       serial_(next_serial++),
       snapshot_bytes_(snapshot_bytes),
-      collection_(std::move(collection)),
-      spectra_(new SpectrumSlot[collection_.shapes.size()]) {
+      collection_(std::move(collection)) {
   for (size_t i = 0; i < collection_.shapes.size(); ++i) {
     shape_index_.emplace(collection_.shapes[i].name, static_cast<int>(i));
   }
@@ -47,6 +46,11 @@ absl::StatusOr<std::shared_ptr<const LoadedVersion>> LoadedVersion::FromBuilt(
     return absl::FailedPreconditionError(
         absl::StrCat("version ", version, " of ", name, " holds no network"));
   }
+  NullProgress progress;
+  if (absl::Status status = AddDenseData(collection, DenseMapsOptions{}, progress);
+      !status.ok()) {
+    return status;
+  }
   return std::shared_ptr<const LoadedVersion>(
       new LoadedVersion(std::move(name), version, std::move(collection), snapshot_bytes));
 }
@@ -66,28 +70,8 @@ absl::StatusOr<QualityReport> LoadedVersion::Quality() const {
   return quality_;
 }
 
-absl::StatusOr<const ShapeSpectrum*> LoadedVersion::Spectrum(int shape) const {
-  SpectrumSlot& slot = spectra_[shape];
-  std::call_once(slot.once, [&] {
-    // The matcher's spectrum options, so the basis is the one dense maps expect.
-    slot.spectrum =
-        ComputeShapeSpectrum(collection_.shapes[shape], DenseMapsOptions{}.spectrum);
-  });
-  if (!slot.spectrum.ok()) return slot.spectrum.status();
-  return &*slot.spectrum;
-}
-
 absl::StatusOr<std::vector<int>> LoadedVersion::ComputeDenseMap(int i, int j) const {
-  if (i == j) {
-    std::vector<int> identity(collection_.shapes[i].mesh.num_vertices());
-    for (size_t v = 0; v < identity.size(); ++v) identity[v] = static_cast<int>(v);
-    return identity;
-  }
-  CMAPS_ASSIGN_OR_RETURN(const ShapeSpectrum* source, Spectrum(i));
-  CMAPS_ASSIGN_OR_RETURN(const ShapeSpectrum* target, Spectrum(j));
-  CMAPS_ASSIGN_OR_RETURN(const PointMap samples, network().MapSamples(i, j));
-  return DenseVertexMap(collection_.shapes[i], *source, collection_.shapes[j], *target,
-                        samples, DenseMapsOptions{}.dense);
+  return DenseNetworkMap(collection_, i, j);
 }
 
 }  // namespace cmaps::server

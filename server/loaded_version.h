@@ -1,6 +1,8 @@
 // One immutable version of a collection, as the server holds it in memory: the built
 // collection read from its snapshot, a name -> shape index table, and what queries
-// compute once and keep (the Table 1 statistics, per-shape spectra for dense maps).
+// compute once and keep (the Table 1 statistics). Dense maps come from the per-shape
+// data that the build stores in the snapshot (pipeline/dense_maps.h); a snapshot
+// written without it gets it computed once, at load.
 // Queries share it as std::shared_ptr<const LoadedVersion>: a stream keeps the version
 // it started with alive, whatever is swapped in meanwhile.
 #ifndef CMAPS_SERVER_LOADED_VERSION_H_
@@ -50,14 +52,13 @@ class LoadedVersion {
   // Table 1 statistics, computed at the first call (tens of ms at 20 shapes).
   absl::StatusOr<QualityReport> Quality() const;
 
-  // phi_ij made dense (pipeline/dense_maps.h), computing the spectra of i and j at
-  // their first use. Thread-safe; slow (tenths of a second): call it from the pool.
+  // phi_ij made dense (pipeline/dense_maps.h) from the stored per-shape data.
+  // Thread-safe; a tenth of a second at 5k vertices: call it from the pool.
   absl::StatusOr<std::vector<int>> ComputeDenseMap(int i, int j) const;
 
  private:
   LoadedVersion(std::string name, uint64_t version, BuiltCollection collection,
                 uint64_t snapshot_bytes);
-  absl::StatusOr<const ShapeSpectrum*> Spectrum(int shape) const;
 
   std::string name_;
   uint64_t version_;
@@ -68,11 +69,6 @@ class LoadedVersion {
 
   mutable std::once_flag quality_once_;
   mutable absl::StatusOr<QualityReport> quality_;
-  struct SpectrumSlot {
-    std::once_flag once;
-    absl::StatusOr<ShapeSpectrum> spectrum = absl::UnknownError("not computed");
-  };
-  std::unique_ptr<SpectrumSlot[]> spectra_;
 };
 
 }  // namespace cmaps::server
