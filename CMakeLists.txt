@@ -30,6 +30,7 @@ add_subdirectory(core)
 add_subdirectory(proto)
 add_subdirectory(server)
 add_subdirectory(client)
+add_subdirectory(clients/python)
 
 if(CMAPS_BUILD_TESTS)
   find_package(GTest REQUIRED)

@@ -10,6 +10,7 @@ packages=(
   libeigen3-dev libabsl-dev libopenmesh-dev libspectra-dev
   libgrpc++-dev libprotobuf-dev protobuf-compiler protobuf-compiler-grpc
   libgtest-dev libgmock-dev libbenchmark-dev
+  python3-grpcio python3-grpc-tools python3-protobuf
 )
 missing=()
 for p in "${packages[@]}"; do

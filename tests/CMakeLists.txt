@@ -17,3 +17,4 @@ add_subdirectory(server)
 # core/include).
 cmaps_cc_test(NAME options_test SRCS options_test.cc DEPS cmaps::pipeline cmaps::collection)
 target_compile_definitions(options_test PRIVATE CMAPS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_subdirectory(python)
