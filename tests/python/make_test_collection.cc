@@ -53,7 +53,8 @@ int main(int argc, char** argv) {
   absl::StatusOr<cmaps::SyntheticMaps> maps =
       cmaps::MakeSyntheticInitialMaps(shapes, maps_options);
   if (!maps.ok()) {
-    std::fprintf(stderr, "python_test_collection: %s\n", maps.status().ToString().c_str());
+    std::fprintf(stderr, "python_test_collection: %s\n",
+                 maps.status().ToString().c_str());
     return 1;
   }
   if (absl::Status status = cmaps::WriteInitialMapsCsv(maps->maps, maps->shape_names,
