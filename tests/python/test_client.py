@@ -34,7 +34,9 @@ BUILD = os.path.join(REPO, "build")
 sys.path.insert(0, os.path.join(REPO, "clients", "python"))
 try:
     import grpc
-    from cmaps_client import AttributeChannel, Client, CmapsError
+    from cmaps_client import AttributeChannel, Client, CmapsError, InconsistentResponseError
+    from cmaps_client.client import assemble_maps
+    from cmaps.v1 import maps_pb2
 except ImportError as error:
     print(f"test_client.py: skipped: {error}")
     sys.exit(SKIPPED)
@@ -382,9 +384,58 @@ class TokenTest(unittest.TestCase):
                                                    samples=SAMPLES)
                 self.assertEqual(raised.exception.code, code, str(raised.exception))
                 self.assertEqual(raised.exception.rpc, "Collections.BuildCollection")
-        built = self.client(self.token).build("guarded", self.meshes, self.initial_maps,
-                                              samples=SAMPLES, timeout=BUILD_SECONDS)
+        owner = self.client(self.token)
+        built = owner.build("guarded", self.meshes, self.initial_maps, samples=SAMPLES,
+                            timeout=BUILD_SECONDS)
         self.assertEqual(built.version, 1)
+        self.assertEqual(anonymous.get_collection("guarded").current_version, 1)
+
+        # The other mutating RPCs need the token too.
+        for call in (lambda c: c.delete_collection("guarded"),
+                     lambda c: c.cancel_build(built.job_id)):
+            with self.assertRaises(CmapsError) as raised:
+                call(anonymous)
+            self.assertEqual(raised.exception.code, grpc.StatusCode.UNAUTHENTICATED)
+        with self.assertRaises(CmapsError) as raised:
+            owner.cancel_build(built.job_id)  # it has ended
+        self.assertEqual(raised.exception.code, grpc.StatusCode.FAILED_PRECONDITION)
+        self.assertEqual(owner.delete_collection("guarded"), [1])
+        with self.assertRaises(CmapsError) as raised:
+            anonymous.get_collection("guarded")
+        self.assertEqual(raised.exception.code, grpc.StatusCode.NOT_FOUND)
+
+
+class AssembleMapsTest(unittest.TestCase):
+    """The client's reassembly of MapChunk streams, on made-up chunks (no server)."""
+
+    @staticmethod
+    def chunk(first_row, targets, version=1, total=5, last=False, source="a"):
+        return maps_pb2.MapChunk(version=version, source=source, target="b", level=1,
+                                 first_row=first_row, total_rows=total,
+                                 source_vertices=[10 + t for t in targets],
+                                 target_vertices=targets, last=last)
+
+    def test_chunks_in_order_make_one_map(self):
+        maps = list(assemble_maps("GetMap", [self.chunk(0, [0, 1, 2]),
+                                             self.chunk(3, [3, 4], last=True)]))
+        self.assertEqual(len(maps), 1)
+        self.assertEqual(maps[0].rows(), [(10 + t, t) for t in range(5)])
+
+    def test_broken_streams_are_refused(self):
+        cases = {
+            "two versions": [self.chunk(0, [0, 1, 2]),
+                             self.chunk(3, [3, 4], version=2, last=True)],
+            "a gap": [self.chunk(0, [0, 1]), self.chunk(3, [3, 4], last=True)],
+            "rows missing at the end": [self.chunk(0, [0, 1, 2], last=True)],
+            "no last chunk": [self.chunk(0, [0, 1, 2])],
+            "a pair cut short": [self.chunk(0, [0, 1, 2]),
+                                 self.chunk(0, [0], total=1, last=True, source="c")],
+        }
+        for what, chunks in cases.items():
+            with self.subTest(what):
+                with self.assertRaises(InconsistentResponseError) as raised:
+                    list(assemble_maps("GetMap", chunks))
+                self.assertEqual(raised.exception.code, grpc.StatusCode.DATA_LOSS)
 
 
 def interrupted(number, frame):

@@ -91,6 +91,50 @@ class Map:
         return list(zip(self.source_vertices, self.target_vertices))
 
 
+def assemble_maps(rpc: str, chunks: Iterable) -> Iterator[Map]:
+    """Maps from a stream of MapChunk, one pair after the other, checking that every
+    chunk has the same version and that rows arrive in order and complete."""
+    current, version = None, None
+    for chunk in chunks:
+        if version is None:
+            version = chunk.version
+        elif chunk.version != version:
+            raise InconsistentResponseError(
+                rpc, f"a chunk of version {chunk.version} in a stream of version {version}")
+        if current is None:
+            current = Map(version=chunk.version, source=chunk.source, target=chunk.target,
+                          level=chunk.level, source_vertices=[], target_vertices=[])
+            total = chunk.total_rows
+        elif (chunk.source, chunk.target) != (current.source, current.target):
+            raise InconsistentResponseError(
+                rpc, f"{current.source}->{current.target} ended without its last chunk")
+        if chunk.first_row != len(current.target_vertices) or chunk.total_rows != total:
+            raise InconsistentResponseError(
+                rpc, f"{current.source}->{current.target}: chunk at row {chunk.first_row} "
+                f"of {chunk.total_rows}, expected row {len(current.target_vertices)} "
+                f"of {total}")
+        current.target_vertices.extend(chunk.target_vertices)
+        if chunk.level == common_pb2.MAP_LEVEL_SAMPLES:
+            if len(chunk.source_vertices) != len(chunk.target_vertices):
+                raise InconsistentResponseError(
+                    rpc, f"{current.source}->{current.target}: "
+                    f"{len(chunk.source_vertices)} source and "
+                    f"{len(chunk.target_vertices)} target vertices in one chunk")
+            current.source_vertices.extend(chunk.source_vertices)
+        if chunk.last:
+            if len(current.target_vertices) != total:
+                raise InconsistentResponseError(
+                    rpc, f"{current.source}->{current.target}: "
+                    f"{len(current.target_vertices)} rows of {total}")
+            if current.level != common_pb2.MAP_LEVEL_SAMPLES:
+                current.source_vertices = list(range(total))
+            yield current
+            current = None
+    if current is not None:
+        raise InconsistentResponseError(
+            rpc, f"{current.source}->{current.target}: the stream ended before the last chunk")
+
+
 @dataclasses.dataclass
 class BuildResult:
     job_id: str
@@ -319,55 +363,12 @@ class Client:
 
     # ---- maps --------------------------------------------------------------------------
 
-    def _assemble(self, rpc: str, chunks: Iterator) -> Iterator[Map]:
-        """Maps from a stream of MapChunk, one pair after the other, checking that every
-        chunk has the same version and that rows arrive in order and complete."""
-        current, version = None, None
-        for chunk in chunks:
-            if version is None:
-                version = chunk.version
-            elif chunk.version != version:
-                raise InconsistentResponseError(
-                    rpc, f"a chunk of version {chunk.version} in a stream of version {version}")
-            if current is None:
-                current = Map(version=chunk.version, source=chunk.source, target=chunk.target,
-                              level=chunk.level, source_vertices=[], target_vertices=[])
-                total = chunk.total_rows
-            elif (chunk.source, chunk.target) != (current.source, current.target):
-                raise InconsistentResponseError(
-                    rpc, f"{current.source}->{current.target} ended without its last chunk")
-            if chunk.first_row != len(current.target_vertices) or chunk.total_rows != total:
-                raise InconsistentResponseError(
-                    rpc, f"{current.source}->{current.target}: chunk at row {chunk.first_row} "
-                    f"of {chunk.total_rows}, expected row {len(current.target_vertices)} "
-                    f"of {total}")
-            current.target_vertices.extend(chunk.target_vertices)
-            if chunk.level == common_pb2.MAP_LEVEL_SAMPLES:
-                if len(chunk.source_vertices) != len(chunk.target_vertices):
-                    raise InconsistentResponseError(
-                        rpc, f"{current.source}->{current.target}: "
-                        f"{len(chunk.source_vertices)} source and "
-                        f"{len(chunk.target_vertices)} target vertices in one chunk")
-                current.source_vertices.extend(chunk.source_vertices)
-            if chunk.last:
-                if len(current.target_vertices) != total:
-                    raise InconsistentResponseError(
-                        rpc, f"{current.source}->{current.target}: "
-                        f"{len(current.target_vertices)} rows of {total}")
-                if current.level != common_pb2.MAP_LEVEL_SAMPLES:
-                    current.source_vertices = list(range(total))
-                yield current
-                current = None
-        if current is not None:
-            raise InconsistentResponseError(
-                rpc, f"{current.source}->{current.target}: the stream ended before the last chunk")
-
     def get_map(self, collection: str, source: str, target: str, level="samples", *,
                 version: int = 0, timeout: Optional[float] = None) -> Map:
         """phi_ij (GetMap), reassembled from its chunks. level: samples or vertices."""
         request = maps_pb2.GetMapRequest(ref=self._ref(collection, version), source=source,
                                          target=target, level=_level(level))
-        maps = list(self._assemble("Maps.GetMap",
+        maps = list(assemble_maps("Maps.GetMap",
                                    self._stream("Maps.GetMap", self._maps.GetMap, request,
                                                 timeout)))
         if len(maps) != 1:
@@ -382,7 +383,7 @@ class Client:
             ref=self._ref(collection, version), level=_level(level),
             pairs=[common_pb2.ShapePair(source=s, target=t) for s, t in (pairs or ())])
         stream = self._stream("Maps.GetMaps", self._maps.GetMaps, request, timeout)
-        return {(m.source, m.target): m for m in self._assemble("Maps.GetMaps", stream)}
+        return {(m.source, m.target): m for m in assemble_maps("Maps.GetMaps", stream)}
 
     def lookup(self, collection: str, source: str, target: str, vertices: Iterable[int], *,
                with_route: bool = False, version: int = 0,
