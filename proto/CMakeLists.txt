@@ -1,6 +1,6 @@
 # cmaps::proto: C++ code generated from proto/cmaps/v1/*.proto (messages and gRPC
 # stubs), in a library of its own so that nothing else sees protoc's output rules.
-# The Python stubs are generated from the same files by tests/python (grpc_tools).
+# The Python stubs are generated from the same files by clients/python (grpc_tools).
 set(CMAPS_PROTO_FILES
   ${CMAKE_CURRENT_SOURCE_DIR}/cmaps/v1/common.proto
   ${CMAKE_CURRENT_SOURCE_DIR}/cmaps/v1/collections.proto

@@ -10,7 +10,7 @@ target_include_directories(cmaps_server PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(cmaps_server PUBLIC
   cmaps::proto cmaps::pipeline cmaps::network cmaps::transfer
   gRPC::grpc++ gRPC::grpc++_reflection absl::flat_hash_map absl::flat_hash_set
-  absl::status absl::statusor absl::strings absl::str_format)
+  absl::status absl::statusor absl::strings absl::str_format OpenMP::OpenMP_CXX)
 cmaps_target_defaults(cmaps_server)
 
 add_executable(cmaps-server main.cc)

@@ -2,6 +2,7 @@
 
 #include <grpcpp/ext/proto_server_reflection_plugin.h>
 #include <grpcpp/health_check_service_interface.h>
+#include <omp.h>
 
 #include <condition_variable>
 #include <cstdio>
@@ -28,7 +29,11 @@ struct CmapsServer::Impl {
       : options(std::move(server_options)),
         store(options.data_dir),
         jobs(store, registry, options),
-        pool(options.worker_threads, 4 * options.limits.max_concurrent_streams),
+        // The pool's threads are the parallelism of queries: core's OpenMP loops inside
+        // one query run on one thread, or every query would start a team of its own
+        // and the cores would be oversubscribed (4x slower dense maps, measured).
+        pool(options.worker_threads, 4 * options.limits.max_concurrent_streams,
+             [] { omp_set_num_threads(1); }),
         dense_maps(options.limits.dense_cache_bytes),
         context{&options, &auth, &store, &registry, &jobs, &pool, &dense_maps},
         collections(context),

@@ -2,8 +2,14 @@
 
 namespace cmaps::server {
 
-WorkerPool::WorkerPool(int threads, int max_queued) : max_queued_(max_queued) {
-  for (int t = 0; t < threads; ++t) threads_.emplace_back([this] { Run(); });
+WorkerPool::WorkerPool(int threads, int max_queued, std::function<void()> on_start)
+    : max_queued_(max_queued) {
+  for (int t = 0; t < threads; ++t) {
+    threads_.emplace_back([this, on_start] {
+      if (on_start) on_start();
+      Run();
+    });
+  }
 }
 
 WorkerPool::~WorkerPool() {

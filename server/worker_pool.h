@@ -16,7 +16,8 @@ namespace cmaps::server {
 
 class WorkerPool {
  public:
-  WorkerPool(int threads, int max_queued);
+  // `on_start` (may be empty) runs first on every thread, e.g. to size OpenMP teams.
+  WorkerPool(int threads, int max_queued, std::function<void()> on_start = {});
   ~WorkerPool();  // runs what is queued, then joins
   WorkerPool(const WorkerPool&) = delete;
   WorkerPool& operator=(const WorkerPool&) = delete;

@@ -51,7 +51,9 @@ class ServerProcess {
   }
   int port() const { return port_; }
   std::string address() const { return "127.0.0.1:" + std::to_string(port_); }
-  void Signal(int number) const { kill(pid_, number); }
+  void Signal(int number) const {
+    if (pid_ > 0) kill(pid_, number);
+  }
   // The exit status (-1 when killed by a signal).
   int Wait() {
     int status = 0;
