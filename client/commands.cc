@@ -64,6 +64,18 @@ const std::vector<Command>& Table() {
         {"sample", true, true}},
        {{"network"}, {"source"}, {"target"}, {"vertex", "sample"}},
        RunLookup},
+      {"transfer",
+       "carry a per-vertex attribute (colours, UVs, values) to another shape",
+       kTransferHelp,
+       {{"network", true},
+        {"source", true},
+        {"target", true},
+        {"attribute", true},
+        {"kind", true},
+        {"out", true},
+        {"picture", true}},
+       {{"network"}, {"source"}, {"target"}, {"attribute"}, {"out"}},
+       RunTransfer},
   };
   return *kTable;
 }
@@ -106,11 +118,15 @@ int RunCommand(const Command& command, const std::vector<std::string>& args) {
 std::string Usage() {
   std::string usage = "usage: cmaps <command> [flags]\n\ncommands:\n";
   for (const Command& command : Table()) {
-    absl::StrAppendFormat(&usage, "  %-8s%s\n", command.name, command.summary);
+    absl::StrAppendFormat(&usage, "  %-9s%s\n", command.name, command.summary);
   }
-  absl::StrAppendFormat(&usage, "  %-8s%s\n", "help",
+  absl::StrAppendFormat(&usage, "  %-9s%s\n", "help",
                         "show this text; `cmaps <command> --help` shows a command's "
                         "flags");
+  absl::StrAppend(&usage,
+                  "\n`cmaps --server HOST:PORT <command> ...` runs build, export, stats, "
+                  "lookup and\ntransfer against a cmaps-server; `cmaps --server "
+                  "HOST:PORT help` lists them.\n");
   return usage;
 }
 

@@ -62,11 +62,13 @@ int RunDemo(const Command& command, const ParsedFlags& flags);
 int RunExport(const Command& command, const ParsedFlags& flags);
 int RunStats(const Command& command, const ParsedFlags& flags);
 int RunLookup(const Command& command, const ParsedFlags& flags);
+int RunTransfer(const Command& command, const ParsedFlags& flags);
 extern const char kBuildHelp[];
 extern const char kDemoHelp[];
 extern const char kExportHelp[];
 extern const char kStatsHelp[];
 extern const char kLookupHelp[];
+extern const char kTransferHelp[];
 
 // The Table 1 style table of `cmaps stats` (also printed by the demo).
 std::string QualityTable(const BuiltCollection& collection, const QualityReport& quality);

@@ -6,8 +6,14 @@
 
 #include "absl/strings/str_format.h"
 #include "commands.h"
+#include "remote/remote_main.h"
 
 int main(int argc, char** argv) {
+  // `cmaps --server ADDR <command> ...`: the remote commands, over cmaps.v1.
+  if (std::vector<std::string> all(argv + 1, argv + argc);
+      cmaps::cli::remote::IsRemoteCommandLine(all)) {
+    return cmaps::cli::remote::RunRemote(all);
+  }
   if (argc < 2) {
     std::fputs(cmaps::cli::Usage().c_str(), stderr);
     return cmaps::cli::kExitUsage;

@@ -1,0 +1,245 @@
+// `cmaps --server A export`: GetMaps, written exactly as `cmaps export` writes the
+// same maps (header, row format, pair order, atomic commit), so the files are equal
+// byte for byte.
+#include <cstdio>
+#include <fstream>
+#include <map>
+#include <set>
+
+#include "absl/strings/str_cat.h"
+#include "absl/strings/str_split.h"
+#include "absl/strings/strip.h"
+#include "cmaps/base/atomic_file.h"
+#include "remote/remote_command.h"
+#include "stderr_progress.h"
+
+namespace cmaps::cli::remote {
+namespace {
+
+constexpr char kHelp[] =
+    R"(usage: cmaps --server HOST:PORT export --collection NAME [--version N]
+                    --level samples|vertices [--pairs FILE] --out CSV
+
+Writes the maps of a collection on the server (Maps.GetMaps) with the header
+source_shape,target_shape,source_vertex,target_vertex, for every ordered pair of shapes
+or for the pairs listed in --pairs (one "source,target" pair of shape names per line):
+the same file `cmaps export` writes from the collection's snapshot. --level vertices
+maps are made dense by the server (computed once per pair, then cached). --initial is
+not available remotely. --out is written to CSV.tmp-<pid>, fsynced and renamed.
+)";
+
+using Pair = std::pair<std::string, std::string>;
+
+// The pairs of --pairs, as `cmaps export` reads them (shape names checked against the
+// collection, with the same messages).
+absl::StatusOr<std::vector<Pair>> ReadPairs(const std::string& path,
+                                            const v1::CollectionInfo& info) {
+  std::ifstream in(path);
+  if (!in) return absl::NotFoundError(absl::StrCat("cannot open ", path));
+  std::set<std::string> names;
+  for (const v1::ShapeInfo& shape : info.shapes()) names.insert(shape.name());
+  std::vector<Pair> pairs;
+  std::string line;
+  for (int number = 1; std::getline(in, line); ++number) {
+    const absl::string_view text = absl::StripAsciiWhitespace(line);
+    if (text.empty() || text == "source_shape,target_shape") continue;
+    const std::vector<absl::string_view> fields = absl::StrSplit(text, ',');
+    if (fields.size() != 2) {
+      return absl::InvalidArgumentError(
+          absl::StrCat(path, ":", number, ": expected source,target"));
+    }
+    Pair pair(absl::StripAsciiWhitespace(fields[0]),
+              absl::StripAsciiWhitespace(fields[1]));
+    for (const std::string* name : {&pair.first, &pair.second}) {
+      if (names.count(*name) == 0) {
+        return absl::InvalidArgumentError(
+            absl::StrCat(path, ":", number, ": unknown shape '",
+                         name == &pair.first ? fields[0] : fields[1], "'"));
+      }
+    }
+    pairs.push_back(std::move(pair));
+  }
+  return pairs;
+}
+
+// Every ordered pair i != j in the collection's order, as the server and `cmaps export`
+// enumerate them.
+std::vector<Pair> AllPairs(const v1::CollectionInfo& info) {
+  std::vector<Pair> pairs;
+  for (const v1::ShapeInfo& a : info.shapes()) {
+    for (const v1::ShapeInfo& b : info.shapes()) {
+      if (a.name() != b.name()) pairs.emplace_back(a.name(), b.name());
+    }
+  }
+  return pairs;
+}
+
+// Writes the rows of the streamed pairs in the order listed. The server answers a
+// pair listed twice once (GetMaps), `cmaps export` writes it twice: the rows of such
+// pairs are kept and written again where the list repeats them.
+class CsvSink {
+ public:
+  CsvSink(std::FILE* out, const std::vector<Pair>& listed) : out_(out), listed_(listed) {
+    std::map<Pair, int> count;
+    for (const Pair& pair : listed_) ++count[pair];
+    for (const auto& [pair, n] : count) {
+      if (n > 1) kept_[pair];
+    }
+    SkipRepeats();
+  }
+
+  absl::Status Take(const v1::MapChunk& chunk) {
+    if (next_ >= listed_.size() || chunk.source() != listed_[next_].first ||
+        chunk.target() != listed_[next_].second) {
+      return absl::DataLossError(absl::StrCat("the server sent the map ", chunk.source(),
+                                              " -> ", chunk.target(), " out of order"));
+    }
+    if (chunk.first_row() != rows_of_pair_) {
+      return absl::DataLossError(absl::StrCat("the server skipped rows of ",
+                                              chunk.source(), " -> ", chunk.target()));
+    }
+    const bool dense = chunk.level() == v1::MAP_LEVEL_VERTICES;
+    const auto kept = kept_.find(listed_[next_]);
+    std::string rows;
+    for (int k = 0; k < chunk.target_vertices_size(); ++k) {
+      const int64_t source =
+          dense ? int64_t{chunk.first_row()} + k : int64_t{chunk.source_vertices(k)};
+      absl::StrAppend(&rows, chunk.source(), ",", chunk.target(), ",", source, ",",
+                      chunk.target_vertices(k), "\n");
+    }
+    std::fwrite(rows.data(), 1, rows.size(), out_);
+    if (kept != kept_.end()) kept->second += rows;
+    rows_ += chunk.target_vertices_size();
+    rows_of_pair_ += chunk.target_vertices_size();
+    if (chunk.last()) {
+      seen_.insert(listed_[next_]);
+      ++next_;
+      rows_of_pair_ = 0;
+      SkipRepeats();
+    }
+    return absl::OkStatus();
+  }
+
+  // OK when every listed pair was written.
+  absl::Status Done() const {
+    if (next_ == listed_.size()) return absl::OkStatus();
+    return absl::DataLossError(absl::StrCat("the server's stream ended before the map ",
+                                            listed_[next_].first, " -> ",
+                                            listed_[next_].second));
+  }
+
+  int64_t rows() const { return rows_; }
+  size_t pairs_done() const { return next_; }
+
+ private:
+  // Writes the kept rows of listed pairs already streamed, until the next new one.
+  void SkipRepeats() {
+    while (next_ < listed_.size() && seen_.count(listed_[next_]) > 0) {
+      const std::string& rows = kept_[listed_[next_]];
+      std::fwrite(rows.data(), 1, rows.size(), out_);
+      rows_ += std::count(rows.begin(), rows.end(), '\n');
+      ++next_;
+    }
+  }
+
+  std::FILE* const out_;
+  const std::vector<Pair>& listed_;
+  std::map<Pair, std::string> kept_;
+  std::set<Pair> seen_;
+  size_t next_ = 0;
+  int64_t rows_ = 0;
+  uint32_t rows_of_pair_ = 0;
+};
+
+absl::Status Export(RemoteClient& client, const ParsedFlags& flags) {
+  const std::string level = flags.Get("level").value_or("samples");
+  if (level != "samples" && level != "vertices") {
+    return absl::InvalidArgumentError("--level must be samples or vertices");
+  }
+  absl::StatusOr<v1::CollectionRef> ref = CollectionRefFromFlags(flags);
+  if (!ref.ok()) return ref.status();
+  absl::StatusOr<v1::CollectionInfo> info = client.GetCollection(*ref);
+  if (!info.ok()) return info.status();
+  std::vector<Pair> pairs;
+  if (const std::optional<std::string> path = flags.Get("pairs")) {
+    absl::StatusOr<std::vector<Pair>> read = ReadPairs(*path, *info);
+    if (!read.ok()) return read.status();
+    pairs = *std::move(read);
+  } else {
+    pairs = AllPairs(*info);
+  }
+  v1::GetMapsRequest request;
+  *request.mutable_ref() = *ref;
+  request.mutable_ref()->set_version(info->version());  // the shapes just read
+  request.set_level(level == "vertices" ? v1::MAP_LEVEL_VERTICES : v1::MAP_LEVEL_SAMPLES);
+  std::set<Pair> requested;
+  for (const Pair& pair : pairs) {
+    if (!requested.insert(pair).second) continue;
+    v1::ShapePair* asked = request.add_pairs();
+    asked->set_source(pair.first);
+    asked->set_target(pair.second);
+  }
+
+  const std::string out_path = *flags.Get("out");
+  const std::string temp = TemporaryPathFor(out_path).string();
+  std::FILE* out = std::fopen(temp.c_str(), "w");
+  if (out == nullptr)
+    return absl::UnavailableError(absl::StrCat("cannot write ", out_path));
+  std::fputs("source_shape,target_shape,source_vertex,target_vertex\n", out);
+  CsvSink sink(out, pairs);
+  absl::Status status = absl::OkStatus();
+  if (!pairs.empty()) {
+    StderrProgress progress(/*quiet=*/level != "vertices");
+    progress.BeginStage("dense maps", static_cast<int>(pairs.size()));
+    status = client.GetMaps(request, [&](const v1::MapChunk& chunk) {
+      absl::Status taken = sink.Take(chunk);
+      progress.Advance(static_cast<int>(sink.pairs_done()));
+      return taken;
+    });
+  }
+  if (status.ok()) status = sink.Done();
+  const bool written = std::ferror(out) == 0;
+  if (std::fclose(out) != 0 || !written) {
+    if (status.ok())
+      status = absl::DataLossError(absl::StrCat("failed writing ", out_path));
+  }
+  if (!status.ok()) {
+    std::remove(temp.c_str());
+    return status;
+  }
+  if (absl::Status committed = CommitTemporaryFile(temp, out_path); !committed.ok())
+    return committed;
+  std::printf("wrote %lld rows for %zu pairs to %s\n",
+              static_cast<long long>(sink.rows()), pairs.size(), out_path.c_str());
+  return absl::OkStatus();
+}
+
+int Run(const RemoteCommand& command, RemoteClient& client, const ParsedFlags& flags) {
+  if (flags.Has("initial")) {
+    return RemoteUsageError(command,
+                            "--initial is not available remotely (the server serves the "
+                            "consistent maps only)");
+  }
+  const absl::Status status = Export(client, flags);
+  return status.ok() ? 0 : RemoteFailure(command, status);
+}
+
+}  // namespace
+
+const RemoteCommand& RemoteExportCommand() {
+  static const RemoteCommand kCommand = {
+      "export",
+      "write maps of a collection as CSV (the bytes `cmaps export` writes)",
+      kHelp,
+      {{"collection", true},
+       {"version", true},
+       {"level", true},
+       {"pairs", true},
+       {"out", true},
+       {"initial", false}},
+      {"collection", "out"},
+      &Run};
+  return kCommand;
+}
+
+}  // namespace cmaps::cli::remote

@@ -1,0 +1,327 @@
+// End-to-end tests of `cmaps --server ADDR ...` against a real cmaps-server started
+// by the test on loopback: the remote commands give the files and output of the
+// in-process commands run on the snapshot the server wrote (byte for byte), and the
+// exit status and messages of failures and usage errors.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <sstream>
+#include <string>
+
+#include "client/server_process.h"
+#include "client/tiny_collection.h"
+
+namespace cmaps {
+namespace {
+
+namespace fs = std::filesystem;
+using ::testing::HasSubstr;
+using testing_client::ServerProcess;
+
+struct CommandResult {
+  int exit_status;
+  std::string output;  // stdout, then stderr
+};
+
+// Runs the cmaps binary, bounded by coreutils' timeout.
+CommandResult RunCmaps(const std::string& args) {
+  const std::string command =
+      "timeout 300 " + std::string(CMAPS_BINARY) + " " + args + " 2>&1";
+  FILE* pipe = popen(command.c_str(), "r");
+  std::string output;
+  char buffer[4096];
+  while (pipe != nullptr && fgets(buffer, sizeof buffer, pipe) != nullptr)
+    output += buffer;
+  const int status = pipe == nullptr ? -1 : pclose(pipe);
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, output};
+}
+
+std::string ReadFile(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+// One tiny collection, one server and one remote build per test process (ctest runs
+// every test in a process of its own).
+class RemoteCliTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    root_ = new fs::path(fs::path(testing::TempDir()) /
+                         ("remote_cli_test_" + std::to_string(::getpid())));
+    fs::remove_all(*root_);
+    fs::create_directories(*root_ / "data");
+    collection_ = new testing_client::TinyCollection(
+        testing_client::MakeTinyCollection(*root_ / "shapes", *root_ / "initial.csv"));
+    server_ = new ServerProcess(CMAPS_SERVER_BINARY, *root_ / "data");
+    ASSERT_TRUE(server_->ok()) << server_->startup_output();
+    build_ = new CommandResult(RunCmaps(Remote(
+        "build --quiet --samples 48 --collection tiny --shapes " + shapes().string() +
+        " --initial-maps " + (*root_ / "initial.csv").string() + " --summary " +
+        (*root_ / "summary.json").string())));
+  }
+  static void TearDownTestSuite() {
+    delete server_;  // stops it
+    delete build_;
+    delete collection_;
+    fs::remove_all(*root_);
+    delete root_;
+  }
+
+  static std::string Remote(const std::string& args) {
+    return "--server " + server_->address() + " " + args;
+  }
+  static fs::path shapes() { return *root_ / "shapes"; }
+  static fs::path path(const std::string& name) { return *root_ / name; }
+  // The snapshot of the version the server built: what the local commands read.
+  static fs::path snapshot() {
+    for (const auto& entry : fs::directory_iterator(*root_ / "data/collections/tiny"))
+      if (entry.path().extension() == ".cmaps") return entry.path();
+    return {};
+  }
+  static void ExpectBuilt() { ASSERT_EQ(build_->exit_status, 0) << build_->output; }
+
+  static fs::path* root_;
+  static testing_client::TinyCollection* collection_;
+  static ServerProcess* server_;
+  static CommandResult* build_;
+};
+fs::path* RemoteCliTest::root_ = nullptr;
+testing_client::TinyCollection* RemoteCliTest::collection_ = nullptr;
+ServerProcess* RemoteCliTest::server_ = nullptr;
+CommandResult* RemoteCliTest::build_ = nullptr;
+
+TEST_F(RemoteCliTest, BuildUploadsWatchesAndWritesTheSummary) {
+  ExpectBuilt();
+  EXPECT_THAT(build_->output, HasSubstr("built tiny version 1: 6 shapes"));
+  const std::string summary = ReadFile(path("summary.json"));
+  for (const char* key : {"\"load\"", "\"joint_maps\"", "\"base_shapes\"", "\"quality\""})
+    EXPECT_THAT(summary, HasSubstr(key));
+  EXPECT_FALSE(snapshot().empty());
+  // Progress on stderr unless --quiet, as `cmaps build` shows it.
+  const CommandResult again = RunCmaps(
+      Remote("build --samples 48 --collection tiny --shapes " + shapes().string() +
+             " --initial-maps " + path("initial.csv").string()));
+  EXPECT_EQ(again.exit_status, 0) << again.output;
+  EXPECT_THAT(again.output, HasSubstr("[preprocess]"));
+  EXPECT_THAT(again.output, HasSubstr("built tiny version 2"));
+}
+
+TEST_F(RemoteCliTest, ExportEqualsLocalExportByteForByte) {
+  ExpectBuilt();
+  const std::string network = " --network " + snapshot().string();
+  ASSERT_EQ(
+      RunCmaps("export --level samples --out " + path("local.csv").string() + network)
+          .exit_status,
+      0);
+  const CommandResult remote = RunCmaps(Remote(
+      "export --collection tiny --level samples --out " + path("remote.csv").string()));
+  ASSERT_EQ(remote.exit_status, 0) << remote.output;
+  EXPECT_THAT(remote.output, HasSubstr("for 30 pairs"));
+  const std::string local = ReadFile(path("local.csv"));
+  EXPECT_GT(local.size(), 1000u);
+  EXPECT_TRUE(local == ReadFile(path("remote.csv"))) << "sample maps differ";
+
+  // Dense maps of listed pairs, a repeated pair and a shape to itself included.
+  std::ofstream(path("pairs.txt"))
+      << "figure_00,figure_01\nfigure_02,figure_00\nfigure_00,figure_01\n"
+         "figure_03,figure_03\n";
+  const std::string pairs = " --level vertices --pairs " + path("pairs.txt").string();
+  const CommandResult dense_local =
+      RunCmaps("export" + network + pairs + " --out " + path("local_dense.csv").string());
+  ASSERT_EQ(dense_local.exit_status, 0) << dense_local.output;
+  const CommandResult dense_remote =
+      RunCmaps(Remote("export --collection tiny" + pairs + " --out " +
+                      path("remote_dense.csv").string()));
+  ASSERT_EQ(dense_remote.exit_status, 0) << dense_remote.output;
+  const std::string dense = ReadFile(path("local_dense.csv"));
+  EXPECT_GT(dense.size(), 10000u);
+  EXPECT_TRUE(dense == ReadFile(path("remote_dense.csv"))) << "dense maps differ";
+  for (const auto& entry : fs::directory_iterator(*root_))
+    EXPECT_EQ(entry.path().string().find(".tmp-"), std::string::npos) << entry.path();
+}
+
+TEST_F(RemoteCliTest, LookupAndStatsPrintWhatTheLocalCommandsPrint) {
+  ExpectBuilt();
+  const std::string points = " --source figure_01 --target figure_04 --vertex 0 7 123";
+  const CommandResult local =
+      RunCmaps("lookup --network " + snapshot().string() + points);
+  ASSERT_EQ(local.exit_status, 0) << local.output;
+  const CommandResult remote = RunCmaps(Remote("lookup --collection tiny" + points));
+  ASSERT_EQ(remote.exit_status, 0) << remote.output;
+  EXPECT_EQ(remote.output, local.output);
+  EXPECT_THAT(remote.output, HasSubstr("figure_01>"));
+
+  const CommandResult stats_local = RunCmaps("stats --network " + snapshot().string());
+  ASSERT_EQ(stats_local.exit_status, 0) << stats_local.output;
+  const CommandResult stats_remote = RunCmaps(Remote("stats --collection tiny"));
+  ASSERT_EQ(stats_remote.exit_status, 0) << stats_remote.output;
+  EXPECT_EQ(stats_remote.output, stats_local.output);
+  EXPECT_THAT(stats_remote.output, HasSubstr("(base)"));
+  const CommandResult json = RunCmaps(Remote("stats --json --collection tiny"));
+  EXPECT_EQ(json.exit_status, 0) << json.output;
+  EXPECT_THAT(json.output, HasSubstr("\"per_shape\""));
+}
+
+TEST_F(RemoteCliTest, TransferEqualsLocalTransfer) {
+  ExpectBuilt();
+  const std::string colors = path("colors.ply").string();
+  testing_client::WriteColoredPly(collection_->meshes[0], colors);
+  const std::string common =
+      " --source figure_00 --target figure_01 --attribute " + colors;
+  const CommandResult local =
+      RunCmaps("transfer --network " + snapshot().string() + common + " --out " +
+               path("local.ply").string() + " --picture " + path("local.svg").string());
+  ASSERT_EQ(local.exit_status, 0) << local.output;
+  const CommandResult remote = RunCmaps(
+      Remote("transfer --collection tiny" + common + " --target-mesh " +
+             (shapes() / "figure_01.off").string() + " --out " +
+             path("remote.ply").string() + " --picture " + path("remote.png").string()));
+  ASSERT_EQ(remote.exit_status, 0) << remote.output;
+  const std::string ply = ReadFile(path("local.ply"));
+  EXPECT_THAT(ply, HasSubstr("property uchar red"));
+  EXPECT_TRUE(ply == ReadFile(path("remote.ply"))) << "transferred meshes differ";
+  EXPECT_THAT(ReadFile(path("local.svg")), HasSubstr("<polygon"));
+  EXPECT_EQ(ReadFile(path("remote.png")).substr(1, 3), "PNG");
+
+  // Labels through a CSV: the target's values are the source's, gathered through the
+  // dense map phi_ji that `cmaps export --level vertices` writes.
+  const int n = collection_->meshes[0].num_vertices();
+  {
+    std::ofstream csv(path("labels.csv"));
+    csv << "vertex,label\n";
+    for (int v = 0; v < n; ++v) csv << v << "," << (v * 7) % 5 << "\n";
+  }
+  const std::string labels =
+      " --source figure_00 --target figure_01 --attribute " + path("labels.csv").string();
+  ASSERT_EQ(RunCmaps(Remote("transfer --collection tiny" + labels + " --out " +
+                            path("remote_labels.csv").string()))
+                .exit_status,
+            0);
+  ASSERT_EQ(RunCmaps("transfer --network " + snapshot().string() + labels + " --out " +
+                     path("local_labels.csv").string())
+                .exit_status,
+            0);
+  const std::string carried = ReadFile(path("remote_labels.csv"));
+  EXPECT_EQ(carried, ReadFile(path("local_labels.csv")));
+  std::ofstream(path("back.txt")) << "figure_01,figure_00\n";
+  ASSERT_EQ(
+      RunCmaps("export --network " + snapshot().string() + " --level vertices --pairs " +
+               path("back.txt").string() + " --out " + path("back.csv").string())
+          .exit_status,
+      0);
+  std::istringstream map(ReadFile(path("back.csv"))), values(carried);
+  std::string row, value;
+  std::getline(map, row);
+  std::getline(values, value);
+  EXPECT_EQ(value, "vertex,label");
+  int rows = 0;
+  while (std::getline(map, row) && std::getline(values, value)) {
+    const int target_vertex = std::stoi(row.substr(row.find(',', row.find(',') + 1) + 1));
+    const int source_vertex = std::stoi(row.substr(row.rfind(',') + 1));
+    EXPECT_EQ(value, std::to_string(target_vertex) + "," +
+                         std::to_string((source_vertex * 7) % 5));
+    ++rows;
+  }
+  EXPECT_EQ(rows, collection_->meshes[1].num_vertices());
+}
+
+TEST_F(RemoteCliTest, FailuresExitWithOneNamingTheCode) {
+  ExpectBuilt();
+  const CommandResult missing = RunCmaps(
+      Remote("export --collection nope --level samples --out " + path("x.csv").string()));
+  EXPECT_EQ(missing.exit_status, 1) << missing.output;
+  EXPECT_THAT(missing.output, HasSubstr("NOT_FOUND"));
+  EXPECT_THAT(missing.output, HasSubstr("nope"));
+  EXPECT_FALSE(fs::exists(path("x.csv")));
+
+  const CommandResult shape = RunCmaps(
+      Remote("lookup --collection tiny --source figure_00 --target zz --vertex 1"));
+  EXPECT_EQ(shape.exit_status, 1);
+  EXPECT_THAT(shape.output, HasSubstr("unknown shape 'zz'"));
+  const CommandResult vertex = RunCmaps(
+      Remote("lookup --collection tiny --source figure_00 --target figure_01 --vertex "
+             "999999"));
+  EXPECT_EQ(vertex.exit_status, 1);
+  EXPECT_THAT(vertex.output, HasSubstr("not a vertex"));
+  const CommandResult stats = RunCmaps(Remote("stats --collection Bad!Name"));
+  EXPECT_EQ(stats.exit_status, 1);
+  EXPECT_THAT(stats.output, HasSubstr("INVALID_ARGUMENT"));
+
+  // A malformed upload fails the job, naming the file, as `cmaps build` fails.
+  fs::create_directories(path("broken"));
+  fs::copy_file(shapes() / "figure_00.off", path("broken") / "figure_00.off");
+  fs::copy_file(shapes() / "figure_01.off", path("broken") / "figure_01.off");
+  std::ofstream(path("broken") / "broken.off") << "OFF\n5000 10 0\n0 0 0\n";
+  const CommandResult broken =
+      RunCmaps(Remote("build --quiet --samples 32 --collection other --shapes " +
+                      path("broken").string()));
+  EXPECT_EQ(broken.exit_status, 1) << broken.output;
+  EXPECT_THAT(broken.output, HasSubstr("broken.off"));
+
+  // No server there: UNAVAILABLE.
+  const CommandResult down = RunCmaps("--server 127.0.0.1:1 stats --collection tiny");
+  EXPECT_EQ(down.exit_status, 1);
+  EXPECT_THAT(down.output, HasSubstr("UNAVAILABLE"));
+}
+
+TEST_F(RemoteCliTest, UsageErrorsExitWithTwo) {
+  const std::string s = "--server " + server_->address() + " ";
+  EXPECT_EQ(RunCmaps("--server").exit_status, 2);
+  EXPECT_EQ(RunCmaps(s).exit_status, 2);
+  EXPECT_EQ(RunCmaps(s + "frobnicate").exit_status, 2);
+  EXPECT_EQ(RunCmaps(s + "export --level samples --out x.csv").exit_status, 2);
+  EXPECT_EQ(RunCmaps(s + "stats --collection tiny --bogus").exit_status, 2);
+  EXPECT_EQ(RunCmaps(s + "stats --collection tiny --version zero").exit_status, 2);
+  EXPECT_EQ(RunCmaps(s + "lookup --collection tiny --source a --target b --sample 1")
+                .exit_status,
+            2);
+  EXPECT_EQ(RunCmaps(s + "export --collection tiny --initial --out x.csv").exit_status,
+            2);
+  EXPECT_EQ(RunCmaps(s + "build --collection tiny --shapes x --samples 1").exit_status,
+            2);
+  EXPECT_EQ(RunCmaps(s + "transfer --collection tiny --source a --target b "
+                         "--attribute a.csv --out t.ply")
+                .exit_status,
+            2);  // a mesh output needs --target-mesh
+  EXPECT_EQ(RunCmaps(s + "help").exit_status, 0);
+  EXPECT_EQ(RunCmaps(s + "export --help").exit_status, 0);
+}
+
+TEST(RemoteCliTokenTest, ATokenIsSentFromTheTokenFile) {
+  const fs::path root =
+      fs::path(testing::TempDir()) / ("remote_cli_token_" + std::to_string(::getpid()));
+  fs::remove_all(root);
+  fs::create_directories(root / "data");
+  std::ofstream(root / "write_token") << "wr1te\n";
+  std::ofstream(root / "token") << "s3cret\n";
+  std::ofstream(root / "wrong") << "guess\n";
+  // Reads need a token only once a read token is configured (server/auth.h).
+  ServerProcess server(CMAPS_SERVER_BINARY, root / "data",
+                       {"--token-file", (root / "write_token").string(),
+                        "--read-token-file", (root / "token").string()});
+  ASSERT_TRUE(server.ok()) << server.startup_output();
+  const std::string stats = " stats --collection none";
+  const CommandResult none = RunCmaps("--server " + server.address() + stats);
+  EXPECT_EQ(none.exit_status, 1);
+  EXPECT_THAT(none.output, HasSubstr("UNAUTHENTICATED"));
+  const CommandResult wrong = RunCmaps("--server " + server.address() + " --token-file " +
+                                       (root / "wrong").string() + stats);
+  EXPECT_EQ(wrong.exit_status, 1);
+  EXPECT_THAT(wrong.output, HasSubstr("PERMISSION_DENIED"));
+  const CommandResult right = RunCmaps("--server " + server.address() + " --token-file " +
+                                       (root / "token").string() + stats);
+  EXPECT_EQ(right.exit_status, 1);
+  EXPECT_THAT(right.output, HasSubstr("NOT_FOUND"));
+  EXPECT_EQ(server.Stop(), 0);
+  fs::remove_all(root);
+}
+
+}  // namespace
+}  // namespace cmaps
