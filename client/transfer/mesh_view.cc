@@ -13,18 +13,21 @@ namespace {
 Eigen::Matrix3d ViewAxes(const Eigen::MatrixX3d& centred) {
   const Eigen::Matrix3d covariance = centred.transpose() * centred;
   const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> solver(covariance);
-  // Eigenvalues ascending: column 2 is the longest axis (up), column 1 the width.
+  // Eigenvalues ascending: column 2 is the longest axis (up), column 0 the thinnest
+  // (towards the viewer); the width follows, so that the view is a rotation.
   Eigen::Vector3d up = solver.eigenvectors().col(2);
-  Eigen::Vector3d right = solver.eigenvectors().col(1);
+  Eigen::Vector3d front = solver.eigenvectors().col(0);
   const auto skew = [&](const Eigen::Vector3d& axis) {
     return (centred * axis).array().cube().sum();
   };
-  if (skew(up) < 0) up = -up;
-  if (skew(right) < 0) right = -right;
+  // Humanoids have more surface at the feet end (two legs) than at the head end, and
+  // their belly in front: the head comes out on top, the belly towards the viewer.
+  if (skew(up) > 0) up = -up;
+  if (skew(front) < 0) front = -front;
   Eigen::Matrix3d axes;
-  axes.row(0) = right;
+  axes.row(0) = up.cross(front);
   axes.row(1) = up;
-  axes.row(2) = right.cross(up);
+  axes.row(2) = front;
   return axes;
 }
 

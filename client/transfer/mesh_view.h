@@ -3,7 +3,7 @@
 // painter's algorithm), fitted into a box of the picture. Principal axes rather than
 // the file's axes because collections come in any orientation (the default collection
 // rotates every shape at random); axis signs follow the third moments, so similar
-// shapes face the same way.
+// shapes face the same way (upright figures: head up, belly to the viewer).
 #ifndef CMAPS_CLIENT_TRANSFER_MESH_VIEW_H_
 #define CMAPS_CLIENT_TRANSFER_MESH_VIEW_H_
 
