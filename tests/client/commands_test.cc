@@ -24,7 +24,7 @@ TEST(CommandsTest, NamesAreUniqueAndFound) {
     EXPECT_EQ(FindCommand(command.name), &command);
     EXPECT_NE(command.run, nullptr) << command.name;
   }
-  EXPECT_EQ(names.size(), 5);
+  EXPECT_EQ(names.size(), 6);
   EXPECT_EQ(FindCommand("frobnicate"), nullptr);
   EXPECT_EQ(FindCommand("help"), nullptr);  // main.cc answers it, from Usage()
 }
