@@ -24,7 +24,7 @@ const char kTransferHelp[] =
                       --attribute FILE [--kind KIND] --out FILE [--picture FILE]
 
 Carries a per-vertex attribute of the source shape to the target shape through the
-dense vertex map phi_ji (target -> source, as `cmaps export --level vertices` computes
+dense vertex map phi_ji (target -> source, as `cmaps export --level vertices` makes
 it): target vertex v takes the value of source vertex phi_ji(v). Every kind is carried
 by the mapped vertex, so every output value is one the source really has (labels and
 UVs must be; colours are not blurred).
@@ -48,16 +48,18 @@ Exit status: 0 success, 1 bad input or failed work, 2 usage error.
 
 namespace {
 
-// phi_ji on every vertex of the target.
+// phi_ji on every vertex of the target, as `cmaps export --level vertices` makes it:
+// from the snapshot's dense-map data, computed for the two shapes when the snapshot
+// was written without it.
 absl::StatusOr<std::vector<int>> TargetToSource(const BuiltCollection& collection, int i,
                                                 int j) {
-  if (i == j) return DenseNetworkMap(collection, CollectionSpectra{}, j, i);
+  if (i == j || collection.dense_data) return DenseNetworkMap(collection, j, i);
   StderrProgress progress;
   const std::vector<int> shapes = {i, j};
   CMAPS_ASSIGN_OR_RETURN(
-      const CollectionSpectra spectra,
-      ComputeCollectionSpectra(collection, shapes, DenseMapsOptions{}, progress));
-  return DenseNetworkMap(collection, spectra, j, i);
+      const CollectionDenseData data,
+      ComputeCollectionDenseData(collection, shapes, DenseMapsOptions{}, progress));
+  return DenseNetworkMap(collection, data, j, i);
 }
 
 absl::Status Transfer(const std::string& network, const TransferFlags& flags) {
