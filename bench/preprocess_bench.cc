@@ -14,7 +14,7 @@
 #include "cmaps/shape/farthest_point_sampling.h"
 #include "cmaps/shape/geodesic_distance.h"
 #include "cmaps/shape/shape.h"
-#include "shape/test_meshes.h"
+#include "testing/meshes.h"
 
 namespace cmaps {
 namespace {
@@ -83,7 +83,7 @@ void Register(const std::string& name, const TriangleMesh* mesh) {
 
 int main(int argc, char** argv) {
   benchmark::Initialize(&argc, argv);
-  static const cmaps::TriangleMesh sphere = cmaps::testing::DeformedSphere(22);
+  static const cmaps::TriangleMesh sphere = cmaps::test::DeformedSphere(22);
   cmaps::Register("deformed_sphere_4842", &sphere);
   static cmaps::TriangleMesh faust;
   const std::filesystem::path path =

@@ -1,4 +1,6 @@
-# Unit tests mirror core/ paths: tests/<area>/<file>_test.cc.
+# Unit tests mirror core/ paths: tests/<area>/<file>_test.cc; shared helpers in
+# tests/testing (cmaps::testing).
+add_subdirectory(testing)
 add_subdirectory(base)
 add_subdirectory(mesh)
 add_subdirectory(shape)

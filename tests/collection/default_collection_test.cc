@@ -5,6 +5,9 @@
 // generator (Dijkstra over mesh edges, Euclidean distances).
 #include "cmaps/collection/default_collection.h"
 
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
@@ -15,8 +18,6 @@
 #include <set>
 
 #include "cmaps/eval/ground_truth.h"
-#include "gmock/gmock.h"
-#include "gtest/gtest.h"
 
 namespace cmaps {
 namespace {

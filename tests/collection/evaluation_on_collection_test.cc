@@ -2,6 +2,8 @@
 // map scores zero, the mirror map scores zero only once flips are forgiven, and its
 // plain errors are the distances between points and their mirror images. Distances
 // are shortest edge paths (an independent stand-in for geodesics).
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <memory>
 #include <queue>
@@ -10,7 +12,6 @@
 #include "cmaps/collection/default_collection.h"
 #include "cmaps/eval/error_summary.h"
 #include "cmaps/eval/map_evaluation.h"
-#include "gtest/gtest.h"
 
 namespace cmaps {
 namespace {

@@ -2,12 +2,13 @@
 // no folded triangles, disjoint limb disks.
 #include "collection/internal/figure.h"
 
+#include <gtest/gtest.h>
+
 #include <Eigen/Geometry>
 #include <cmath>
 
 #include "collection/internal/icosphere.h"
 #include "collection/internal/random.h"
-#include "gtest/gtest.h"
 
 namespace cmaps::collection_internal {
 namespace {

@@ -1,11 +1,11 @@
 // Tests of the geodesic icosphere: counts, closed oriented sphere, mirror symmetry.
 #include "collection/internal/icosphere.h"
 
+#include <gtest/gtest.h>
+
 #include <Eigen/Geometry>
 #include <map>
 #include <set>
-
-#include "gtest/gtest.h"
 
 namespace cmaps::collection_internal {
 namespace {

@@ -2,10 +2,10 @@
 // sections, and mirror-symmetric poses.
 #include "collection/internal/pose.h"
 
+#include <gtest/gtest.h>
+
 #include <Eigen/Geometry>
 #include <cmath>
-
-#include "gtest/gtest.h"
 
 namespace cmaps::collection_internal {
 namespace {

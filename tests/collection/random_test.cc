@@ -1,11 +1,11 @@
 // Tests of the portable random source.
 #include "collection/internal/random.h"
 
+#include <gtest/gtest.h>
+
 #include <Eigen/Geometry>
 #include <cmath>
 #include <set>
-
-#include "gtest/gtest.h"
 
 namespace cmaps::collection_internal {
 namespace {

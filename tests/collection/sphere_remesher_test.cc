@@ -1,12 +1,13 @@
 // Tests of the isotropic remesher on surfaces with known geometry.
 #include "collection/internal/sphere_remesher.h"
 
+#include <gtest/gtest.h>
+
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <map>
 
 #include "collection/internal/icosphere.h"
-#include "gtest/gtest.h"
 
 namespace cmaps::collection_internal {
 namespace {

@@ -1,14 +1,14 @@
 // Tests that the curve plot is a well-formed SVG with the series, axes and legend.
 #include "cmaps/eval/curve_plot.h"
 
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
 #include <filesystem>
 #include <fstream>
 #include <map>
 #include <string>
 #include <vector>
-
-#include "gmock/gmock.h"
-#include "gtest/gtest.h"
 
 namespace cmaps {
 namespace {

@@ -1,12 +1,12 @@
 // Tests of error summaries against hand-computed figures and a brute-force curve.
 #include "cmaps/eval/error_summary.h"
 
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <limits>
 #include <random>
-
-#include "gmock/gmock.h"
-#include "gtest/gtest.h"
 
 namespace cmaps {
 namespace {

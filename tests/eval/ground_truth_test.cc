@@ -1,12 +1,12 @@
 // Tests of the .vts reader / writer and the template ground truth of benchmark folders.
 #include "cmaps/eval/ground_truth.h"
 
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
 #include <filesystem>
 #include <fstream>
 #include <string>
-
-#include "gmock/gmock.h"
-#include "gtest/gtest.h"
 
 namespace cmaps {
 namespace {

@@ -2,13 +2,14 @@
 // and every error can be computed by hand.
 #include "cmaps/eval/map_evaluation.h"
 
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <limits>
 #include <set>
 
 #include "cmaps/mesh/triangle_mesh.h"
-#include "gmock/gmock.h"
-#include "gtest/gtest.h"
 
 namespace cmaps {
 namespace {

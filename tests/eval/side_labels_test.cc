@@ -1,12 +1,12 @@
 // Tests of the side-label reader and the left-right flip rate.
 #include "cmaps/eval/side_labels.h"
 
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
 #include <filesystem>
 #include <fstream>
 #include <numeric>
-
-#include "gmock/gmock.h"
-#include "gtest/gtest.h"
 
 namespace cmaps {
 namespace {

@@ -8,14 +8,14 @@
 #include <algorithm>
 #include <numeric>
 
-#include "initial/test_shapes.h"
+#include "testing/initial_shapes.h"
 
 namespace cmaps {
 namespace {
 
-using initial_testing::MakeShape;
-using initial_testing::MovedCopy;
-using initial_testing::SymmetricBlob;
+using test::MakeShape;
+using test::MovedCopy;
+using test::SymmetricBlob;
 
 TEST(DenseMapTest, SampleMapOfMovedCopyBecomesThePermutation) {
   const TriangleMesh blob = SymmetricBlob(4);

@@ -7,13 +7,13 @@
 
 #include <limits>
 
-#include "initial/test_shapes.h"
+#include "testing/initial_shapes.h"
 
 namespace cmaps {
 namespace {
 
-using initial_testing::MakeShape;
-using initial_testing::SymmetricBlob;
+using test::MakeShape;
+using test::SymmetricBlob;
 
 SpectrumOptions SmallSpectrum() {
   SpectrumOptions options;

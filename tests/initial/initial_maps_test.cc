@@ -11,14 +11,14 @@
 #include <set>
 #include <string>
 
-#include "initial/test_shapes.h"
+#include "testing/initial_shapes.h"
 
 namespace cmaps {
 namespace {
 
-using initial_testing::MakeShape;
-using initial_testing::MovedCopy;
-using initial_testing::SymmetricBlob;
+using test::MakeShape;
+using test::MovedCopy;
+using test::SymmetricBlob;
 
 bool ConnectedByBfs(int n, const std::vector<std::pair<int, int>>& pairs) {
   std::vector<std::vector<int>> adjacent(n);

@@ -10,7 +10,7 @@
 #include <numbers>
 
 #include "cmaps/initial/spectral_basis.h"
-#include "test_meshes.h"
+#include "testing/meshes.h"
 
 namespace cmaps {
 namespace {
@@ -50,7 +50,7 @@ TEST(LaplacianTest, DefaultsValidate) {
 }
 
 TEST(LaplacianTest, SymmetricPsdAndAnnihilatesConstants) {
-  auto lap = BuildCotanLaplacian(testing_meshes::Sphere(2));
+  auto lap = BuildCotanLaplacian(test::OctahedronSphere(2));
   ASSERT_TRUE(lap.ok()) << lap.status();
   const Eigen::MatrixXd w = Eigen::MatrixXd(lap->stiffness);
   EXPECT_LT((w - w.transpose()).cwiseAbs().maxCoeff(), 1e-12);
@@ -98,7 +98,7 @@ TEST(LaplacianTest, SquareNeumannEigenvalues) {
 }
 
 TEST(LaplacianTest, UnitSphereEigenvaluesWithMultiplicities) {
-  auto lap = BuildCotanLaplacian(testing_meshes::Sphere(5));  // 4098 vertices
+  auto lap = BuildCotanLaplacian(test::OctahedronSphere(5));  // 4098 vertices
   ASSERT_TRUE(lap.ok());
   EigenOptions options;
   options.num_eigenpairs = 25;  // l = 0..4: 1 + 3 + 5 + 7 + 9
@@ -125,7 +125,7 @@ TEST(LaplacianTest, UnitSphereEigenvaluesWithMultiplicities) {
 }
 
 TEST(LaplacianTest, MirroredMeshIsTurnedOutward) {
-  TriangleMesh mirrored = testing_meshes::Sphere(2);
+  TriangleMesh mirrored = test::OctahedronSphere(2);
   mirrored.vertices.col(0) *= -1.0;  // faces now wind inward
   auto lap = BuildCotanLaplacian(mirrored);
   ASSERT_TRUE(lap.ok());
@@ -139,7 +139,7 @@ TEST(LaplacianTest, MirroredMeshIsTurnedOutward) {
 }
 
 TEST(LaplacianTest, InconsistentWindingIsRepaired) {
-  TriangleMesh sphere = testing_meshes::Sphere(2);
+  TriangleMesh sphere = test::OctahedronSphere(2);
   for (int f = 0; f < sphere.num_faces(); f += 3) {
     std::swap(sphere.faces(f, 1), sphere.faces(f, 2));
   }
@@ -155,7 +155,7 @@ TEST(LaplacianTest, InconsistentWindingIsRepaired) {
 }
 
 TEST(LaplacianTest, DegenerateFacesAndSmallComponentsAreLeftOut) {
-  TriangleMesh mesh = testing_meshes::Sphere(2);
+  TriangleMesh mesh = test::OctahedronSphere(2);
   const int n = mesh.num_vertices();
   // A far, tiny triangle (a second component) and two degenerate faces.
   mesh.vertices.conservativeResize(n + 3, 3);
@@ -177,11 +177,11 @@ TEST(LaplacianTest, DegenerateFacesAndSmallComponentsAreLeftOut) {
 }
 
 TEST(LaplacianTest, RejectsBadInput) {
-  TriangleMesh mesh = testing_meshes::Sphere(1);
+  TriangleMesh mesh = test::OctahedronSphere(1);
   mesh.faces(0, 0) = 1000;
   EXPECT_EQ(BuildCotanLaplacian(mesh).status().code(),
             absl::StatusCode::kInvalidArgument);
-  TriangleMesh nan = testing_meshes::Sphere(1);
+  TriangleMesh nan = test::OctahedronSphere(1);
   nan.vertices(0, 0) = std::nan("");
   EXPECT_FALSE(BuildCotanLaplacian(nan).ok());
   EXPECT_FALSE(BuildCotanLaplacian(TriangleMesh{}).ok());

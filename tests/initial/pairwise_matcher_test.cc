@@ -11,15 +11,15 @@
 #include <cmath>
 
 #include "cmaps/initial/descriptors.h"
-#include "initial/test_shapes.h"
+#include "testing/initial_shapes.h"
 
 namespace cmaps {
 namespace {
 
-using initial_testing::MakeShape;
-using initial_testing::MirrorPartners;
-using initial_testing::MovedCopy;
-using initial_testing::SymmetricBlob;
+using test::MakeShape;
+using test::MirrorPartners;
+using test::MovedCopy;
+using test::SymmetricBlob;
 
 SpectrumOptions SmallSpectrum() {
   SpectrumOptions options;
@@ -145,7 +145,7 @@ TEST(PairwiseMatcherTest, MirroredCopyIsMatchedByMirrorPartners) {
 TEST(PairwiseMatcherTest, RejectsSpectraOfOtherShapes) {
   Fixture f;
   const Shape a = MakeShape(f.mesh, 50);
-  const Shape b = MakeShape(testing_meshes::Sphere(3), 50);
+  const Shape b = MakeShape(test::OctahedronSphere(3), 50);
   auto sa = ComputeShapeSpectrum(a, SmallSpectrum());
   ASSERT_TRUE(sa.ok());
   EXPECT_EQ(MatchShapes(a, *sa, b, *sa, SmallMatcher()).status().code(),

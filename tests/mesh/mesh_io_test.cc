@@ -4,6 +4,9 @@
 // FAUST data (skipped when absent).
 #include "cmaps/mesh/mesh_io.h"
 
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
 #include <OpenMesh/Core/IO/MeshIO.hh>
 #include <OpenMesh/Core/Mesh/TriMesh_ArrayKernelT.hh>
 #include <algorithm>
@@ -20,9 +23,7 @@
 #include <string>
 #include <vector>
 
-#include "gmock/gmock.h"
-#include "gtest/gtest.h"
-#include "mesh/mesh_files.h"
+#include "testing/mesh_files.h"
 
 // The largest single request to operator new while armed (Eigen uses malloc, but cmaps
 // only builds Eigen matrices after every count is checked).
@@ -57,7 +58,7 @@ using ::testing::StartsWith;
 absl::StatusOr<TriangleMesh> LoadBytes(const std::string& name, const std::string& bytes,
                                        const MeshLoadOptions& options = {},
                                        MeshReport* report = nullptr) {
-  return LoadMesh(testing::WriteFile(name, bytes), options, report);
+  return LoadMesh(test::WriteFile(name, bytes), options, report);
 }
 
 void ExpectError(const absl::StatusOr<TriangleMesh>& result, absl::StatusCode code,
@@ -81,12 +82,12 @@ TEST(MeshLoadOptionsTest, DefaultsValidateAndBadValuesDoNot) {
   EXPECT_FALSE(options.Validate().ok());
   options.max_faces = 800'000'000;  // 3 x that overflows an int
   EXPECT_FALSE(options.Validate().ok());
-  ExpectError(LoadBytes("tet.off", testing::ToOff(testing::Tetrahedron()), options),
+  ExpectError(LoadBytes("tet.off", test::ToOff(test::Tetrahedron()), options),
               absl::StatusCode::kInvalidArgument, "MeshLoadOptions: max_faces");
 }
 
 TEST(MeshIoTest, FileSystemErrorsNameTheFileOnly) {
-  const auto dir = testing::TestDir();
+  const auto dir = test::TestDir();
   ExpectError(LoadMesh(dir / "nope.off"), absl::StatusCode::kNotFound,
               "nope.off: no such file");
   std::filesystem::create_directories(dir / "folder.off");
@@ -104,7 +105,7 @@ TEST(MeshIoTest, FileSystemErrorsNameTheFileOnly) {
 }
 
 TEST(MeshIoTest, ExtensionIsCaseInsensitiveAndNameIsTheStem) {
-  const auto mesh = LoadBytes("My.Cube.OFF", testing::ToOff(testing::UnitCubeQuads()));
+  const auto mesh = LoadBytes("My.Cube.OFF", test::ToOff(test::UnitCubeQuads()));
   ASSERT_TRUE(mesh.ok()) << mesh.status();
   EXPECT_EQ(mesh->name, "My.Cube");
   EXPECT_DOUBLE_EQ(SurfaceArea(*mesh), 6.0);
@@ -112,7 +113,7 @@ TEST(MeshIoTest, ExtensionIsCaseInsensitiveAndNameIsTheStem) {
 
 TEST(MeshIoTest, ParseMeshMatchesLoadMesh) {
   const std::string bytes =
-      testing::ToPly(testing::UnitCubeQuads(), testing::PlyEncoding::kBigEndian);
+      test::ToPly(test::UnitCubeQuads(), test::PlyEncoding::kBigEndian);
   MeshReport from_file, from_bytes;
   const auto a = LoadBytes("cube.ply", bytes, {}, &from_file);
   const auto b = ParseMesh(bytes, "uploads/user/cube.ply", {}, &from_bytes);
@@ -128,7 +129,7 @@ TEST(MeshIoTest, ParseMeshMatchesLoadMesh) {
 TEST(MeshIoTest, LimitsAreResourceExhausted) {
   MeshLoadOptions small;
   small.max_file_bytes = 100;
-  const std::string cube = testing::ToOff(testing::UnitCubeQuads());
+  const std::string cube = test::ToOff(test::UnitCubeQuads());
   ExpectError(LoadBytes("big.off", cube, small), absl::StatusCode::kResourceExhausted,
               "big.off: " + std::to_string(cube.size()) +
                   " bytes, more than max_file_bytes = 100");
@@ -140,21 +141,20 @@ TEST(MeshIoTest, LimitsAreResourceExhausted) {
   few.max_faces = 11;
   ExpectError(LoadBytes("v.off", cube, few), absl::StatusCode::kResourceExhausted,
               "v.off: header declares 8 vertices, more than max_vertices = 7");
-  ExpectError(LoadBytes("v.obj", testing::ToObj(testing::UnitCubeQuads()), few),
+  ExpectError(LoadBytes("v.obj", test::ToObj(test::UnitCubeQuads()), few),
               absl::StatusCode::kResourceExhausted,
               "v.obj: line 9: more than max_vertices = 7");
   few.max_vertices = 8;
   // 6 quads pass the header check and become 12 triangles.
   ExpectError(LoadBytes("f.off", cube, few), absl::StatusCode::kResourceExhausted,
               "f.off: line 16: more than max_faces = 11 triangles");
-  ExpectError(LoadBytes("f.stl", testing::ToStlBinary(testing::UnitCubeTriangles()), few),
+  ExpectError(LoadBytes("f.stl", test::ToStlBinary(test::UnitCubeTriangles()), few),
               absl::StatusCode::kResourceExhausted,
               "f.stl: header declares 12 faces, more than max_faces = 11");
-  ExpectError(LoadBytes("f.ply",
-                        testing::ToPly(testing::UnitCubeTriangles(),
-                                       testing::PlyEncoding::kAscii),
-                        few),
-              absl::StatusCode::kResourceExhausted, "f.ply: header declares 12 faces");
+  ExpectError(
+      LoadBytes("f.ply",
+                test::ToPly(test::UnitCubeTriangles(), test::PlyEncoding::kAscii), few),
+      absl::StatusCode::kResourceExhausted, "f.ply: header declares 12 faces");
 }
 
 // Runs `load` with the allocation tracker armed; returns the largest allocation.
@@ -171,8 +171,8 @@ size_t LargestAllocation(Load load, double* seconds) {
 }
 
 TEST(MeshIoTest, HugeDeclaredCountsFailFastWithoutBigAllocations) {
-  auto le = [](auto value) { return testing::LittleEndianBytes(&value, sizeof(value)); };
-  std::string stl = testing::ToStlBinary(testing::UnitCubeTriangles());
+  auto le = [](auto value) { return test::LittleEndianBytes(&value, sizeof(value)); };
+  std::string stl = test::ToStlBinary(test::UnitCubeTriangles());
   stl.replace(80, 4, le(uint32_t{2147483648u}));
   const std::string ply_tail =
       "property float x\nproperty float y\nproperty float z\n"
@@ -197,13 +197,13 @@ TEST(MeshIoTest, HugeDeclaredCountsFailFastWithoutBigAllocations) {
        "most"},
       {"list.ply",
        "ply\nformat binary_big_endian 1.0\nelement vertex 3\n" + ply_tail +
-           std::string(36, '\0') + testing::BigEndianBytes("\xff\xff\xff\xff", 4) +
+           std::string(36, '\0') + test::BigEndianBytes("\xff\xff\xff\xff", 4) +
            std::string(12, '\0'),
        "list.ply: truncated: face 0 of 1 declares a list of 4294967295 items"},
       {"huge.stl", stl, "huge.stl: binary STL header declares 2147483648 triangles"},
   };
   for (const auto& c : cases) {
-    const auto path = testing::WriteFile(c.name, c.bytes);
+    const auto path = test::WriteFile(c.name, c.bytes);
     absl::StatusOr<TriangleMesh> result = absl::InternalError("unset");
     double seconds = 0;
     const size_t largest = LargestAllocation([&] { result = LoadMesh(path); }, &seconds);
@@ -217,19 +217,19 @@ TEST(MeshIoTest, HugeDeclaredCountsFailFastWithoutBigAllocations) {
 // result is either a valid mesh or an error naming the file, fast, without a large
 // allocation. Run under CMAPS_SANITIZE this also checks every read stays in bounds.
 TEST(MeshIoTest, CorruptedFilesNeverCrash) {
-  const testing::Soup cube = testing::UnitCubeQuads();
-  const testing::Soup triangles = testing::UnitCubeTriangles();
+  const test::Soup cube = test::UnitCubeQuads();
+  const test::Soup triangles = test::UnitCubeTriangles();
   const struct {
     std::string name, bytes;
   } files[] = {
-      {"c.off", testing::ToOff(cube)},
-      {"c.obj", testing::ToObj(cube)},
-      {"a.ply", testing::ToPly(cube, testing::PlyEncoding::kAscii)},
-      {"l.ply", testing::ToPly(cube, testing::PlyEncoding::kLittleEndian,
-                               {"double", "int", "uint"})},
-      {"b.ply", testing::ToPly(cube, testing::PlyEncoding::kBigEndian)},
-      {"a.stl", testing::ToStlAscii(triangles)},
-      {"b.stl", testing::ToStlBinary(triangles)},
+      {"c.off", test::ToOff(cube)},
+      {"c.obj", test::ToObj(cube)},
+      {"a.ply", test::ToPly(cube, test::PlyEncoding::kAscii)},
+      {"l.ply",
+       test::ToPly(cube, test::PlyEncoding::kLittleEndian, {"double", "int", "uint"})},
+      {"b.ply", test::ToPly(cube, test::PlyEncoding::kBigEndian)},
+      {"a.stl", test::ToStlAscii(triangles)},
+      {"b.stl", test::ToStlBinary(triangles)},
   };
   std::mt19937 random(31);
   int accepted = 0, refused = 0;
@@ -317,22 +317,22 @@ void ExpectSameAsOpenMesh(const TriangleMesh& mesh, const std::filesystem::path&
 }
 
 TEST(MeshIoTest, AgreesWithOpenMeshOnValidFiles) {
-  const testing::Soup cube = testing::UnitCubeQuads();
-  const testing::Soup tet = testing::Tetrahedron();
+  const test::Soup cube = test::UnitCubeQuads();
+  const test::Soup tet = test::Tetrahedron();
   const struct {
     std::string name, bytes;
   } files[] = {
-      {"cube.off", testing::ToOff(cube)},
-      {"cube.obj", testing::ToObj(cube)},
-      {"cube_a.ply", testing::ToPly(cube, testing::PlyEncoding::kAscii)},
-      {"cube_l.ply", testing::ToPly(cube, testing::PlyEncoding::kLittleEndian)},
-      {"tet.off", testing::ToOff(tet)},
-      {"tet_a.stl", testing::ToStlAscii(tet)},
-      {"tet_b.stl", testing::ToStlBinary(tet)},
+      {"cube.off", test::ToOff(cube)},
+      {"cube.obj", test::ToObj(cube)},
+      {"cube_a.ply", test::ToPly(cube, test::PlyEncoding::kAscii)},
+      {"cube_l.ply", test::ToPly(cube, test::PlyEncoding::kLittleEndian)},
+      {"tet.off", test::ToOff(tet)},
+      {"tet_a.stl", test::ToStlAscii(tet)},
+      {"tet_b.stl", test::ToStlBinary(tet)},
   };
   for (const auto& file : files) {
     SCOPED_TRACE(file.name);
-    const auto path = testing::WriteFile(file.name, file.bytes);
+    const auto path = test::WriteFile(file.name, file.bytes);
     const auto mesh = LoadMesh(path);
     ASSERT_TRUE(mesh.ok()) << mesh.status();
     ExpectSameAsOpenMesh(*mesh, path);

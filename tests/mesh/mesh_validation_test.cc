@@ -3,6 +3,9 @@
 // cross-checks against brute-force reference computations.
 #include "cmaps/mesh/mesh_validation.h"
 
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -17,19 +20,17 @@
 #include <vector>
 
 #include "cmaps/mesh/mesh_io.h"
-#include "gmock/gmock.h"
-#include "gtest/gtest.h"
-#include "mesh/mesh_files.h"
+#include "testing/mesh_files.h"
 
 namespace cmaps {
 namespace {
 
+using test::Soup;
 using ::testing::ElementsAre;
 using ::testing::HasSubstr;
-using testing::Soup;
 
 absl::StatusOr<TriangleMesh> Validate(const Soup& soup, MeshReport* report) {
-  return ValidateAndClean(testing::ToMesh(soup, "m"), report);
+  return ValidateAndClean(test::ToMesh(soup, "m"), report);
 }
 
 // A triangle soup written in every format that can hold it exactly, loaded back.
@@ -43,19 +44,19 @@ struct Loaded {
 // soup's own and every vertex is used).
 std::vector<Loaded> LoadInEveryFormat(const Soup& soup, bool stl) {
   std::vector<std::pair<std::string, std::string>> files = {
-      {"m.off", testing::ToOff(soup)},
-      {"m.obj", testing::ToObj(soup)},
-      {"a.ply", testing::ToPly(soup, testing::PlyEncoding::kAscii, {"double"})},
-      {"l.ply", testing::ToPly(soup, testing::PlyEncoding::kLittleEndian, {"double"})},
-      {"b.ply", testing::ToPly(soup, testing::PlyEncoding::kBigEndian, {"double"})}};
+      {"m.off", test::ToOff(soup)},
+      {"m.obj", test::ToObj(soup)},
+      {"a.ply", test::ToPly(soup, test::PlyEncoding::kAscii, {"double"})},
+      {"l.ply", test::ToPly(soup, test::PlyEncoding::kLittleEndian, {"double"})},
+      {"b.ply", test::ToPly(soup, test::PlyEncoding::kBigEndian, {"double"})}};
   if (stl) {
-    files.push_back({"a.stl", testing::ToStlAscii(soup)});
-    files.push_back({"b.stl", testing::ToStlBinary(soup)});
+    files.push_back({"a.stl", test::ToStlAscii(soup)});
+    files.push_back({"b.stl", test::ToStlBinary(soup)});
   }
   std::vector<Loaded> loaded;
   for (const auto& [name, bytes] : files) {
     Loaded l{name, absl::InternalError("unset"), {}};
-    l.mesh = LoadMesh(testing::WriteFile(name, bytes), {}, &l.report);
+    l.mesh = LoadMesh(test::WriteFile(name, bytes), {}, &l.report);
     loaded.push_back(std::move(l));
   }
   return loaded;
@@ -63,9 +64,9 @@ std::vector<Loaded> LoadInEveryFormat(const Soup& soup, bool stl) {
 
 TEST(MeshValidationTest, CleanTetrahedron) {
   MeshReport report;
-  const auto mesh = Validate(testing::Tetrahedron(), &report);
+  const auto mesh = Validate(test::Tetrahedron(), &report);
   ASSERT_TRUE(mesh.ok()) << mesh.status();
-  testing::ExpectMeshIs(*mesh, testing::Tetrahedron());
+  test::ExpectMeshIs(*mesh, test::Tetrahedron());
   EXPECT_EQ(report.name, "m");
   EXPECT_EQ(report.num_vertices, 4);
   EXPECT_EQ(report.num_faces, 4);
@@ -83,7 +84,7 @@ TEST(MeshValidationTest, CleanTetrahedron) {
 }
 
 TEST(MeshValidationTest, NullReportIsAllowed) {
-  EXPECT_TRUE(ValidateAndClean(testing::ToMesh(testing::Tetrahedron()), nullptr).ok());
+  EXPECT_TRUE(ValidateAndClean(test::ToMesh(test::Tetrahedron()), nullptr).ok());
 }
 
 TEST(MeshValidationTest, NonManifoldEdgeIsAcceptedAndCounted) {
@@ -93,7 +94,7 @@ TEST(MeshValidationTest, NonManifoldEdgeIsAcceptedAndCounted) {
   for (const Loaded& l : LoadInEveryFormat(soup, /*stl=*/true)) {
     SCOPED_TRACE(l.format);
     ASSERT_TRUE(l.mesh.ok()) << l.mesh.status();
-    testing::ExpectMeshIs(*l.mesh, soup);  // nothing duplicated or dropped
+    test::ExpectMeshIs(*l.mesh, soup);  // nothing duplicated or dropped
     EXPECT_EQ(l.report.non_manifold_edges, 1);
     EXPECT_EQ(l.report.non_manifold_vertices, 0);
     EXPECT_EQ(l.report.boundary_edges, 6);
@@ -110,7 +111,7 @@ TEST(MeshValidationTest, BowTieKeepsTheFileIds) {
   for (const Loaded& l : LoadInEveryFormat(soup, /*stl=*/true)) {
     SCOPED_TRACE(l.format);
     ASSERT_TRUE(l.mesh.ok()) << l.mesh.status();
-    testing::ExpectMeshIs(*l.mesh, soup);
+    test::ExpectMeshIs(*l.mesh, soup);
     EXPECT_EQ(l.report.num_vertices, 5);
     EXPECT_EQ(l.report.non_manifold_vertices, 1);
     EXPECT_EQ(l.report.non_manifold_edges, 0);
@@ -128,7 +129,7 @@ TEST(MeshValidationTest, DegenerateFacesAreRemovedAndCounted) {
   for (const Loaded& l : LoadInEveryFormat(soup, /*stl=*/true)) {
     SCOPED_TRACE(l.format);
     ASSERT_TRUE(l.mesh.ok()) << l.mesh.status();
-    testing::ExpectMeshIs(*l.mesh, kept);
+    test::ExpectMeshIs(*l.mesh, kept);
     EXPECT_EQ(l.report.degenerate_faces_removed, 2);
     EXPECT_EQ(l.report.input_faces, 4);
     EXPECT_EQ(l.report.unreferenced_vertices, 1);  // vertex 3, only in a removed face
@@ -157,13 +158,13 @@ TEST(MeshValidationTest, DuplicateFacesAreRemovedInAnyOrderOrOrientation) {
   MeshReport report;
   const auto mesh = Validate(soup, &report);
   ASSERT_TRUE(mesh.ok()) << mesh.status();
-  testing::ExpectMeshIs(*mesh, {soup.vertices, {{0, 1, 2}, {0, 1, 3}}});
+  test::ExpectMeshIs(*mesh, {soup.vertices, {{0, 1, 2}, {0, 1, 3}}});
   EXPECT_EQ(report.duplicate_faces_removed, 2);
   EXPECT_EQ(report.non_manifold_edges, 0);  // the copies would have made (0,1) one
 }
 
 TEST(MeshValidationTest, UnreferencedVerticesAreKeptAndNeverInAComponent) {
-  Soup soup = testing::Tetrahedron();
+  Soup soup = test::Tetrahedron();
   soup.vertices.insert(soup.vertices.begin() + 2, {9, 9, 9});  // new vertex 2
   for (auto& f : soup.faces) {
     for (int& id : f) id += id >= 2 ? 1 : 0;
@@ -171,7 +172,7 @@ TEST(MeshValidationTest, UnreferencedVerticesAreKeptAndNeverInAComponent) {
   for (const Loaded& l : LoadInEveryFormat(soup, /*stl=*/false)) {
     SCOPED_TRACE(l.format);
     ASSERT_TRUE(l.mesh.ok()) << l.mesh.status();
-    testing::ExpectMeshIs(*l.mesh, soup);
+    test::ExpectMeshIs(*l.mesh, soup);
     EXPECT_EQ(l.report.unreferenced_vertices, 1);
     EXPECT_EQ(l.report.num_components, 1);
     EXPECT_THAT(ConnectedComponents(*l.mesh), ElementsAre(0, 0, -1, 0, 0));
@@ -197,7 +198,7 @@ TEST(MeshValidationTest, ComponentsAreOrderedByDecreasingArea) {
 TEST(MeshValidationTest, EqualAreaComponentsAreOrderedBySmallestVertex) {
   const Soup soup = {{{5, 0, 0}, {6, 0, 0}, {5, 1, 0}, {0, 0, 0}, {1, 0, 0}, {0, 1, 0}},
                      {{3, 4, 5}, {0, 1, 2}}};
-  EXPECT_THAT(ConnectedComponents(testing::ToMesh(soup)), ElementsAre(0, 0, 0, 1, 1, 1));
+  EXPECT_THAT(ConnectedComponents(test::ToMesh(soup)), ElementsAre(0, 0, 0, 1, 1, 1));
 }
 
 TEST(MeshValidationTest, OrientationAndBoundaryCounts) {
@@ -214,7 +215,7 @@ TEST(MeshValidationTest, OrientationAndBoundaryCounts) {
                &report)
           .ok());
   EXPECT_EQ(report.inconsistently_oriented_edges, 0);
-  ASSERT_TRUE(Validate(testing::UnitCubeTriangles(), &report).ok());
+  ASSERT_TRUE(Validate(test::UnitCubeTriangles(), &report).ok());
   EXPECT_EQ(report.boundary_edges, 0);
   EXPECT_EQ(report.inconsistently_oriented_edges, 0);
   EXPECT_DOUBLE_EQ(report.surface_area, 6.0);
@@ -224,7 +225,7 @@ TEST(MeshValidationTest, ReportIsResetBetweenCalls) {
   MeshReport report;
   report.non_manifold_edges = 17;
   report.boundary_edges = 99;
-  ASSERT_TRUE(Validate(testing::Tetrahedron(), &report).ok());
+  ASSERT_TRUE(Validate(test::Tetrahedron(), &report).ok());
   EXPECT_EQ(report.non_manifold_edges, 0);
   EXPECT_EQ(report.boundary_edges, 0);
 }
@@ -274,7 +275,7 @@ TEST(MeshValidationTest, ZeroAreaIsRefusedInEveryFormat) {
 
 TEST(MeshValidationTest, ReportsReadWell) {
   MeshReport report;
-  ASSERT_TRUE(Validate(testing::Tetrahedron(), &report).ok());
+  ASSERT_TRUE(Validate(test::Tetrahedron(), &report).ok());
   EXPECT_EQ(
       report.BriefReport(),
       "m: 4 vertices, 4 faces, 1 component (main 100.0% of area), 0 boundary edges, "

@@ -1,6 +1,9 @@
 // PLY input through LoadMesh: the three encodings, every scalar type, skipped elements
 // and properties, and every refusal. Files come from the test writer or are built
 // byte by byte here.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -8,35 +11,19 @@
 
 #include "absl/strings/str_cat.h"
 #include "cmaps/mesh/mesh_io.h"
-#include "gmock/gmock.h"
-#include "gtest/gtest.h"
-#include "mesh/mesh_files.h"
+#include "testing/mesh_files.h"
 
 namespace cmaps {
 namespace {
 
-using ::testing::HasSubstr;
-using testing::PlyEncoding;
-using testing::PlyTypes;
-using ::testing::StartsWith;
-
-absl::StatusOr<TriangleMesh> LoadBytes(const std::string& name, const std::string& bytes,
-                                       MeshReport* report = nullptr) {
-  return LoadMesh(testing::WriteFile(name, bytes), {}, report);
-}
-
-void ExpectRefused(const absl::StatusOr<TriangleMesh>& result, const std::string& file,
-                   const std::string& part) {
-  ASSERT_FALSE(result.ok()) << "expected an error containing: " << part;
-  EXPECT_EQ(result.status().code(), absl::StatusCode::kInvalidArgument)
-      << result.status();
-  EXPECT_THAT(std::string(result.status().message()), StartsWith(file + ": "));
-  EXPECT_THAT(std::string(result.status().message()), HasSubstr(part));
-}
+using test::ExpectRefused;
+using test::LoadBytes;
+using test::PlyEncoding;
+using test::PlyTypes;
 
 // Coordinates exact in every type the tests use (float, and small integers).
-testing::Soup ExactTetrahedron() {
-  testing::Soup soup = testing::Tetrahedron();
+test::Soup ExactTetrahedron() {
+  test::Soup soup = test::Tetrahedron();
   soup.vertices = {{0, 0, 0}, {2, 0, 0}, {0, 3, 0}, {0, 0, 4}};
   return soup;
 }
@@ -61,9 +48,9 @@ TEST(PlyReaderTest, ReadsEveryEncodingAndType) {
                                 " ", t.index));
       MeshReport report;
       const auto mesh =
-          LoadBytes("tet.ply", testing::ToPly(ExactTetrahedron(), encoding, t), &report);
+          LoadBytes("tet.ply", test::ToPly(ExactTetrahedron(), encoding, t), &report);
       ASSERT_TRUE(mesh.ok()) << mesh.status();
-      testing::ExpectMeshIs(*mesh, ExactTetrahedron());
+      test::ExpectMeshIs(*mesh, ExactTetrahedron());
       EXPECT_EQ(report.format, EncodingName(encoding));
       EXPECT_EQ(mesh->name, "tet");
     }
@@ -71,23 +58,23 @@ TEST(PlyReaderTest, ReadsEveryEncodingAndType) {
 }
 
 TEST(PlyReaderTest, DoublesAreKeptExactly) {
-  testing::Soup soup = testing::Tetrahedron();
+  test::Soup soup = test::Tetrahedron();
   soup.vertices[1] = {0.1, 1.0 / 3.0, 1e-7};
   for (PlyEncoding encoding :
        {PlyEncoding::kAscii, PlyEncoding::kLittleEndian, PlyEncoding::kBigEndian}) {
-    const auto mesh = LoadBytes("d.ply", testing::ToPly(soup, encoding, {"double"}));
+    const auto mesh = LoadBytes("d.ply", test::ToPly(soup, encoding, {"double"}));
     ASSERT_TRUE(mesh.ok()) << mesh.status();
-    testing::ExpectMeshIs(*mesh, soup);
+    test::ExpectMeshIs(*mesh, soup);
   }
 }
 
 TEST(PlyReaderTest, QuadsAreFanTriangulated) {
   for (PlyEncoding encoding : {PlyEncoding::kAscii, PlyEncoding::kBigEndian}) {
     MeshReport report;
-    const auto mesh = LoadBytes(
-        "cube.ply", testing::ToPly(testing::UnitCubeQuads(), encoding), &report);
+    const auto mesh =
+        LoadBytes("cube.ply", test::ToPly(test::UnitCubeQuads(), encoding), &report);
     ASSERT_TRUE(mesh.ok()) << mesh.status();
-    testing::ExpectMeshIs(*mesh, testing::UnitCubeTriangles());
+    test::ExpectMeshIs(*mesh, test::UnitCubeTriangles());
     EXPECT_EQ(report.input_faces, 6);
     EXPECT_EQ(report.polygons_triangulated, 6);
     EXPECT_DOUBLE_EQ(report.surface_area, 6.0);
@@ -112,11 +99,11 @@ const char kRichAsciiPly[] =
 TEST(PlyReaderTest, SkipsOtherPropertiesAndElements) {
   const auto mesh = LoadBytes("rich.ply", kRichAsciiPly);
   ASSERT_TRUE(mesh.ok()) << mesh.status();
-  testing::ExpectMeshIs(*mesh, {{{0, 0, 0}, {1, 0, 0}, {0, 1, 0}}, {{0, 1, 2}}});
+  test::ExpectMeshIs(*mesh, {{{0, 0, 0}, {1, 0, 0}, {0, 1, 0}}, {{0, 1, 2}}});
 }
 
 TEST(PlyReaderTest, SkipsOtherPropertiesAndElementsInBinary) {
-  auto le = [](auto value) { return testing::LittleEndianBytes(&value, sizeof(value)); };
+  auto le = [](auto value) { return test::LittleEndianBytes(&value, sizeof(value)); };
   std::string ply =
       "ply\nformat binary_little_endian 1.0\n"
       "element vertex 3\nproperty double x\nproperty list ushort short extra\n"
@@ -133,7 +120,7 @@ TEST(PlyReaderTest, SkipsOtherPropertiesAndElementsInBinary) {
   ply += le(int32_t{0}) + le(int32_t{1});
   const auto mesh = LoadBytes("richb.ply", ply);
   ASSERT_TRUE(mesh.ok()) << mesh.status();
-  testing::ExpectMeshIs(*mesh, {{{0, 0, 0}, {1, 0, 0}, {0, 1, 0}}, {{0, 1, 2}}});
+  test::ExpectMeshIs(*mesh, {{{0, 0, 0}, {1, 0, 0}, {0, 1, 0}}, {{0, 1, 2}}});
 }
 
 TEST(PlyReaderTest, FaceElementMayComeFirst) {
@@ -143,7 +130,7 @@ TEST(PlyReaderTest, FaceElementMayComeFirst) {
       "end_header\n3 2 1 0\n0 0 0\n1 0 0\n0 1 0\n";
   const auto mesh = LoadBytes("first.ply", ply);
   ASSERT_TRUE(mesh.ok()) << mesh.status();
-  testing::ExpectMeshIs(*mesh, {{{0, 0, 0}, {1, 0, 0}, {0, 1, 0}}, {{2, 1, 0}}});
+  test::ExpectMeshIs(*mesh, {{{0, 0, 0}, {1, 0, 0}, {0, 1, 0}}, {{2, 1, 0}}});
 }
 
 TEST(PlyReaderTest, RefusesGarbageAndBadHeaders) {
@@ -238,26 +225,26 @@ TEST(PlyReaderTest, RefusesHeaderCountsTheFileCannotHold) {
 TEST(PlyReaderTest, RefusesTruncatedBodies) {
   // Cut inside the last face: the size check passes, the reader finds the end.
   for (PlyEncoding encoding : {PlyEncoding::kLittleEndian, PlyEncoding::kBigEndian}) {
-    std::string ply = testing::ToPly(ExactTetrahedron(), encoding);
+    std::string ply = test::ToPly(ExactTetrahedron(), encoding);
     ply.resize(ply.size() - 5);
     // 7 bytes left for the 3 ints of face 3.
     ExpectRefused(
         LoadBytes("cut.ply", ply), "cut.ply",
         "truncated: face 3 of 4 declares a list of 3 items but only 7 bytes remain");
   }
-  std::string ascii = testing::ToPly(ExactTetrahedron(), PlyEncoding::kAscii);
+  std::string ascii = test::ToPly(ExactTetrahedron(), PlyEncoding::kAscii);
   ascii.resize(ascii.size() - 4);  // "3 1 2 3\n" -> "3 1 "
   ExpectRefused(LoadBytes("cuta.ply", ascii), "cuta.ply",
                 "truncated: the file ends in face 3 of 4");
   // Cut inside the vertices: refused from the size.
-  std::string binary = testing::ToPly(ExactTetrahedron(), PlyEncoding::kLittleEndian);
+  std::string binary = test::ToPly(ExactTetrahedron(), PlyEncoding::kLittleEndian);
   binary.resize(binary.find("end_header\n") + 11 + 40);
   ExpectRefused(LoadBytes("cutv.ply", binary), "cutv.ply",
                 "header declares 4 vertices but the file can hold at most 3");
 }
 
 TEST(PlyReaderTest, RefusesHugeAndNegativeListSizes) {
-  auto le = [](auto value) { return testing::LittleEndianBytes(&value, sizeof(value)); };
+  auto le = [](auto value) { return test::LittleEndianBytes(&value, sizeof(value)); };
   const std::string head =
       "ply\nformat binary_little_endian 1.0\nelement vertex 3\n"
       "property float x\nproperty float y\nproperty float z\n"
@@ -277,52 +264,51 @@ TEST(PlyReaderTest, RefusesHugeAndNegativeListSizes) {
 }
 
 TEST(PlyReaderTest, RefusesNonFiniteCoordinates) {
-  testing::Soup soup = ExactTetrahedron();
+  test::Soup soup = ExactTetrahedron();
   soup.vertices[2][1] = std::numeric_limits<double>::quiet_NaN();
   for (PlyEncoding encoding :
        {PlyEncoding::kAscii, PlyEncoding::kLittleEndian, PlyEncoding::kBigEndian}) {
     for (const char* type : {"float", "double"}) {
-      ExpectRefused(LoadBytes("nan.ply", testing::ToPly(soup, encoding, {type})),
-                    "nan.ply", "vertex 2 has a non-finite coordinate");
+      ExpectRefused(LoadBytes("nan.ply", test::ToPly(soup, encoding, {type})), "nan.ply",
+                    "vertex 2 has a non-finite coordinate");
     }
   }
   soup.vertices[2][1] = -std::numeric_limits<double>::infinity();
-  ExpectRefused(LoadBytes("inf.ply", testing::ToPly(soup, PlyEncoding::kAscii)),
-                "inf.ply", "vertex 2 has a non-finite coordinate (0 -inf 0)");
-  ExpectRefused(LoadBytes("inff.ply", testing::ToPly(soup, PlyEncoding::kBigEndian)),
+  ExpectRefused(LoadBytes("inf.ply", test::ToPly(soup, PlyEncoding::kAscii)), "inf.ply",
+                "vertex 2 has a non-finite coordinate (0 -inf 0)");
+  ExpectRefused(LoadBytes("inff.ply", test::ToPly(soup, PlyEncoding::kBigEndian)),
                 "inff.ply", "vertex 2 has a non-finite coordinate (0 -inf 0)");
-  std::string word = testing::ToPly(ExactTetrahedron(), PlyEncoding::kAscii);
+  std::string word = test::ToPly(ExactTetrahedron(), PlyEncoding::kAscii);
   word[word.find("end_header\n") + 11] = 'x';
   ExpectRefused(LoadBytes("word.ply", word), "word.ply",
                 "vertex 0: line 11: 'x' is not a number");
 }
 
 TEST(PlyReaderTest, RefusesBadFaceIndices) {
-  testing::Soup soup = ExactTetrahedron();
+  test::Soup soup = ExactTetrahedron();
   soup.faces[1] = {0, 1, 4};
-  ExpectRefused(LoadBytes("range.ply", testing::ToPly(soup, PlyEncoding::kLittleEndian)),
+  ExpectRefused(LoadBytes("range.ply", test::ToPly(soup, PlyEncoding::kLittleEndian)),
                 "range.ply", "face 1 references vertex 4 but the file has 4 vertices");
   soup.faces[1] = {0, -1, 3};
-  ExpectRefused(LoadBytes("neg.ply", testing::ToPly(soup, PlyEncoding::kBigEndian)),
+  ExpectRefused(LoadBytes("neg.ply", test::ToPly(soup, PlyEncoding::kBigEndian)),
                 "neg.ply", "face 1 has a negative vertex id -1");
   soup.faces[1] = {0, 1, 3};
   std::string big =
-      testing::ToPly(soup, PlyEncoding::kLittleEndian, {"float", "uchar", "uint"});
+      test::ToPly(soup, PlyEncoding::kLittleEndian, {"float", "uchar", "uint"});
   const uint32_t huge = 4000000000u;
-  big.replace(big.size() - 4, 4, testing::LittleEndianBytes(&huge, 4));
+  big.replace(big.size() - 4, 4, test::LittleEndianBytes(&huge, 4));
   ExpectRefused(LoadBytes("big.ply", big), "big.ply",
                 "face 3 references vertex 4000000000");
   soup.faces[0] = {0, 1};
-  ExpectRefused(LoadBytes("two.ply", testing::ToPly(soup, PlyEncoding::kAscii)),
-                "two.ply", "face 0 has 2 vertices (a face needs at least 3)");
+  ExpectRefused(LoadBytes("two.ply", test::ToPly(soup, PlyEncoding::kAscii)), "two.ply",
+                "face 0 has 2 vertices (a face needs at least 3)");
 }
 
 TEST(PlyReaderTest, RefusesTrailingDataAndNulInAscii) {
-  const std::string binary =
-      testing::ToPly(ExactTetrahedron(), PlyEncoding::kLittleEndian);
+  const std::string binary = test::ToPly(ExactTetrahedron(), PlyEncoding::kLittleEndian);
   ExpectRefused(LoadBytes("tail.ply", binary + "xyz"), "tail.ply",
                 "unexpected data after the last element");
-  const std::string ascii = testing::ToPly(ExactTetrahedron(), PlyEncoding::kAscii);
+  const std::string ascii = test::ToPly(ExactTetrahedron(), PlyEncoding::kAscii);
   ExpectRefused(LoadBytes("taila.ply", ascii + "3 0 1 2\n"), "taila.ply",
                 "unexpected data after the last element");
   ExpectRefused(LoadBytes("nul.ply", ascii + std::string(1, '\0')), "nul.ply",

@@ -1,38 +1,25 @@
 // STL input through LoadMesh: binary and ascii, corner merging (ids in order of first
 // appearance), and every refusal.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <cstdint>
 #include <limits>
 #include <string>
 
 #include "cmaps/mesh/mesh_io.h"
-#include "gmock/gmock.h"
-#include "gtest/gtest.h"
-#include "mesh/mesh_files.h"
+#include "testing/mesh_files.h"
 
 namespace cmaps {
 namespace {
 
-using ::testing::HasSubstr;
-using ::testing::StartsWith;
-
-absl::StatusOr<TriangleMesh> LoadBytes(const std::string& name, const std::string& bytes,
-                                       MeshReport* report = nullptr) {
-  return LoadMesh(testing::WriteFile(name, bytes), {}, report);
-}
-
-void ExpectRefused(const absl::StatusOr<TriangleMesh>& result, const std::string& file,
-                   const std::string& part) {
-  ASSERT_FALSE(result.ok()) << "expected an error containing: " << part;
-  EXPECT_EQ(result.status().code(), absl::StatusCode::kInvalidArgument)
-      << result.status();
-  EXPECT_THAT(std::string(result.status().message()), StartsWith(file + ": "));
-  EXPECT_THAT(std::string(result.status().message()), HasSubstr(part));
-}
+using test::ExpectRefused;
+using test::LoadBytes;
 
 // The cube as STL stores it (36 corners), and as cmaps should number it: vertices in
 // order of first appearance in the face list, written out by hand.
-testing::Soup CubeInStlOrder() {
+test::Soup CubeInStlOrder() {
   // Faces of UnitCubeTriangles: (0 3 2) (0 2 1) (4 5 6) (4 6 7) (0 1 5) (0 5 4)
   // (1 2 6) (1 6 5) (2 3 7) (2 7 6) (3 0 4) (3 4 7); first appearances: 0 3 2 1 4 5 6 7.
   return {{{0, 0, 0},
@@ -58,15 +45,15 @@ testing::Soup CubeInStlOrder() {
 }
 
 TEST(StlReaderTest, MergesCornersOfBinaryAndAsciiCubes) {
-  const testing::Soup cube = testing::UnitCubeTriangles();
-  const std::string files[] = {testing::ToStlBinary(cube), testing::ToStlAscii(cube),
-                               testing::ToStlBinary(cube, "solid but binary")};
+  const test::Soup cube = test::UnitCubeTriangles();
+  const std::string files[] = {test::ToStlBinary(cube), test::ToStlAscii(cube),
+                               test::ToStlBinary(cube, "solid but binary")};
   const char* formats[] = {"stl binary", "stl ascii", "stl binary"};
   for (int i = 0; i < 3; ++i) {
     MeshReport report;
     const auto mesh = LoadBytes("cube.stl", files[i], &report);
     ASSERT_TRUE(mesh.ok()) << mesh.status();
-    testing::ExpectMeshIs(*mesh, CubeInStlOrder());
+    test::ExpectMeshIs(*mesh, CubeInStlOrder());
     EXPECT_EQ(report.format, formats[i]);
     EXPECT_EQ(report.stl_corners_merged, 36 - 8);
     // Merged corners make the surface watertight and connected.
@@ -78,10 +65,10 @@ TEST(StlReaderTest, MergesCornersOfBinaryAndAsciiCubes) {
 }
 
 TEST(StlReaderTest, NegativeZeroIsTheSamePosition) {
-  testing::Soup soup = {{{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {-0.0, 0, -0.0}, {0, -1, 0}},
-                        {{0, 1, 2}, {3, 4, 1}}};
+  test::Soup soup = {{{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {-0.0, 0, -0.0}, {0, -1, 0}},
+                     {{0, 1, 2}, {3, 4, 1}}};
   MeshReport report;
-  const auto mesh = LoadBytes("zero.stl", testing::ToStlAscii(soup), &report);
+  const auto mesh = LoadBytes("zero.stl", test::ToStlAscii(soup), &report);
   ASSERT_TRUE(mesh.ok()) << mesh.status();
   EXPECT_EQ(mesh->num_vertices(), 4);
   EXPECT_EQ(mesh->faces(1, 0), 0);
@@ -101,7 +88,7 @@ TEST(StlReaderTest, AcceptsUppercaseSeveralSolidsPolygonLoopsAndOneLineFacets) {
   MeshReport report;
   const auto mesh = LoadBytes("multi.stl", text, &report);
   ASSERT_TRUE(mesh.ok()) << mesh.status();
-  testing::ExpectMeshIs(
+  test::ExpectMeshIs(
       *mesh,
       {{{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {2, 0, 0}, {2, 1, 0}, {1, 1, 0}, {0, 0, 1}},
        {{0, 1, 2}, {1, 3, 4}, {1, 4, 5}, {0, 1, 6}}});
@@ -110,10 +97,10 @@ TEST(StlReaderTest, AcceptsUppercaseSeveralSolidsPolygonLoopsAndOneLineFacets) {
 
 TEST(StlReaderTest, DegenerateTrianglesAreRemovedAndCounted) {
   // A triangle whose corners merge (two equal positions), and a flat one.
-  testing::Soup soup = {{{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {1, 0, 0}, {2, 0, 0}},
-                        {{0, 1, 2}, {0, 1, 3}, {0, 1, 4}}};
+  test::Soup soup = {{{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {1, 0, 0}, {2, 0, 0}},
+                     {{0, 1, 2}, {0, 1, 3}, {0, 1, 4}}};
   MeshReport report;
-  const auto mesh = LoadBytes("degen.stl", testing::ToStlBinary(soup), &report);
+  const auto mesh = LoadBytes("degen.stl", test::ToStlBinary(soup), &report);
   ASSERT_TRUE(mesh.ok()) << mesh.status();
   EXPECT_EQ(mesh->num_faces(), 1);
   EXPECT_EQ(report.degenerate_faces_removed, 2);
@@ -121,14 +108,14 @@ TEST(StlReaderTest, DegenerateTrianglesAreRemovedAndCounted) {
 }
 
 TEST(StlReaderTest, RefusesTruncatedAndHugeBinaryFiles) {
-  std::string cube = testing::ToStlBinary(testing::UnitCubeTriangles());
+  std::string cube = test::ToStlBinary(test::UnitCubeTriangles());
   cube.resize(cube.size() - 10);
   ExpectRefused(
       LoadBytes("cut.stl", cube), "cut.stl",
       "binary STL header declares 12 triangles (684 bytes) but the file has 674 bytes");
-  std::string huge = testing::ToStlBinary(testing::UnitCubeTriangles(), "solid huge");
+  std::string huge = test::ToStlBinary(test::UnitCubeTriangles(), "solid huge");
   const uint32_t count = 2147483648u;
-  huge.replace(80, 4, testing::LittleEndianBytes(&count, 4));
+  huge.replace(80, 4, test::LittleEndianBytes(&count, 4));
   ExpectRefused(
       LoadBytes("huge.stl", huge), "huge.stl",
       "binary STL header declares 2147483648 triangles (107374182484 bytes) but the "
@@ -137,15 +124,15 @@ TEST(StlReaderTest, RefusesTruncatedAndHugeBinaryFiles) {
 }
 
 TEST(StlReaderTest, RefusesNonFiniteCorners) {
-  testing::Soup soup = testing::UnitCubeTriangles();
+  test::Soup soup = test::UnitCubeTriangles();
   soup.vertices[6][2] = std::numeric_limits<double>::quiet_NaN();
   // Vertex 6 is first used by face 2, corner 2: corner number 8.
-  ExpectRefused(LoadBytes("nan.stl", testing::ToStlBinary(soup)), "nan.stl",
+  ExpectRefused(LoadBytes("nan.stl", test::ToStlBinary(soup)), "nan.stl",
                 "triangle 2: corner 8 has a non-finite coordinate");
-  ExpectRefused(LoadBytes("nana.stl", testing::ToStlAscii(soup)), "nana.stl",
+  ExpectRefused(LoadBytes("nana.stl", test::ToStlAscii(soup)), "nana.stl",
                 "corner 8 has a non-finite coordinate");
   soup.vertices[6][2] = std::numeric_limits<double>::infinity();
-  ExpectRefused(LoadBytes("inf.stl", testing::ToStlBinary(soup)), "inf.stl",
+  ExpectRefused(LoadBytes("inf.stl", test::ToStlBinary(soup)), "inf.stl",
                 "corner 8 has a non-finite coordinate (1 1 inf)");
 }
 

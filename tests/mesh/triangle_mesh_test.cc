@@ -1,16 +1,17 @@
 // FaceArea and SurfaceArea against analytic areas.
 #include "cmaps/mesh/triangle_mesh.h"
 
+#include <gtest/gtest.h>
+
 #include <cmath>
 
-#include "gtest/gtest.h"
-#include "mesh/mesh_files.h"
+#include "testing/mesh_files.h"
 
 namespace cmaps {
 namespace {
 
 TEST(TriangleMeshTest, UnitCubeHasAreaSix) {
-  const TriangleMesh cube = testing::ToMesh(testing::UnitCubeTriangles());
+  const TriangleMesh cube = test::ToMesh(test::UnitCubeTriangles());
   EXPECT_EQ(cube.num_vertices(), 8);
   EXPECT_EQ(cube.num_faces(), 12);
   EXPECT_DOUBLE_EQ(SurfaceArea(cube), 6.0);
@@ -18,14 +19,14 @@ TEST(TriangleMeshTest, UnitCubeHasAreaSix) {
 }
 
 TEST(TriangleMeshTest, TetrahedronArea) {
-  const TriangleMesh tet = testing::ToMesh(testing::Tetrahedron());
+  const TriangleMesh tet = test::ToMesh(test::Tetrahedron());
   // Three right triangles with legs 1 and an equilateral one with side sqrt(2).
   EXPECT_DOUBLE_EQ(SurfaceArea(tet), 1.5 + std::sqrt(3.0) / 2.0);
   EXPECT_DOUBLE_EQ(FaceArea(tet, 3), std::sqrt(3.0) / 2.0);
 }
 
 TEST(TriangleMeshTest, AreaScalesQuadratically) {
-  TriangleMesh cube = testing::ToMesh(testing::UnitCubeTriangles());
+  TriangleMesh cube = test::ToMesh(test::UnitCubeTriangles());
   cube.vertices *= 3.0;
   EXPECT_DOUBLE_EQ(SurfaceArea(cube), 54.0);
 }

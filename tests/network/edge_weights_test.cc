@@ -1,18 +1,19 @@
 // Eq 14 edge weights against a direct evaluation of the formula, and exact cases.
 #include "cmaps/network/edge_weights.h"
 
+#include <gtest/gtest.h>
+
 #include <algorithm>
 #include <cmath>
 #include <numeric>
 #include <random>
 
-#include "gtest/gtest.h"
-#include "network/network_test_util.h"
+#include "testing/network_collections.h"
 
 namespace cmaps {
 namespace {
 
-using testing_network::MakeCollection;
+using test::MakeCollection;
 
 // The formula written out: {s} plus its k nearest samples (ties by id), all unordered
 // pairs with both images mapped, mean |d_S - d_T|, plus hop_cost.

@@ -2,17 +2,18 @@
 // flips at every position) give an error or a valid network, never a crash.
 #include "cmaps/network/network_codec.h"
 
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <iostream>
 
-#include "gtest/gtest.h"
-#include "network/network_test_util.h"
+#include "testing/network_collections.h"
 
 namespace cmaps {
 namespace {
 
-using testing_network::MakeBaseMaps;
-using testing_network::MakeCollection;
+using test::MakeBaseMaps;
+using test::MakeCollection;
 
 TEST(NetworkCodecTest, RoundTripAnswersTheSame) {
   const auto c = MakeCollection(5, 16, 0.02, 3, /*vary_sizes=*/true);

@@ -3,6 +3,9 @@
 // the acceptance rule (Network::Create + EvaluateQuality per candidate).
 #include "cmaps/network/network.h"
 
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
 #include <algorithm>
 #include <cmath>
 #include <iostream>
@@ -11,17 +14,15 @@
 
 #include "cmaps/network/edge_weights.h"
 #include "cmaps/network/quality.h"
-#include "gmock/gmock.h"
-#include "gtest/gtest.h"
-#include "network/network_test_util.h"
+#include "testing/network_collections.h"
 
 namespace cmaps {
 namespace {
 
-using testing_network::BruteGraph;
-using testing_network::Collection;
-using testing_network::MakeBaseMaps;
-using testing_network::MakeCollection;
+using test::BruteGraph;
+using test::Collection;
+using test::MakeBaseMaps;
+using test::MakeCollection;
 
 TEST(NetworkTest, DefaultOptionsValidate) {
   EXPECT_TRUE(NetworkOptions().Validate().ok());
@@ -214,7 +215,7 @@ TEST(NetworkTest, IncrementalGreedyMatchesAFromScratchReplay) {
     // maps with random errors (candidates that can repair the torn regions).
     std::vector<BaseMaps> bases = MakeBaseMaps(c, {0}, 0.0, 0.0, 7 + trial);
     for (int j = 1; j < 6; ++j) {
-      testing_network::ScrambleRegion(c, &bases[0], j, 0.3, 50 * trial + j);
+      test::ScrambleRegion(c, &bases[0], j, 0.3, 50 * trial + j);
     }
     for (BaseMaps& b : MakeBaseMaps(c, {3, 5}, 0.05 + 0.05 * trial,
                                     trial == 3 ? 0.05 : 0.0, 9 + trial)) {

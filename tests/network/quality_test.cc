@@ -2,11 +2,12 @@
 // where rotations give every cycle term in closed form.
 #include "cmaps/network/quality.h"
 
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <random>
 
-#include "gtest/gtest.h"
-#include "network/network_test_util.h"
+#include "testing/network_collections.h"
 
 namespace cmaps {
 namespace {
@@ -20,7 +21,7 @@ Shape Circle() {
   for (int s = 0; s < kM; ++s) {
     p.row(s) << std::cos(2 * M_PI * s / kM), std::sin(2 * M_PI * s / kM), 0.0;
   }
-  return testing_network::ShapeFromPoints(p);
+  return test::ShapeFromPoints(p);
 }
 
 std::vector<int> Rotation(int r) {

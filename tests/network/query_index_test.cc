@@ -2,18 +2,19 @@
 // G from the query point (images, distances, paths and routes).
 #include "cmaps/network/query_index.h"
 
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <iostream>
 #include <random>
 
-#include "gmock/gmock.h"
-#include "gtest/gtest.h"
-#include "network/network_test_util.h"
+#include "testing/network_collections.h"
 
 namespace cmaps {
 namespace {
 
-using testing_network::BruteGraph;
+using test::BruteGraph;
 
 // Random M_seed: random sizes, bases, pairs (not always connected), maps with kUnmapped
 // entries and random weights; quantised weights make ties common.

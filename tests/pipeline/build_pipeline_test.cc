@@ -18,7 +18,7 @@
 #include "cmaps/pipeline/dense_data_codec.h"
 #include "cmaps/pipeline/dense_maps.h"
 #include "cmaps/pipeline/snapshot_conversion.h"
-#include "test_meshes.h"
+#include "testing/meshes.h"
 
 namespace cmaps {
 namespace {
@@ -37,7 +37,7 @@ TestCollection MakeCollection(const fs::path& dir) {
   fs::remove_all(dir);
   fs::create_directories(dir);
   const TriangleMesh blob = [] {
-    TriangleMesh mesh = testing_meshes::Sphere(3, "blob");
+    TriangleMesh mesh = test::OctahedronSphere(3, "blob");
     for (int v = 0; v < mesh.num_vertices(); ++v) {
       Eigen::RowVector3d p = mesh.vertices.row(v);
       // A bump and a skew so that the blob has no intrinsic symmetry.

@@ -9,7 +9,7 @@
 #include <limits>
 
 #include "cmaps/store/byte_io.h"
-#include "test_meshes.h"
+#include "testing/meshes.h"
 
 namespace cmaps {
 namespace {
@@ -21,7 +21,7 @@ class DenseDataCodecTest : public testing::Test {
     preprocess.num_samples = 40;
     for (const auto& [levels, name] : {std::pair{2, "small"}, std::pair{3, "large"}}) {
       absl::StatusOr<Shape> shape =
-          PreprocessShape(testing_meshes::Sphere(levels, name), preprocess);
+          PreprocessShape(test::OctahedronSphere(levels, name), preprocess);
       ASSERT_TRUE(shape.ok()) << shape.status();
       shapes_->push_back(*std::move(shape));
     }

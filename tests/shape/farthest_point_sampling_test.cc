@@ -12,7 +12,7 @@
 #include <set>
 #include <vector>
 
-#include "shape/test_meshes.h"
+#include "testing/meshes.h"
 
 namespace cmaps {
 namespace {
@@ -60,7 +60,7 @@ std::vector<int> BruteForceFps(const std::vector<Eigen::VectorXd>& dist, int m) 
 }
 
 TEST(FarthestPointSamplingTest, CoveringRadiusIsAtMostTheSmallestSampleSpacing) {
-  const TriangleMesh mesh = testing::DeformedSphere(14);
+  const TriangleMesh mesh = test::DeformedSphere(14);
   const GeodesicDistance g = GeodesicDistance::Create(mesh).value();
   const int n = mesh.num_vertices();
   for (const int m : {2, 10, 60}) {
@@ -85,7 +85,7 @@ TEST(FarthestPointSamplingTest, CoveringRadiusIsAtMostTheSmallestSampleSpacing) 
 }
 
 TEST(FarthestPointSamplingTest, MatchesBruteForceOnATinyMesh) {
-  const TriangleMesh mesh = testing::DeformedSphere(5);  // 252 vertices
+  const TriangleMesh mesh = test::DeformedSphere(5);  // 252 vertices
   const GeodesicDistance g = GeodesicDistance::Create(mesh).value();
   const int n = mesh.num_vertices();
   const std::vector<Eigen::VectorXd> dist = FullFields(g, AllVertices(n));
@@ -105,7 +105,7 @@ TEST(FarthestPointSamplingTest, MatchesBruteForceOnATinyMesh) {
 
 TEST(FarthestPointSamplingTest, SamplesOnlyCandidatesAndClampsM) {
   // Two components: candidates are the first sphere's vertices only.
-  TriangleMesh a = testing::GeodesicSphere(4), b = testing::GeodesicSphere(3);
+  TriangleMesh a = test::GeodesicSphere(4), b = test::GeodesicSphere(3);
   const int na = a.num_vertices();
   TriangleMesh mesh;
   mesh.vertices.resize(na + b.num_vertices(), 3);
@@ -132,7 +132,7 @@ TEST(FarthestPointSamplingTest, SamplesOnlyCandidatesAndClampsM) {
 }
 
 TEST(FarthestPointSamplingTest, FirstSampleIsFarthestFromTheSmallestCandidate) {
-  const TriangleMesh mesh = testing::DeformedSphere(8);
+  const TriangleMesh mesh = test::DeformedSphere(8);
   const GeodesicDistance g = GeodesicDistance::Create(mesh).value();
   const std::vector<int> candidates = {40, 17, 300, 301, 302, 500, 17};
   const FarthestPointSamples fps =
@@ -185,7 +185,7 @@ TEST(FarthestPointSamplingTest, EuclideanMatchesBruteForceAndCovers) {
 }
 
 TEST(FarthestPointSamplingTest, RejectsBadInput) {
-  const TriangleMesh mesh = testing::GeodesicSphere(2);
+  const TriangleMesh mesh = test::GeodesicSphere(2);
   const GeodesicDistance g = GeodesicDistance::Create(mesh).value();
   const std::vector<int> none, bad = {0, 1000};
   EXPECT_FALSE(GeodesicFarthestPointSampling(g, none, {}).ok());

@@ -13,7 +13,7 @@
 #include <queue>
 #include <vector>
 
-#include "shape/test_meshes.h"
+#include "testing/meshes.h"
 
 namespace cmaps {
 namespace {
@@ -154,7 +154,7 @@ ErrorStats Measure(const char* surface, const TriangleMesh& mesh,
 }
 
 TEST(GeodesicDistanceTest, SphereMatchesGreatCircle) {
-  const TriangleMesh sphere = testing::GeodesicSphere(22, 0.25);
+  const TriangleMesh sphere = test::GeodesicSphere(22, 0.25);
   ASSERT_EQ(sphere.num_vertices(), 4842);
   const ErrorStats e = Measure("sphere", sphere, {0, 1234, 3000},
                                [&](int s) { return GreatCircle(sphere, s); });
@@ -163,7 +163,7 @@ TEST(GeodesicDistanceTest, SphereMatchesGreatCircle) {
 }
 
 TEST(GeodesicDistanceTest, IrregularPlaneMatchesEuclidean) {
-  const TriangleMesh plane = testing::JitteredPlane(71, 1.0, 0.3);
+  const TriangleMesh plane = test::JitteredPlane(71, 1.0, 0.3);
   const ErrorStats e = Measure("plane", plane, {35 * 71 + 35, 0, 10 * 71 + 50},
                                [&](int s) { return Euclidean(plane, s); });
   EXPECT_LT(e.mean, 0.0005);
@@ -172,7 +172,7 @@ TEST(GeodesicDistanceTest, IrregularPlaneMatchesEuclidean) {
 
 TEST(GeodesicDistanceTest, CylinderMatchesUnrolledDistance) {
   const double radius = 1.0;
-  const TriangleMesh cylinder = testing::JitteredCylinder(100, 50, radius, 3.0, 0.3);
+  const TriangleMesh cylinder = test::JitteredCylinder(100, 50, radius, 3.0, 0.3);
   const ErrorStats e = Measure("cylinder", cylinder, {25 * 100 + 7, 3, 49 * 100 + 60},
                                [&](int s) { return Unrolled(cylinder, radius, s); });
   EXPECT_LT(e.mean, 0.0005);
@@ -185,7 +185,7 @@ TEST(GeodesicDistanceTest, CylinderMatchesUnrolledDistance) {
 // which cannot be split) for most pairs, and closely for the rest.
 TEST(GeodesicDistanceTest, TinyFlatMeshIsExact) {
   for (const double jitter : {0.0, 0.25}) {
-    const TriangleMesh plane = testing::JitteredPlane(7, 1.0, jitter, /*seed=*/3);
+    const TriangleMesh plane = test::JitteredPlane(7, 1.0, jitter, /*seed=*/3);
     const GeodesicDistance g = Build(plane);
     int exact_pairs = 0, pairs = 0;
     for (int s = 0; s < plane.num_vertices(); ++s) {
@@ -222,7 +222,7 @@ double LShapeDistance(const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
 
 TEST(GeodesicDistanceTest, LShapedDomainGoesAroundTheCorner) {
   const int n = 21;  // grid on [0, 2]^2, step 0.1
-  TriangleMesh full = testing::JitteredPlane(n, 2.0, 0.0, /*seed=*/5);
+  TriangleMesh full = test::JitteredPlane(n, 2.0, 0.0, /*seed=*/5);
   std::vector<std::array<int, 3>> faces;
   for (int f = 0; f < full.num_faces(); ++f) {
     Eigen::Vector3d c = Eigen::Vector3d::Zero();
@@ -232,7 +232,7 @@ TEST(GeodesicDistanceTest, LShapedDomainGoesAroundTheCorner) {
   }
   std::vector<Eigen::Vector3d> verts;
   for (int v = 0; v < full.num_vertices(); ++v) verts.push_back(full.vertices.row(v));
-  const TriangleMesh l_shape = testing::FromLists(verts, faces);
+  const TriangleMesh l_shape = test::FromLists(verts, faces);
   const GeodesicDistance g = Build(l_shape);
   const int source = 18 * n + 3;  // (0.3, 1.8), upper arm
   const int src[1] = {source};
@@ -262,7 +262,7 @@ TEST(GeodesicDistanceTest, LShapedDomainGoesAroundTheCorner) {
 
 // The chord is a lower bound of any surface path, the edge-graph path an upper bound.
 TEST(GeodesicDistanceTest, BetweenChordAndEdgeGraph) {
-  const TriangleMesh mesh = testing::DeformedSphere(10);
+  const TriangleMesh mesh = test::DeformedSphere(10);
   const GeodesicDistance g = Build(mesh);
   for (int s : {0, 77, 500}) {
     const int src[1] = {s};
@@ -279,7 +279,7 @@ TEST(GeodesicDistanceTest, BetweenChordAndEdgeGraph) {
 }
 
 TEST(GeodesicDistanceTest, SeveralSourcesGiveTheMinimum) {
-  const TriangleMesh sphere = testing::GeodesicSphere(12, 0.2);
+  const TriangleMesh sphere = test::GeodesicSphere(12, 0.2);
   const GeodesicDistance g = Build(sphere);
   const int a[1] = {3}, b[1] = {400}, both[2] = {3, 400};
   const Eigen::VectorXd da = g.DistancesFrom(a), db = g.DistancesFrom(b);
@@ -295,7 +295,7 @@ TEST(GeodesicDistanceTest, SeveralSourcesGiveTheMinimum) {
 
 TEST(GeodesicDistanceTest, ComponentsAndUnreferencedVerticesAreUnreachable) {
   // Two disjoint triangles and an unreferenced vertex 6.
-  const TriangleMesh mesh = testing::FromLists(
+  const TriangleMesh mesh = test::FromLists(
       {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {5, 0, 0}, {6, 0, 0}, {5, 1, 0}, {9, 9, 9}},
       {{0, 1, 2}, {3, 4, 5}});
   const GeodesicDistance g = Build(mesh);
@@ -317,7 +317,7 @@ TEST(GeodesicDistanceTest, DegenerateAndNonManifoldFacesGiveNoNaN) {
   // A unit square (0,1,2,3), a zero-area face with a repeated vertex, a collinear
   // face (0, 4, 1) with 4 the midpoint of 0-1, a face on coincident points, and a
   // fin: a third face (0, 1, 5) on edge 0-1 (non-manifold).
-  const TriangleMesh mesh = testing::FromLists(
+  const TriangleMesh mesh = test::FromLists(
       {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}, {0.5, 0, 0}, {0.5, 0, 1}, {1, 1, 0}},
       {{0, 1, 2}, {0, 2, 3}, {2, 2, 3}, {0, 4, 1}, {2, 6, 6}, {0, 1, 5}, {2, 6, 3}});
   const GeodesicDistance g = Build(mesh);
@@ -338,7 +338,7 @@ TEST(GeodesicDistanceTest, DegenerateAndNonManifoldFacesGiveNoNaN) {
 }
 
 TEST(GeodesicDistanceTest, RejectsBadMeshes) {
-  TriangleMesh mesh = testing::FromLists({{0, 0, 0}, {1, 0, 0}, {0, 1, 0}}, {{0, 1, 3}});
+  TriangleMesh mesh = test::FromLists({{0, 0, 0}, {1, 0, 0}, {0, 1, 0}}, {{0, 1, 3}});
   EXPECT_EQ(GeodesicDistance::Create(mesh).status().code(),
             absl::StatusCode::kInvalidArgument);
   mesh.faces(0, 2) = 2;
@@ -350,7 +350,7 @@ TEST(GeodesicDistanceTest, RejectsBadMeshes) {
 }
 
 TEST(GeodesicDistanceTest, ConcurrentQueriesMatchSerialOnes) {
-  const TriangleMesh mesh = testing::DeformedSphere(10);
+  const TriangleMesh mesh = test::DeformedSphere(10);
   const GeodesicDistance g = Build(mesh);
   constexpr int kQueries = 16;
   std::vector<Eigen::VectorXd> serial(kQueries), parallel(kQueries);
@@ -374,7 +374,7 @@ TEST(GeodesicDistanceTest, ConcurrentQueriesMatchSerialOnes) {
 // distance fields and the index of the minimiser, up to the (tiny) effect of stopping
 // the front: far below the discretisation error of the distances themselves.
 TEST(GeodesicDistanceTest, RelaxNearestIsTheMinimumOfFullFields) {
-  const TriangleMesh mesh = testing::DeformedSphere(12);
+  const TriangleMesh mesh = test::DeformedSphere(12);
   const GeodesicDistance g = Build(mesh);
   const int n = mesh.num_vertices();
   const std::vector<int> sources = {5, 900, 333, 1200, 47, 610};

@@ -16,7 +16,7 @@
 
 #include "cmaps/mesh/mesh_io.h"
 #include "cmaps/shape/geodesic_distance.h"
-#include "shape/test_meshes.h"
+#include "testing/meshes.h"
 
 namespace cmaps {
 namespace {
@@ -74,7 +74,7 @@ TEST(PreprocessOptionsTest, Validate) {
 
 // The unit sphere: normalised distances times sqrt(4 pi) are great-circle distances.
 TEST(PreprocessShapeTest, SphereMatrixIsGreatCircleDistance) {
-  const TriangleMesh sphere = testing::GeodesicSphere(12, 0.2);
+  const TriangleMesh sphere = test::GeodesicSphere(12, 0.2);
   const Shape shape = Preprocess(sphere, {.num_samples = 100});
   ExpectValidMatrix(shape);
   EXPECT_NEAR(shape.area, 4 * std::numbers::pi, 0.01 * 4 * std::numbers::pi);
@@ -101,7 +101,7 @@ TEST(PreprocessShapeTest, SphereMatrixIsGreatCircleDistance) {
 
 // Rows and cells against independent single-source solves.
 TEST(PreprocessShapeTest, MatrixAndCellsMatchSingleSourceSolves) {
-  const TriangleMesh mesh = testing::DeformedSphere(10);
+  const TriangleMesh mesh = test::DeformedSphere(10);
   const Shape shape = Preprocess(mesh, {.num_samples = 40});
   ExpectValidMatrix(shape);
   const GeodesicDistance g = GeodesicDistance::Create(mesh).value();
@@ -127,11 +127,11 @@ TEST(PreprocessShapeTest, MatrixAndCellsMatchSingleSourceSolves) {
 }
 
 TEST(PreprocessShapeTest, InvariantToRigidMotionAndUniformScale) {
-  const TriangleMesh mesh = testing::DeformedSphere(14);
+  const TriangleMesh mesh = test::DeformedSphere(14);
   for (const Metric metric : {Metric::kGeodesic, Metric::kEuclidean}) {
     const Shape a = Preprocess(mesh, {.num_samples = 128, .metric = metric});
-    const TriangleMesh moved = testing::Transformed(mesh, testing::SomeRotation(),
-                                                    Eigen::Vector3d(10, -3, 250), 3.7);
+    const TriangleMesh moved =
+        test::Transformed(mesh, test::SomeRotation(), Eigen::Vector3d(10, -3, 250), 3.7);
     const Shape b = Preprocess(moved, {.num_samples = 128, .metric = metric});
     EXPECT_EQ(a.samples, b.samples);
     EXPECT_EQ(a.vertex_to_sample, b.vertex_to_sample);
@@ -145,7 +145,7 @@ TEST(PreprocessShapeTest, InvariantToRigidMotionAndUniformScale) {
 }
 
 TEST(PreprocessShapeTest, SameResultWithOneOrTwoThreads) {
-  const TriangleMesh mesh = testing::DeformedSphere(10);
+  const TriangleMesh mesh = test::DeformedSphere(10);
   const int before = omp_get_max_threads();
   omp_set_num_threads(1);
   const Shape one = Preprocess(mesh, {.num_samples = 64});
@@ -158,7 +158,7 @@ TEST(PreprocessShapeTest, SameResultWithOneOrTwoThreads) {
 }
 
 TEST(PreprocessShapeTest, EuclideanModeUsesStraightLines) {
-  const TriangleMesh mesh = testing::DeformedSphere(8);
+  const TriangleMesh mesh = test::DeformedSphere(8);
   const Shape shape = Preprocess(mesh, {.num_samples = 50, .metric = Metric::kEuclidean});
   ExpectValidMatrix(shape);
   EXPECT_EQ(shape.metric, Metric::kEuclidean);
@@ -190,10 +190,9 @@ TEST(PreprocessShapeTest, EuclideanModeUsesStraightLines) {
 // A large sphere, a small one far away, and an unreferenced vertex: samples only on the
 // large one; the others take the sample of their nearest large-sphere vertex.
 TEST(PreprocessShapeTest, SamplesTheMainComponentOnly) {
-  const TriangleMesh big = testing::GeodesicSphere(6, 0.1);
-  const TriangleMesh small =
-      testing::Transformed(testing::GeodesicSphere(3), Eigen::Matrix3d::Identity(),
-                           Eigen::Vector3d::Zero(), 0.3);
+  const TriangleMesh big = test::GeodesicSphere(6, 0.1);
+  const TriangleMesh small = test::Transformed(
+      test::GeodesicSphere(3), Eigen::Matrix3d::Identity(), Eigen::Vector3d::Zero(), 0.3);
   TriangleMesh mesh = Concatenate(small, big, Eigen::RowVector3d(0, 0, 0));
   // Move the small sphere out to x = 3 and add an unreferenced vertex at (0, 0, -5).
   for (int v = 0; v < small.num_vertices(); ++v) mesh.vertices(v, 0) += 3.0;
@@ -226,7 +225,7 @@ TEST(PreprocessShapeTest, SamplesTheMainComponentOnly) {
 }
 
 TEST(PreprocessShapeTest, DegenerateFacesDoNotHurt) {
-  TriangleMesh mesh = testing::GeodesicSphere(6, 0.1);
+  TriangleMesh mesh = test::GeodesicSphere(6, 0.1);
   const int n = mesh.num_vertices();
   const Shape clean = Preprocess(mesh, {.num_samples = 30});
   // A repeated-vertex face, and a zero-area face on a vertex placed on an edge's
@@ -244,8 +243,8 @@ TEST(PreprocessShapeTest, DegenerateFacesDoNotHurt) {
 }
 
 TEST(PreprocessShapeTest, TinyMeshClampsSamples) {
-  const TriangleMesh quad = testing::FromLists(
-      {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}}, {{0, 1, 2}, {0, 2, 3}});
+  const TriangleMesh quad = test::FromLists({{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}},
+                                            {{0, 1, 2}, {0, 2, 3}});
   const Shape shape = Preprocess(quad, {.num_samples = 512});
   ExpectValidMatrix(shape);
   EXPECT_EQ(shape.num_samples(), 4);
@@ -257,23 +256,22 @@ TEST(PreprocessShapeTest, TinyMeshClampsSamples) {
 }
 
 TEST(PreprocessShapeTest, RejectsUnusableMeshes) {
-  const TriangleMesh no_faces = testing::FromLists({{0, 0, 0}, {1, 0, 0}, {0, 1, 0}}, {});
+  const TriangleMesh no_faces = test::FromLists({{0, 0, 0}, {1, 0, 0}, {0, 1, 0}}, {});
   EXPECT_EQ(PreprocessShape(no_faces, {}).status().code(),
             absl::StatusCode::kInvalidArgument);
   const TriangleMesh flat =
-      testing::FromLists({{0, 0, 0}, {1, 0, 0}, {2, 0, 0}}, {{0, 1, 2}});
+      test::FromLists({{0, 0, 0}, {1, 0, 0}, {2, 0, 0}}, {{0, 1, 2}});
   EXPECT_EQ(PreprocessShape(flat, {}).status().code(),
             absl::StatusCode::kInvalidArgument);
   TriangleMesh bad_index =
-      testing::FromLists({{0, 0, 0}, {1, 0, 0}, {0, 1, 0}}, {{0, 1, 3}});
+      test::FromLists({{0, 0, 0}, {1, 0, 0}, {0, 1, 0}}, {{0, 1, 3}});
   EXPECT_EQ(PreprocessShape(bad_index, {}).status().code(),
             absl::StatusCode::kInvalidArgument);
-  TriangleMesh nan = testing::FromLists({{0, 0, 0}, {1, 0, 0}, {0, 1, 0}}, {{0, 1, 2}});
+  TriangleMesh nan = test::FromLists({{0, 0, 0}, {1, 0, 0}, {0, 1, 0}}, {{0, 1, 2}});
   nan.vertices(2, 2) = std::numeric_limits<double>::quiet_NaN();
   EXPECT_EQ(PreprocessShape(nan, {}).status().code(), absl::StatusCode::kInvalidArgument);
-  EXPECT_EQ(
-      PreprocessShape(testing::GeodesicSphere(2), {.num_samples = 1}).status().code(),
-      absl::StatusCode::kInvalidArgument);
+  EXPECT_EQ(PreprocessShape(test::GeodesicSphere(2), {.num_samples = 1}).status().code(),
+            absl::StatusCode::kInvalidArgument);
 }
 
 TEST(CollectionSigmaTest, FivePercentOfTheMeanMaximum) {
@@ -294,7 +292,7 @@ TEST(PreprocessShapeTest, FaustShape) {
   const Shape a = Preprocess(mesh, {.num_samples = 64});
   ExpectValidMatrix(a);
   const Shape b = Preprocess(
-      testing::Transformed(mesh, testing::SomeRotation(), Eigen::Vector3d(1, 2, 3), 0.01),
+      test::Transformed(mesh, test::SomeRotation(), Eigen::Vector3d(1, 2, 3), 0.01),
       {.num_samples = 64});
   EXPECT_EQ(a.samples, b.samples);
   EXPECT_LT((a.distances - b.distances).cwiseAbs().maxCoeff(), 1e-5f);

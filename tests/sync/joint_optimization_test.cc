@@ -3,6 +3,8 @@
 // (joint_test_instances.h), the solver against exhaustive search and ground truth.
 #include "cmaps/sync/joint_optimization.h"
 
+#include <gtest/gtest.h>
+
 #include <Eigen/Core>
 #include <Eigen/SparseCore>
 #include <algorithm>
@@ -12,23 +14,22 @@
 #include <random>
 #include <vector>
 
-#include "gtest/gtest.h"
 #include "sync/internal/joint_candidates.h"
 #include "sync/internal/joint_problem.h"
-#include "sync/joint_test_instances.h"
+#include "testing/joint_instances.h"
 
 namespace cmaps {
 namespace {
 
-using joint_testing::BruteForce;
-using joint_testing::Dense;
-using joint_testing::DenseFromMaps;
-using joint_testing::ExpectTermsNear;
-using joint_testing::Instance;
-using joint_testing::RandomInstance;
-using joint_testing::SampleCounts;
-using joint_testing::ShapeFromPoints;
-using joint_testing::SoftFromTriplets;
+using test::BruteForce;
+using test::Dense;
+using test::DenseFromMaps;
+using test::ExpectTermsNear;
+using test::Instance;
+using test::RandomInstance;
+using test::SampleCounts;
+using test::ShapeFromPoints;
+using test::SoftFromTriplets;
 
 // The solver's own problem for `in` (candidates from C, fallbacks included).
 struct BuiltProblem {

@@ -3,6 +3,9 @@
 // the vertices of the feasible set, and hand-built maps on a circle.
 #include "cmaps/sync/sharpening.h"
 
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
 #include <Eigen/Core>
 #include <Eigen/SparseCore>
 #include <algorithm>
@@ -13,8 +16,6 @@
 #include <set>
 #include <vector>
 
-#include "gmock/gmock.h"
-#include "gtest/gtest.h"
 #include "sync/internal/climbing.h"
 #include "sync/internal/neighbor_objective.h"
 

@@ -2,8 +2,8 @@
 // Euclidean distances), base maps from a known ground truth with controlled errors, and a
 // plain forward Dijkstra over G built directly from the map pairs (the brute force that
 // the query index is checked against).
-#ifndef CMAPS_TESTS_NETWORK_NETWORK_TEST_UTIL_H_
-#define CMAPS_TESTS_NETWORK_NETWORK_TEST_UTIL_H_
+#ifndef CMAPS_TESTS_TESTING_NETWORK_COLLECTIONS_H_
+#define CMAPS_TESTS_TESTING_NETWORK_COLLECTIONS_H_
 
 #include <Eigen/Core>
 #include <algorithm>
@@ -18,7 +18,7 @@
 #include "cmaps/shape/shape.h"
 #include "cmaps/sync/joint_optimization.h"
 
-namespace cmaps::testing_network {
+namespace cmaps::test {
 
 // Shape whose samples sit at `points` (M by 3), Euclidean distances.
 inline Shape ShapeFromPoints(const Eigen::MatrixX3d& points) {
@@ -194,6 +194,6 @@ struct BruteGraph {
   }
 };
 
-}  // namespace cmaps::testing_network
+}  // namespace cmaps::test
 
-#endif  // CMAPS_TESTS_NETWORK_NETWORK_TEST_UTIL_H_
+#endif  // CMAPS_TESTS_TESTING_NETWORK_COLLECTIONS_H_

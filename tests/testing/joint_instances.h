@@ -1,8 +1,10 @@
 // Test helpers for the joint optimisation (Sec. 4): hand-built shapes and random
 // instances, and eqs 10-12 evaluated plainly over dense matrices, independent of the
 // solver's sparse evaluation.
-#ifndef CMAPS_TESTS_SYNC_JOINT_TEST_INSTANCES_H_
-#define CMAPS_TESTS_SYNC_JOINT_TEST_INSTANCES_H_
+#ifndef CMAPS_TESTS_TESTING_JOINT_INSTANCES_H_
+#define CMAPS_TESTS_TESTING_JOINT_INSTANCES_H_
+
+#include <gtest/gtest.h>
 
 #include <Eigen/Core>
 #include <Eigen/SparseCore>
@@ -17,9 +19,8 @@
 #include "cmaps/maps/point_map.h"
 #include "cmaps/shape/shape.h"
 #include "cmaps/sync/joint_optimization.h"
-#include "gtest/gtest.h"
 
-namespace cmaps::joint_testing {
+namespace cmaps::test {
 
 using Dense = std::vector<Eigen::MatrixXd>;
 
@@ -231,6 +232,6 @@ inline void ExpectTermsNear(const JointObjectiveTerms& a, const JointObjectiveTe
   EXPECT_NEAR(a.total, b.total, tol(b.total));
 }
 
-}  // namespace cmaps::joint_testing
+}  // namespace cmaps::test
 
-#endif  // CMAPS_TESTS_SYNC_JOINT_TEST_INSTANCES_H_
+#endif  // CMAPS_TESTS_TESTING_JOINT_INSTANCES_H_

@@ -1,17 +1,19 @@
-// Test helpers for tests/mesh: small polygon soups built in code, serialised to every
-// format LoadMesh reads by writers written independently of the readers, written to
-// files in a per-test temporary directory.
-#ifndef CMAPS_TESTS_MESH_MESH_FILES_H_
-#define CMAPS_TESTS_MESH_MESH_FILES_H_
+// Test helpers for the mesh readers and writers: small polygon soups built in code,
+// serialised to every format LoadMesh reads by writers written independently of the
+// readers, written to files in a per-test temporary directory.
+#ifndef CMAPS_TESTS_TESTING_MESH_FILES_H_
+#define CMAPS_TESTS_TESTING_MESH_FILES_H_
 
 #include <array>
 #include <filesystem>
 #include <string>
 #include <vector>
 
+#include "absl/status/statusor.h"
+#include "cmaps/mesh/mesh_io.h"
 #include "cmaps/mesh/triangle_mesh.h"
 
-namespace cmaps::testing {
+namespace cmaps::test {
 
 // Vertices and polygons (0-based ids), exactly what a file should contain.
 struct Soup {
@@ -51,6 +53,14 @@ std::filesystem::path TestDir();
 // Writes `bytes` to TestDir() / name and returns the path.
 std::filesystem::path WriteFile(const std::string& name, const std::string& bytes);
 
-}  // namespace cmaps::testing
+// The reader tests' preamble: `bytes` written to TestDir() / name, then LoadMesh with
+// the default options.
+absl::StatusOr<TriangleMesh> LoadBytes(const std::string& name, const std::string& bytes,
+                                       MeshReport* report = nullptr);
+// EXPECTs an InvalidArgument whose message starts with "<file>: " and holds `part`.
+void ExpectRefused(const absl::StatusOr<TriangleMesh>& result, const std::string& file,
+                   const std::string& part);
 
-#endif  // CMAPS_TESTS_MESH_MESH_FILES_H_
+}  // namespace cmaps::test
+
+#endif  // CMAPS_TESTS_TESTING_MESH_FILES_H_

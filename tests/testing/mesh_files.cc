@@ -1,4 +1,7 @@
-#include "mesh/mesh_files.h"
+#include "testing/mesh_files.h"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
 
 #include <algorithm>
 #include <bit>
@@ -10,9 +13,8 @@
 #include <stdexcept>
 
 #include "absl/strings/str_cat.h"
-#include "gtest/gtest.h"
 
-namespace cmaps::testing {
+namespace cmaps::test {
 namespace {
 
 // %.17g: every double written exactly (shortest round trip not needed).
@@ -248,4 +250,18 @@ std::filesystem::path WriteFile(const std::string& name, const std::string& byte
   return path;
 }
 
-}  // namespace cmaps::testing
+absl::StatusOr<TriangleMesh> LoadBytes(const std::string& name, const std::string& bytes,
+                                       MeshReport* report) {
+  return LoadMesh(WriteFile(name, bytes), {}, report);
+}
+
+void ExpectRefused(const absl::StatusOr<TriangleMesh>& result, const std::string& file,
+                   const std::string& part) {
+  ASSERT_FALSE(result.ok()) << "expected an error containing: " << part;
+  EXPECT_EQ(result.status().code(), absl::StatusCode::kInvalidArgument)
+      << result.status();
+  EXPECT_THAT(std::string(result.status().message()), ::testing::StartsWith(file + ": "));
+  EXPECT_THAT(std::string(result.status().message()), ::testing::HasSubstr(part));
+}
+
+}  // namespace cmaps::test

@@ -2,8 +2,8 @@
 // otherwise asymmetric blob, its rigidly moved / scaled / re-ordered / mirrored copies,
 // and a Shape around a mesh with Euclidean farthest-point samples (the tests check the
 // matcher, not the sampling of the shape area).
-#ifndef CMAPS_TESTS_INITIAL_TEST_SHAPES_H_
-#define CMAPS_TESTS_INITIAL_TEST_SHAPES_H_
+#ifndef CMAPS_TESTS_TESTING_INITIAL_SHAPES_H_
+#define CMAPS_TESTS_TESTING_INITIAL_SHAPES_H_
 
 #include <Eigen/Geometry>
 #include <algorithm>
@@ -14,14 +14,14 @@
 #include <vector>
 
 #include "cmaps/shape/shape.h"
-#include "test_meshes.h"
+#include "testing/meshes.h"
 
-namespace cmaps::initial_testing {
+namespace cmaps::test {
 
 // A subdivided octahedron (symmetric under x -> -x as a mesh) deformed by a function
 // of (x^2, y, z): the only isometries are the identity and the mirror x -> -x.
 inline TriangleMesh SymmetricBlob(int levels = 4) {
-  TriangleMesh mesh = testing_meshes::Sphere(levels, "blob");
+  TriangleMesh mesh = OctahedronSphere(levels, "blob");
   for (int v = 0; v < mesh.num_vertices(); ++v) {
     const double x = mesh.vertices(v, 0), y = mesh.vertices(v, 1),
                  z = mesh.vertices(v, 2);
@@ -117,6 +117,6 @@ inline Shape MakeShape(TriangleMesh mesh, int num_samples, int first = 0) {
   return shape;
 }
 
-}  // namespace cmaps::initial_testing
+}  // namespace cmaps::test
 
-#endif  // CMAPS_TESTS_INITIAL_TEST_SHAPES_H_
+#endif  // CMAPS_TESTS_TESTING_INITIAL_SHAPES_H_

@@ -1,0 +1,23 @@
+# cmaps::testing: the one test-support library (namespace cmaps::test, never a
+# namespace that hides GoogleTest's ::testing). Included as "testing/<file>.h".
+#   meshes.h              meshes built in code (spheres, plane, cylinder, rigid motions);
+#                         header-only, also used by bench/preprocess_bench
+#   mesh_files.h          polygon soups, independent writers of every format, per-test
+#                         files, the reader tests' LoadBytes / ExpectRefused
+#   initial_shapes.h      the symmetric blob and its moved copies (initial/ tests)
+#   network_collections.h synthetic collections and base maps (network/ tests)
+#   joint_instances.h     random joint-optimisation instances and brute force (sync/)
+# The last three are header-only and need the library of their area, which the tests
+# that include them link anyway.
+cmaps_cc_library(
+  NAME testing
+  INCLUDE_DIR ${PROJECT_SOURCE_DIR}/tests
+  HDRS
+    testing/meshes.h
+    testing/mesh_files.h
+    testing/initial_shapes.h
+    testing/network_collections.h
+    testing/joint_instances.h
+  SRCS mesh_files.cc
+  DEPS cmaps::mesh cmaps::shape Eigen3::Eigen absl::status absl::statusor absl::strings
+       GTest::gmock GTest::gtest)
