@@ -1,5 +1,6 @@
 // `cmaps export`: writes maps of a built network as CSV rows
 // source_shape,target_shape,source_vertex,target_vertex.
+#include <cerrno>
 #include <cstdio>
 #include <fstream>
 #include <sstream>
@@ -8,6 +9,7 @@
 #include "absl/strings/str_split.h"
 #include "absl/strings/strip.h"
 #include "cmaps/base/atomic_file.h"
+#include "cmaps/base/file_error.h"
 #include "cmaps/base/status_macros.h"
 #include "cmaps/pipeline/build_pipeline.h"
 #include "cmaps/pipeline/dense_maps.h"
@@ -51,7 +53,7 @@ namespace {
 absl::StatusOr<std::vector<std::pair<int, int>>> ReadPairs(
     const std::string& path, const BuiltCollection& collection) {
   std::ifstream in(path);
-  if (!in) return absl::NotFoundError(absl::StrCat("cannot open ", path));
+  if (!in) return OpenError(path);
   std::vector<std::pair<int, int>> pairs;
   std::string line;
   for (int number = 1; std::getline(in, line); ++number) {
@@ -124,8 +126,7 @@ absl::Status Export(const ParsedFlags& flags) {
   const std::string out_path = *flags.Get("out");
   const std::string temp = TemporaryPathFor(out_path).string();
   std::FILE* out = std::fopen(temp.c_str(), "w");
-  if (out == nullptr)
-    return absl::UnavailableError(absl::StrCat("cannot write ", out_path));
+  if (out == nullptr) return FileError("write", out_path, errno);
   std::fputs("source_shape,target_shape,source_vertex,target_vertex\n", out);
   int64_t rows = 0;
   const auto fail = [&](absl::Status status) {

@@ -7,13 +7,13 @@
 #include <cstring>
 
 #include "absl/strings/str_cat.h"
+#include "cmaps/base/file_error.h"
 
 namespace cmaps {
 namespace {
 
 absl::Status ErrnoError(const char* what, const std::filesystem::path& path) {
-  return absl::UnavailableError(
-      absl::StrCat(what, " ", path.string(), ": ", std::strerror(errno)));
+  return FileError(what, path.string(), errno);
 }
 
 absl::Status WriteAll(int fd, std::string_view bytes, const std::filesystem::path& path) {
@@ -21,7 +21,7 @@ absl::Status WriteAll(int fd, std::string_view bytes, const std::filesystem::pat
     const ssize_t n = ::write(fd, bytes.data(), bytes.size());
     if (n < 0) {
       if (errno == EINTR) continue;
-      return ErrnoError("cannot write", path);
+      return ErrnoError("write", path);
     }
     bytes.remove_prefix(static_cast<size_t>(n));
   }
@@ -39,13 +39,13 @@ absl::Status CommitTemporaryFile(const std::filesystem::path& temporary,
   absl::Status status;
   const int fd = ::open(temporary.c_str(), O_RDONLY | O_CLOEXEC);
   if (fd < 0) {
-    status = ErrnoError("cannot open", temporary);
+    status = ErrnoError("open", temporary);
   } else {
-    if (::fsync(fd) != 0) status = ErrnoError("cannot fsync", temporary);
+    if (::fsync(fd) != 0) status = ErrnoError("fsync", temporary);
     ::close(fd);
   }
   if (status.ok() && ::rename(temporary.c_str(), path.c_str()) != 0) {
-    status = ErrnoError("cannot rename into", path);
+    status = ErrnoError("rename into", path);
   }
   if (!status.ok()) {
     ::unlink(temporary.c_str());
@@ -66,9 +66,9 @@ absl::Status WriteFileAtomically(const std::filesystem::path& path,
                                  std::string_view bytes) {
   const std::filesystem::path temp = TemporaryPathFor(path);
   const int fd = ::open(temp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-  if (fd < 0) return ErrnoError("cannot create", temp);
+  if (fd < 0) return ErrnoError("create", temp);
   absl::Status status = WriteAll(fd, bytes, temp);
-  if (::close(fd) != 0 && status.ok()) status = ErrnoError("cannot close", temp);
+  if (::close(fd) != 0 && status.ok()) status = ErrnoError("close", temp);
   if (!status.ok()) {
     ::unlink(temp.c_str());
     return status;

@@ -2,6 +2,7 @@
 #include "cmaps/maps/initial_map_csv.h"
 
 #include <algorithm>
+#include <cerrno>
 #include <cmath>
 #include <fstream>
 #include <istream>
@@ -18,6 +19,8 @@
 #include "absl/strings/str_split.h"
 #include "absl/strings/string_view.h"
 #include "cmaps/base/atomic_file.h"
+#include "cmaps/base/file_error.h"
+#include "cmaps/base/status_macros.h"
 #include "maps/internal/sample_votes.h"
 #include "maps/internal/snap_distance.h"
 
@@ -98,7 +101,7 @@ absl::Status InitialMapCsvOptions::Validate() const {
 absl::StatusOr<std::vector<InitialMap>> ParseInitialMapsCsv(
     std::istream& in, std::span<const Shape> shapes, const InitialMapCsvOptions& options,
     InitialMapCsvSummary* summary) {
-  if (absl::Status status = options.Validate(); !status.ok()) return status;
+  CMAPS_RETURN_IF_ERROR(options.Validate());
   absl::flat_hash_map<std::string, int> shape_index;
   for (size_t i = 0; i < shapes.size(); ++i) {
     if (!shape_index.emplace(shapes[i].name, static_cast<int>(i)).second) {
@@ -264,9 +267,7 @@ absl::StatusOr<std::vector<InitialMap>> ReadInitialMapsCsv(
     const std::filesystem::path& path, std::span<const Shape> shapes,
     const InitialMapCsvOptions& options, InitialMapCsvSummary* summary) {
   std::ifstream in(path, std::ios::binary);
-  if (!in) {
-    return absl::NotFoundError(absl::StrCat(path.string(), ": cannot open"));
-  }
+  if (!in) return OpenError(path);
   absl::StatusOr<std::vector<InitialMap>> maps =
       ParseInitialMapsCsv(in, shapes, options, summary);
   if (!maps.ok()) {
@@ -304,9 +305,7 @@ absl::StatusOr<ModelGraph> ReadModelGraphCsv(const std::filesystem::path& path,
                                              const InitialMapCsvOptions& options,
                                              InitialMapCsvSummary* summary) {
   std::ifstream in(path, std::ios::binary);
-  if (!in) {
-    return absl::NotFoundError(absl::StrCat(path.string(), ": cannot open"));
-  }
+  if (!in) return OpenError(path);
   return ParseModelGraphCsv(in, path.string(), shapes, options, summary);
 }
 
@@ -371,10 +370,7 @@ absl::Status WriteInitialMapsCsv(std::span<const VertexMap> maps,
   const std::filesystem::path temporary = TemporaryPathFor(path);
   {
     std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
-    if (!out) {
-      return absl::PermissionDeniedError(
-          absl::StrCat(temporary.string(), ": cannot open for writing"));
-    }
+    if (!out) return FileError("open for writing", temporary.string(), errno);
     absl::Status status = WriteInitialMapsCsv(maps, shape_names, out);
     out.close();
     if (status.ok() && !out) status = absl::DataLossError("write error on close");

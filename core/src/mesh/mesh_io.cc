@@ -8,6 +8,8 @@
 
 #include "absl/strings/ascii.h"
 #include "absl/strings/str_cat.h"
+#include "cmaps/base/file_error.h"
+#include "cmaps/base/status_macros.h"
 #include "mesh/internal/mesh_builder.h"
 #include "mesh/internal/obj_reader.h"
 #include "mesh/internal/off_reader.h"
@@ -74,12 +76,12 @@ absl::Status MeshLoadOptions::Validate() const {
 absl::StatusOr<TriangleMesh> ParseMesh(std::string_view bytes, std::string_view file_name,
                                        const MeshLoadOptions& options,
                                        MeshReport* report) {
-  if (absl::Status s = CheckOptions(options); !s.ok()) return s;
+  CMAPS_RETURN_IF_ERROR(CheckOptions(options));
   const std::filesystem::path name = std::filesystem::path(file_name).filename();
   const std::string file = name.string();
   const ReaderFn read = ReaderFor(name);
   if (read == nullptr) return UnknownExtension(file);
-  if (absl::Status s = CheckSize(file, bytes.size(), options); !s.ok()) return s;
+  CMAPS_RETURN_IF_ERROR(CheckSize(file, bytes.size(), options));
 
   mesh_internal::MeshBuilder builder(options);
   // Debian's Abseil has its own string_view type.
@@ -104,7 +106,7 @@ absl::StatusOr<TriangleMesh> ParseMesh(std::string_view bytes, std::string_view 
 absl::StatusOr<TriangleMesh> LoadMesh(const std::filesystem::path& path,
                                       const MeshLoadOptions& options,
                                       MeshReport* report) {
-  if (absl::Status s = CheckOptions(options); !s.ok()) return s;
+  CMAPS_RETURN_IF_ERROR(CheckOptions(options));
   const std::string file = path.filename().string();
   // The extension first: never read a large file cmaps cannot parse anyway.
   if (ReaderFor(path.filename()) == nullptr) return UnknownExtension(file);
@@ -114,24 +116,20 @@ absl::StatusOr<TriangleMesh> LoadMesh(const std::filesystem::path& path,
     return absl::NotFoundError(absl::StrCat(file, ": no such file"));
   }
   if (error) {
-    return absl::InvalidArgumentError(
-        absl::StrCat(file, ": cannot access: ", error.message()));
+    return FileError("access", file, error);
   }
   if (status.type() != std::filesystem::file_type::regular) {
     return absl::InvalidArgumentError(absl::StrCat(file, ": not a regular file"));
   }
   const uintmax_t size = std::filesystem::file_size(path, error);
   if (error) {
-    return absl::InvalidArgumentError(
-        absl::StrCat(file, ": cannot read the size: ", error.message()));
+    return FileError("read the size", file, error);
   }
-  if (absl::Status s = CheckSize(file, size, options); !s.ok()) return s;
+  CMAPS_RETURN_IF_ERROR(CheckSize(file, size, options));
 
   std::string bytes(size, '\0');
   std::FILE* stream = std::fopen(path.c_str(), "rb");
-  if (stream == nullptr) {
-    return absl::InvalidArgumentError(absl::StrCat(file, ": cannot open for reading"));
-  }
+  if (stream == nullptr) return OpenError(path, file);
   const size_t got = std::fread(bytes.data(), 1, bytes.size(), stream);
   std::fclose(stream);
   if (got != bytes.size()) {

@@ -8,6 +8,7 @@
 
 #include "absl/strings/str_cat.h"
 #include "cmaps/base/atomic_file.h"
+#include "cmaps/base/file_error.h"
 #include "cmaps/store/byte_io.h"
 
 namespace cmaps {
@@ -118,14 +119,14 @@ absl::StatusOr<SnapshotFile> SnapshotFile::Read(const std::filesystem::path& pat
   std::error_code error;
   const uint64_t size = std::filesystem::file_size(path, error);
   if (error) {
-    return absl::NotFoundError(
-        absl::StrCat("cannot open ", path.string(), ": ", error.message()));
+    return FileError("open", path.string(), error);
   }
   if (size > max_bytes) {
     return absl::ResourceExhaustedError(absl::StrCat(
         path.string(), " is ", size, " bytes, over the limit of ", max_bytes));
   }
   std::ifstream stream(path, std::ios::binary);
+  if (!stream) return OpenError(path);
   std::string bytes(size, '\0');
   if (!stream.read(bytes.data(), static_cast<std::streamsize>(size))) {
     return absl::DataLossError(absl::StrCat("cannot read ", path.string()));

@@ -59,8 +59,8 @@ absl::StatusOr<std::vector<InitialMap>> ParseInitialMapsCsv(
     std::istream& in, std::span<const Shape> shapes,
     const InitialMapCsvOptions& options = {}, InitialMapCsvSummary* summary = nullptr);
 
-// As above from a file; NotFound when it cannot be opened. Error messages start with
-// the path.
+// As above from a file; NotFound when it does not exist (base/file_error.h). Error
+// messages start with the path.
 absl::StatusOr<std::vector<InitialMap>> ReadInitialMapsCsv(
     const std::filesystem::path& path, std::span<const Shape> shapes,
     const InitialMapCsvOptions& options = {}, InitialMapCsvSummary* summary = nullptr);

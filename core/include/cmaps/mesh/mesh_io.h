@@ -21,9 +21,10 @@
 //
 // Every error names the file and the reason, e.g. "bad.off: header declares 2147483648
 // vertices but the file can hold at most 12". Codes: NotFound (no such file),
+// PermissionDenied / Unavailable (a file that cannot be opened, base/file_error.h),
 // ResourceExhausted (beyond MeshLoadOptions limits), InvalidArgument (everything else:
-// empty, unreadable, garbage, truncated, non-finite coordinates, bad indices, unknown
-// extension, and the fatal cases of mesh_validation.h).
+// empty, garbage, truncated, non-finite coordinates, bad indices, unknown extension,
+// not a regular file, and the fatal cases of mesh_validation.h).
 //
 // Why not OpenMesh's readers (the design card names OpenMesh): measured on the Debian
 // OpenMesh 9.0, they cannot be made safe by checking the file first, short of parsing

@@ -42,7 +42,8 @@ class SnapshotFile {
   static absl::StatusOr<SnapshotFile> Parse(std::string_view bytes);
 
   absl::Status WriteAtomically(const std::filesystem::path& path) const;
-  // `max_bytes` bounds what is read into memory.
+  // `max_bytes` bounds what is read into memory (ResourceExhausted beyond it); a file
+  // that cannot be opened gives base/file_error.h's codes (NotFound when absent).
   static absl::StatusOr<SnapshotFile> Read(const std::filesystem::path& path,
                                            uint64_t max_bytes = uint64_t{16} << 30);
 

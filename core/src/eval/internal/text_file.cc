@@ -9,6 +9,7 @@
 #include "absl/strings/numbers.h"
 #include "absl/strings/str_cat.h"
 #include "cmaps/base/atomic_file.h"
+#include "cmaps/base/file_error.h"
 
 namespace cmaps::eval_internal {
 
@@ -19,15 +20,14 @@ absl::StatusOr<std::string> ReadTextFile(const std::filesystem::path& path) {
   }
   const std::uintmax_t size = std::filesystem::file_size(path, error);
   if (error) {
-    return absl::UnavailableError(
-        absl::StrCat("cannot stat ", path.string(), ": ", error.message()));
+    return FileError("stat", path.string(), error);
   }
   if (size > kMaxTextFileBytes) {
     return absl::ResourceExhaustedError(absl::StrCat(
         path.string(), " is ", size, " bytes, over the limit of ", kMaxTextFileBytes));
   }
   std::ifstream in(path, std::ios::binary);
-  if (!in) return absl::UnavailableError(absl::StrCat("cannot open ", path.string()));
+  if (!in) return OpenError(path);
   std::string text(static_cast<size_t>(size), '\0');
   in.read(text.data(), static_cast<std::streamsize>(size));
   text.resize(static_cast<size_t>(in.gcount()));
