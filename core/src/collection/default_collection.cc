@@ -11,6 +11,7 @@
 
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
+#include "cmaps/base/status_macros.h"
 #include "cmaps/mesh/off_writer.h"
 #include "collection/internal/figure.h"
 #include "collection/internal/icosphere.h"
@@ -229,7 +230,7 @@ absl::Status DefaultCollectionOptions::Validate() const {
 
 absl::StatusOr<GeneratedCollection> GenerateDefaultCollection(
     const DefaultCollectionOptions& options) {
-  if (absl::Status status = options.Validate(); !status.ok()) return status;
+  CMAPS_RETURN_IF_ERROR(options.Validate());
   const Figure figure(options.figure == FigureKind::kHumanoid ? BodyPlan::kHumanoid
                                                               : BodyPlan::kQuadruped);
   const double rest_area = RestArea(figure);
@@ -282,20 +283,12 @@ absl::Status WriteCollection(const GeneratedCollection& collection,
             absl::StrCat(mesh.name, ": ground-truth vertex ", v, " out of range"));
       }
     }
-    if (absl::Status status = WriteOff(mesh, dir / (mesh.name + ".off")); !status.ok()) {
-      return status;
-    }
-    if (absl::Status status =
-            WriteVts(truth.template_to_vertex, dir / "corres" / (mesh.name + ".vts"));
-        !status.ok()) {
-      return status;
-    }
+    CMAPS_RETURN_IF_ERROR(WriteOff(mesh, dir / (mesh.name + ".off")));
+    CMAPS_RETURN_IF_ERROR(
+        WriteVts(truth.template_to_vertex, dir / "corres" / (mesh.name + ".vts")));
     if (truth.template_to_vertex_mirrored.has_value()) {
-      if (absl::Status status = WriteVts(*truth.template_to_vertex_mirrored,
-                                         dir / "corres" / (mesh.name + ".sym.vts"));
-          !status.ok()) {
-        return status;
-      }
+      CMAPS_RETURN_IF_ERROR(WriteVts(*truth.template_to_vertex_mirrored,
+                                     dir / "corres" / (mesh.name + ".sym.vts")));
     }
   }
   return absl::OkStatus();

@@ -7,6 +7,7 @@
 
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
+#include "cmaps/base/status_macros.h"
 #include "eval/internal/text_file.h"
 
 namespace cmaps {
@@ -99,9 +100,9 @@ absl::Status CurvePlotOptions::Validate() const {
 
 absl::StatusOr<std::string> RenderCurvesSvg(std::span<const CurveSeries> series,
                                             const CurvePlotOptions& options) {
-  if (absl::Status s = options.Validate(); !s.ok()) return s;
+  CMAPS_RETURN_IF_ERROR(options.Validate());
   for (size_t i = 0; i < series.size(); ++i) {
-    if (absl::Status s = CheckSeries(series[i], static_cast<int>(i)); !s.ok()) return s;
+    CMAPS_RETURN_IF_ERROR(CheckSeries(series[i], static_cast<int>(i)));
   }
   const double left = 72, right = 20, bottom = 56;
   const double top = options.title.empty() ? 20 : 40;

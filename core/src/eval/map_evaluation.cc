@@ -8,6 +8,7 @@
 
 #include "absl/container/flat_hash_map.h"
 #include "absl/strings/str_cat.h"
+#include "cmaps/base/status_macros.h"
 
 namespace cmaps {
 namespace {
@@ -50,10 +51,8 @@ absl::StatusOr<MapErrors> EvaluateVertexMap(
     return absl::InvalidArgumentError("no target distance function given");
   }
   const int num_source = static_cast<int>(source_to_target.size());
-  if (absl::Status s = CheckIds(source_ids, num_source, "source"); !s.ok()) return s;
-  if (absl::Status s = CheckIds(target_ids, target_num_vertices, "target"); !s.ok()) {
-    return s;
-  }
+  CMAPS_RETURN_IF_ERROR(CheckIds(source_ids, num_source, "source"));
+  CMAPS_RETURN_IF_ERROR(CheckIds(target_ids, target_num_vertices, "target"));
   const std::vector<int>* mirrored = nullptr;
   if (target_gt.template_to_vertex_mirrored.has_value()) {
     mirrored = &*target_gt.template_to_vertex_mirrored;
@@ -62,10 +61,7 @@ absl::StatusOr<MapErrors> EvaluateVertexMap(
           absl::StrCat("target mirrored ground truth has ", mirrored->size(),
                        " template points, ", "expected ", num_points));
     }
-    if (absl::Status s = CheckIds(*mirrored, target_num_vertices, "target mirrored");
-        !s.ok()) {
-      return s;
-    }
+    CMAPS_RETURN_IF_ERROR(CheckIds(*mirrored, target_num_vertices, "target mirrored"));
   }
 
   MapErrors result;

@@ -4,6 +4,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "cmaps/base/status_macros.h"
+
 namespace cmaps {
 
 absl::Status WksOptions::Validate() const {
@@ -18,7 +20,7 @@ absl::Status WksOptions::Validate() const {
 
 absl::StatusOr<Eigen::MatrixXd> WaveKernelSignature(const SpectralBasis& basis,
                                                     const WksOptions& options) {
-  if (absl::Status s = options.Validate(); !s.ok()) return s;
+  CMAPS_RETURN_IF_ERROR(options.Validate());
   const int k = basis.size();
   if (k < 3) return absl::InvalidArgumentError("WKS needs at least 3 eigenpairs");
   const int m = k - 1;  // eigenpairs 1 .. k-1

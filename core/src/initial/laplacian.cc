@@ -11,6 +11,7 @@
 #include "absl/container/flat_hash_map.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
+#include "cmaps/base/status_macros.h"
 
 namespace cmaps {
 namespace {
@@ -120,7 +121,7 @@ std::string LaplacianSummary::BriefReport() const {
 
 absl::StatusOr<CotanLaplacian> BuildCotanLaplacian(const TriangleMesh& mesh,
                                                    const LaplacianOptions& options) {
-  if (absl::Status s = options.Validate(); !s.ok()) return s;
+  CMAPS_RETURN_IF_ERROR(options.Validate());
   const int num_vertices = mesh.num_vertices();
   const int num_faces = mesh.num_faces();
   if (!mesh.vertices.allFinite()) {

@@ -10,6 +10,7 @@
 #include <exception>
 
 #include "absl/strings/str_cat.h"
+#include "cmaps/base/status_macros.h"
 
 namespace cmaps {
 namespace {
@@ -64,7 +65,7 @@ absl::Status EigenOptions::Validate() const {
 
 absl::StatusOr<SpectralBasis> ComputeSpectralBasis(const CotanLaplacian& laplacian,
                                                    const EigenOptions& options) {
-  if (absl::Status s = options.Validate(); !s.ok()) return s;
+  CMAPS_RETURN_IF_ERROR(options.Validate());
   const auto start = std::chrono::steady_clock::now();
   const int n = laplacian.num_vertices();
   if (n < 3 || laplacian.stiffness.rows() != n || laplacian.mass.size() != n) {

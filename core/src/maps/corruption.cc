@@ -9,6 +9,7 @@
 
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
+#include "cmaps/base/status_macros.h"
 
 namespace cmaps {
 namespace {
@@ -141,7 +142,7 @@ absl::StatusOr<std::vector<VertexMap>> MakeCorruptedMaps(
     std::span<const TriangleMesh> meshes, std::span<const ShapeGroundTruth> truth,
     std::span<const std::pair<int, int>> pairs, const CorruptionOptions& options,
     CorruptionSummary* summary) {
-  if (absl::Status status = options.Validate(); !status.ok()) return status;
+  CMAPS_RETURN_IF_ERROR(options.Validate());
   const int n = static_cast<int>(meshes.size());
   if (truth.size() != meshes.size()) {
     return absl::InvalidArgumentError(
@@ -151,18 +152,12 @@ absl::StatusOr<std::vector<VertexMap>> MakeCorruptedMaps(
   const size_t template_size = truth[0].template_to_vertex.size();
   if (template_size == 0) return absl::InvalidArgumentError("empty ground truth");
   for (int i = 0; i < n; ++i) {
-    if (absl::Status status = CheckTemplate(truth[i].template_to_vertex, template_size,
-                                            meshes[i].num_vertices(), i, "ground truth");
-        !status.ok()) {
-      return status;
-    }
+    CMAPS_RETURN_IF_ERROR(CheckTemplate(truth[i].template_to_vertex, template_size,
+                                        meshes[i].num_vertices(), i, "ground truth"));
     if (truth[i].template_to_vertex_mirrored.has_value()) {
-      if (absl::Status status =
-              CheckTemplate(*truth[i].template_to_vertex_mirrored, template_size,
-                            meshes[i].num_vertices(), i, "mirrored ground truth");
-          !status.ok()) {
-        return status;
-      }
+      CMAPS_RETURN_IF_ERROR(CheckTemplate(*truth[i].template_to_vertex_mirrored,
+                                          template_size, meshes[i].num_vertices(), i,
+                                          "mirrored ground truth"));
     }
   }
   for (const auto& [source, target] : pairs) {

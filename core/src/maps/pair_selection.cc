@@ -6,6 +6,7 @@
 #include <random>
 
 #include "absl/strings/str_cat.h"
+#include "cmaps/base/status_macros.h"
 
 namespace cmaps {
 
@@ -18,7 +19,7 @@ absl::Status PairSelectionOptions::Validate() const {
 
 absl::StatusOr<std::vector<std::pair<int, int>>> SelectPairs(
     int num_shapes, const PairSelectionOptions& options) {
-  if (absl::Status status = options.Validate(); !status.ok()) return status;
+  CMAPS_RETURN_IF_ERROR(options.Validate());
   if (num_shapes < 2 || num_shapes > kMaxPairSelectionShapes) {
     return absl::InvalidArgumentError(absl::StrCat(
         "need between 2 and ", kMaxPairSelectionShapes, " shapes, got ", num_shapes));

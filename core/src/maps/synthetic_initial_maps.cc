@@ -8,6 +8,7 @@
 
 #include "absl/strings/ascii.h"
 #include "absl/strings/str_cat.h"
+#include "cmaps/base/status_macros.h"
 #include "cmaps/eval/ground_truth.h"
 #include "cmaps/mesh/mesh_io.h"
 
@@ -49,13 +50,13 @@ absl::StatusOr<std::map<std::string, std::filesystem::path>> ListMeshes(
 }  // namespace
 
 absl::Status SyntheticMapsOptions::Validate() const {
-  if (absl::Status status = pairs.Validate(); !status.ok()) return status;
+  CMAPS_RETURN_IF_ERROR(pairs.Validate());
   return corruption.Validate();
 }
 
 absl::StatusOr<SyntheticMaps> MakeSyntheticInitialMaps(
     const std::filesystem::path& collection_dir, const SyntheticMapsOptions& options) {
-  if (absl::Status status = options.Validate(); !status.ok()) return status;
+  CMAPS_RETURN_IF_ERROR(options.Validate());
   absl::StatusOr<std::map<std::string, std::filesystem::path>> files =
       ListMeshes(collection_dir);
   if (!files.ok()) return files.status();

@@ -5,6 +5,7 @@
 
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
+#include "cmaps/base/status_macros.h"
 #include "cmaps/network/network.h"
 #include "network/internal/quality_terms.h"
 
@@ -36,7 +37,7 @@ absl::StatusOr<QualityReport> EvaluateMapQuality(std::span<const Shape> shapes,
                                                  const std::vector<std::vector<int>>& phi,
                                                  double sigma,
                                                  const QualityOptions& options) {
-  if (absl::Status s = options.Validate(); !s.ok()) return s;
+  CMAPS_RETURN_IF_ERROR(options.Validate());
   const int n = static_cast<int>(shapes.size());
   if (n == 0) return absl::InvalidArgumentError("no shape");
   if (!(sigma > 0.0) || !std::isfinite(sigma)) {

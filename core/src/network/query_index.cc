@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "absl/strings/str_cat.h"
+#include "cmaps/base/status_macros.h"
 #include "network/internal/target_column.h"
 
 namespace cmaps {
@@ -152,7 +153,7 @@ int QueryIndex::BestOutEdge(int v, int j, float* distance) const {
 }
 
 absl::StatusOr<std::vector<int>> QueryIndex::Path(int i, int s, int j) const {
-  if (absl::Status status = CheckIds(i, s, j); !status.ok()) return status;
+  CMAPS_RETURN_IF_ERROR(CheckIds(i, s, j));
   std::vector<int> path = {layout_.vertex(i, s)};
   // A shortest path visits a base point at most once, and alternates at worst between
   // base and non-base points; the bound only guards against a corrupt table.
@@ -183,7 +184,7 @@ absl::StatusOr<std::vector<int>> QueryIndex::Path(int i, int s, int j) const {
 
 absl::StatusOr<PointLookup> QueryIndex::Lookup(int i, int s, int j,
                                                bool with_route) const {
-  if (absl::Status status = CheckIds(i, s, j); !status.ok()) return status;
+  CMAPS_RETURN_IF_ERROR(CheckIds(i, s, j));
   PointLookup result;
   if (i == j) {
     result.image = s;
@@ -219,7 +220,7 @@ absl::StatusOr<PointLookup> QueryIndex::Lookup(int i, int s, int j,
 }
 
 absl::StatusOr<PointMap> QueryIndex::MapSamples(int i, int j) const {
-  if (absl::Status status = CheckIds(i, 0, j); !status.ok()) return status;
+  CMAPS_RETURN_IF_ERROR(CheckIds(i, 0, j));
   const int m = layout_.num_samples(i);
   PointMap map(m, kUnmapped);
   if (i == j) {

@@ -5,6 +5,7 @@
 #include <limits>
 
 #include "absl/strings/str_format.h"
+#include "cmaps/base/status_macros.h"
 
 namespace cmaps {
 namespace {
@@ -88,7 +89,7 @@ absl::Status FarthestPointSamplingOptions::Validate() const {
 absl::StatusOr<FarthestPointSamples> GeodesicFarthestPointSampling(
     const GeodesicDistance& geodesic, std::span<const int> candidates,
     const FarthestPointSamplingOptions& options) {
-  if (absl::Status s = options.Validate(); !s.ok()) return s;
+  CMAPS_RETURN_IF_ERROR(options.Validate());
   absl::StatusOr<std::vector<int>> sorted =
       SortedCandidates(candidates, geodesic.num_vertices());
   if (!sorted.ok()) return sorted.status();
@@ -107,7 +108,7 @@ absl::StatusOr<FarthestPointSamples> GeodesicFarthestPointSampling(
 absl::StatusOr<FarthestPointSamples> EuclideanFarthestPointSampling(
     const Eigen::MatrixX3d& points, std::span<const int> candidates,
     const FarthestPointSamplingOptions& options) {
-  if (absl::Status s = options.Validate(); !s.ok()) return s;
+  CMAPS_RETURN_IF_ERROR(options.Validate());
   if (!points.allFinite()) {
     return absl::InvalidArgumentError("a point has a non-finite coordinate");
   }

@@ -7,6 +7,7 @@
 #include <optional>
 
 #include "absl/strings/str_format.h"
+#include "cmaps/base/status_macros.h"
 #include "shape/internal/indexed_heap.h"
 #include "shape/internal/obtuse_split.h"
 #include "shape/internal/triangle_update.h"
@@ -84,7 +85,7 @@ std::string GeodesicSummary::BriefReport() const {
 
 absl::StatusOr<GeodesicDistance> GeodesicDistance::Create(
     const TriangleMesh& mesh, const GeodesicOptions& options) {
-  if (absl::Status s = options.Validate(); !s.ok()) return s;
+  CMAPS_RETURN_IF_ERROR(options.Validate());
   const int nv = mesh.num_vertices();
   const int nf = mesh.num_faces();
   if (!mesh.vertices.allFinite()) {

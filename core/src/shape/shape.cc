@@ -18,6 +18,7 @@
 #include <limits>
 
 #include "absl/strings/str_format.h"
+#include "cmaps/base/status_macros.h"
 #include "cmaps/mesh/mesh_validation.h"
 #include "cmaps/shape/farthest_point_sampling.h"
 #include "cmaps/shape/geodesic_distance.h"
@@ -128,8 +129,8 @@ absl::Status PreprocessOptions::Validate() const {
 
 absl::StatusOr<Shape> PreprocessShape(TriangleMesh mesh,
                                       const PreprocessOptions& options) {
-  if (absl::Status s = options.Validate(); !s.ok()) return s;
-  if (absl::Status s = CheckMesh(mesh); !s.ok()) return s;
+  CMAPS_RETURN_IF_ERROR(options.Validate());
+  CMAPS_RETURN_IF_ERROR(CheckMesh(mesh));
 
   const std::vector<int> component = ConnectedComponents(mesh);
   std::vector<int> main;

@@ -7,6 +7,7 @@
 #include <utility>
 
 #include "absl/strings/str_format.h"
+#include "cmaps/base/status_macros.h"
 #include "sync/internal/joint_candidates.h"
 #include "sync/internal/joint_problem.h"
 #include "sync/internal/joint_solver.h"
@@ -21,7 +22,7 @@ bool IsFinite(double v) { return std::isfinite(v); }
 absl::Status CheckCollection(const ModelGraph& initial, std::span<const Shape> shapes,
                              int base, double sigma,
                              const JointOptimizationOptions& options) {
-  if (absl::Status s = options.Validate(); !s.ok()) return s;
+  CMAPS_RETURN_IF_ERROR(options.Validate());
   const int n = static_cast<int>(shapes.size());
   if (n == 0) return absl::InvalidArgumentError("joint optimisation: no shapes");
   if (initial.num_shapes() != n) {
@@ -164,9 +165,7 @@ absl::StatusOr<BaseMaps> OptimizeJointMaps(const ModelGraph& initial,
                                            const JointOptimizationOptions& options,
                                            JointOptimizationSummary* summary) {
   const auto start = std::chrono::steady_clock::now();
-  if (absl::Status s = CheckCollection(initial, shapes, base, sigma, options); !s.ok()) {
-    return s;
-  }
+  CMAPS_RETURN_IF_ERROR(CheckCollection(initial, shapes, base, sigma, options));
   const int n = static_cast<int>(shapes.size());
   if (static_cast<int>(soft_maps.size()) != n) {
     return absl::InvalidArgumentError(absl::StrFormat(
@@ -287,9 +286,7 @@ absl::StatusOr<JointObjectiveTerms> EvaluateJointObjective(
     const ModelGraph& initial, std::span<const Shape> shapes, const BaseMaps& maps,
     double sigma, const JointOptimizationOptions& options) {
   const int base = maps.base;
-  if (absl::Status s = CheckCollection(initial, shapes, base, sigma, options); !s.ok()) {
-    return s;
-  }
+  CMAPS_RETURN_IF_ERROR(CheckCollection(initial, shapes, base, sigma, options));
   const int n = static_cast<int>(shapes.size());
   if (static_cast<int>(maps.x.size()) != n || static_cast<int>(maps.y.size()) != n) {
     return absl::InvalidArgumentError(
@@ -301,12 +298,8 @@ absl::StatusOr<JointObjectiveTerms> EvaluateJointObjective(
   for (int i = 0; i < n; ++i) {
     if (i == base) continue;
     const int size = shapes[i].num_samples();
-    if (absl::Status s = CheckPointMap(maps.x[i], base_size, size, "X", i); !s.ok()) {
-      return s;
-    }
-    if (absl::Status s = CheckPointMap(maps.y[i], size, base_size, "Y", i); !s.ok()) {
-      return s;
-    }
+    CMAPS_RETURN_IF_ERROR(CheckPointMap(maps.x[i], base_size, size, "X", i));
+    CMAPS_RETURN_IF_ERROR(CheckPointMap(maps.y[i], size, base_size, "Y", i));
     x_candidates[i] = sync_internal::PointMapCandidates(maps.x[i]);
     y_candidates[i] = sync_internal::PointMapCandidates(maps.y[i]);
   }

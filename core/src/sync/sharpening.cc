@@ -28,6 +28,7 @@
 #include <span>
 
 #include "absl/strings/str_format.h"
+#include "cmaps/base/status_macros.h"
 #include "sync/internal/climbing.h"
 #include "sync/internal/neighbor_objective.h"
 
@@ -370,13 +371,10 @@ SoftMap ToMatrix(const si::SparseRows& rows, Eigen::Index cols) {
 absl::StatusOr<SharpeningContext> MakeSharpeningContext(
     const Shape& source, const Shape& target, double sigma,
     const SharpeningOptions& options) {
-  if (absl::Status status = options.Validate(); !status.ok()) return status;
+  CMAPS_RETURN_IF_ERROR(options.Validate());
   for (const Shape* shape : {&source, &target}) {
-    if (absl::Status status =
-            ValidateShapeForSharpening(shape, shape == &source ? "source" : "target");
-        !status.ok()) {
-      return status;
-    }
+    CMAPS_RETURN_IF_ERROR(
+        ValidateShapeForSharpening(shape, shape == &source ? "source" : "target"));
     if (!shape->distances.allFinite()) {
       return absl::InvalidArgumentError("shape distances must be finite");
     }
@@ -395,14 +393,8 @@ absl::StatusOr<SharpeningContext> MakeSharpeningContext(
 
 absl::Status ValidateSharpeningInput(const SoftMap& soft_map,
                                      const SharpeningContext& context) {
-  if (absl::Status status = ValidateShapeForSharpening(context.source, "source");
-      !status.ok()) {
-    return status;
-  }
-  if (absl::Status status = ValidateShapeForSharpening(context.target, "target");
-      !status.ok()) {
-    return status;
-  }
+  CMAPS_RETURN_IF_ERROR(ValidateShapeForSharpening(context.source, "source"));
+  CMAPS_RETURN_IF_ERROR(ValidateShapeForSharpening(context.target, "target"));
   const int source_size = context.source->num_samples();
   const int target_size = context.target->num_samples();
   if (context.source_knn.num_points() != source_size ||

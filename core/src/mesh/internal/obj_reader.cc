@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "absl/strings/str_cat.h"
+#include "cmaps/base/status_macros.h"
 #include "mesh/internal/text_scanner.h"
 
 namespace cmaps::mesh_internal {
@@ -85,9 +86,9 @@ absl::Status ReadObj(absl::string_view data, MeshBuilder* builder) {
   while (scanner.SkipBlankLines()) {
     const absl::string_view keyword = scanner.TokenOnLine();
     if (keyword == "v") {
-      if (absl::Status s = ReadVertex(scanner, builder); !s.ok()) return s;
+      CMAPS_RETURN_IF_ERROR(ReadVertex(scanner, builder));
     } else if (keyword == "f") {
-      if (absl::Status s = ReadFace(scanner, *builder, &ids); !s.ok()) return s;
+      CMAPS_RETURN_IF_ERROR(ReadFace(scanner, *builder, &ids));
       if (absl::Status s = builder->AddFace(ids); !s.ok()) return AtLine(scanner, s);
     }
     scanner.NextLine();

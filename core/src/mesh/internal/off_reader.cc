@@ -9,6 +9,7 @@
 
 #include "absl/strings/ascii.h"
 #include "absl/strings/str_cat.h"
+#include "cmaps/base/status_macros.h"
 #include "mesh/internal/text_scanner.h"
 
 namespace cmaps::mesh_internal {
@@ -104,12 +105,9 @@ absl::Status ReadOff(absl::string_view data, MeshBuilder* builder) {
   // +1: the last line may lack its newline.
   const DeclaredRecords declared[] = {{"vertices", num_vertices, kMinVertexBytes},
                                       {"faces", num_faces, kMinFaceBytes}};
-  if (absl::Status s =
-          CheckDeclaredCounts(declared, static_cast<int64_t>(scanner.remaining()) + 1);
-      !s.ok()) {
-    return s;
-  }
-  if (absl::Status s = builder->CheckLimits(num_vertices, num_faces); !s.ok()) return s;
+  CMAPS_RETURN_IF_ERROR(
+      CheckDeclaredCounts(declared, static_cast<int64_t>(scanner.remaining()) + 1));
+  CMAPS_RETURN_IF_ERROR(builder->CheckLimits(num_vertices, num_faces));
   builder->Reserve(num_vertices, num_faces);
 
   for (int64_t v = 0; v < num_vertices; ++v) {

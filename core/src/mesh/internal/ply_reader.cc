@@ -12,6 +12,7 @@
 
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_split.h"
+#include "cmaps/base/status_macros.h"
 #include "mesh/internal/text_scanner.h"
 
 namespace cmaps::mesh_internal {
@@ -422,10 +423,9 @@ absl::Status ReadBody(const Header& header, const Layout& layout, Source& source
         }
       }
       if (is_vertex) {
-        if (absl::Status s = builder->AddVertex(xyz[0], xyz[1], xyz[2]); !s.ok())
-          return s;
+        CMAPS_RETURN_IF_ERROR(builder->AddVertex(xyz[0], xyz[1], xyz[2]));
       } else if (is_face) {
-        if (absl::Status s = builder->AddFace(ids); !s.ok()) return s;
+        CMAPS_RETURN_IF_ERROR(builder->AddFace(ids));
       }
     }
   }
@@ -439,13 +439,13 @@ absl::Status ReadBody(const Header& header, const Layout& layout, Source& source
 
 absl::Status ReadPly(absl::string_view data, MeshBuilder* builder) {
   Header header;
-  if (absl::Status s = ParseHeader(data, &header); !s.ok()) return s;
+  CMAPS_RETURN_IF_ERROR(ParseHeader(data, &header));
   builder->set_format(header.encoding == Encoding::kAscii ? "ply ascii"
                       : header.encoding == Encoding::kLittleEndian
                           ? "ply binary_little_endian"
                           : "ply binary_big_endian");
   Layout layout;
-  if (absl::Status s = FindLayout(header, &layout); !s.ok()) return s;
+  CMAPS_RETURN_IF_ERROR(FindLayout(header, &layout));
   const absl::string_view body = data.substr(header.body_offset);
   const bool ascii = header.encoding == Encoding::kAscii;
   if (ascii) {
@@ -469,14 +469,11 @@ absl::Status ReadPly(absl::string_view data, MeshBuilder* builder) {
         {names.back(), element.count, MinRecordBytes(element, header.encoding)});
   }
   // +1 for ascii: the last value may lack its separator.
-  if (absl::Status s = CheckDeclaredCounts(
-          declared, static_cast<int64_t>(body.size()) + (ascii ? 1 : 0));
-      !s.ok()) {
-    return s;
-  }
+  CMAPS_RETURN_IF_ERROR(
+      CheckDeclaredCounts(declared, static_cast<int64_t>(body.size()) + (ascii ? 1 : 0)));
   const int64_t num_vertices = header.elements[layout.vertex_element].count;
   const int64_t num_faces = header.elements[layout.face_element].count;
-  if (absl::Status s = builder->CheckLimits(num_vertices, num_faces); !s.ok()) return s;
+  CMAPS_RETURN_IF_ERROR(builder->CheckLimits(num_vertices, num_faces));
   builder->Reserve(num_vertices, num_faces);
 
   absl::Status status;

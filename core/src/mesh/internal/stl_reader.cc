@@ -14,6 +14,7 @@
 #include "absl/strings/ascii.h"
 #include "absl/strings/match.h"
 #include "absl/strings/str_cat.h"
+#include "cmaps/base/status_macros.h"
 #include "mesh/internal/text_scanner.h"
 
 namespace cmaps::mesh_internal {
@@ -40,7 +41,7 @@ class CornerMerger {
                                          std::bit_cast<uint64_t>(z + 0.0)};
     const auto [it, inserted] = ids_.try_emplace(key, builder_->num_vertices());
     if (inserted) {
-      if (absl::Status s = builder_->AddVertex(x, y, z); !s.ok()) return s;
+      CMAPS_RETURN_IF_ERROR(builder_->AddVertex(x, y, z));
     }
     *id = it->second;
     return absl::OkStatus();
@@ -82,7 +83,7 @@ float ReadFloat(const char* p) { return std::bit_cast<float>(ReadUint32(p)); }
 
 absl::Status ReadBinary(absl::string_view data, int64_t triangles, MeshBuilder* builder) {
   builder->set_format("stl binary");
-  if (absl::Status s = builder->CheckLimits(0, triangles); !s.ok()) return s;
+  CMAPS_RETURN_IF_ERROR(builder->CheckLimits(0, triangles));
   // The count is exact (checked by the caller). A closed surface has about half as
   // many vertices as triangles; the vertex array grows if there are more.
   builder->Reserve(triangles / 2 + 3, triangles);
@@ -98,7 +99,7 @@ absl::Status ReadBinary(absl::string_view data, int64_t triangles, MeshBuilder* 
         return absl::Status(s.code(), absl::StrCat("triangle ", t, ": ", s.message()));
       }
     }
-    if (absl::Status s = builder->AddFace(ids); !s.ok()) return s;
+    CMAPS_RETURN_IF_ERROR(builder->AddFace(ids));
   }
   builder->set_merged_corners(merger.merged());
   return builder->Finish();
@@ -146,14 +147,14 @@ absl::Status ReadAscii(absl::string_view data, MeshBuilder* builder) {
                                         t.empty() ? "the end of the file" : Quote(t)));
       }
       // "normal nx ny nz": the values are not used (cmaps computes its own normals).
-      if (absl::Status s = expect("normal"); !s.ok()) return s;
+      CMAPS_RETURN_IF_ERROR(expect("normal"));
       for (int i = 0; i < 3; ++i) {
         if (scanner.Token().empty()) {
           return ErrorAtLine(scanner, "the file ends inside a facet normal");
         }
       }
-      if (absl::Status s = expect("outer"); !s.ok()) return s;
-      if (absl::Status s = expect("loop"); !s.ok()) return s;
+      CMAPS_RETURN_IF_ERROR(expect("outer"));
+      CMAPS_RETURN_IF_ERROR(expect("loop"));
       ids.clear();
       absl::string_view word;
       while (Is(word = scanner.Token(), "vertex")) {
@@ -181,7 +182,7 @@ absl::Status ReadAscii(absl::string_view data, MeshBuilder* builder) {
         return absl::Status(s.code(),
                             absl::StrCat("line ", scanner.line(), ": ", s.message()));
       }
-      if (absl::Status s = expect("endfacet"); !s.ok()) return s;
+      CMAPS_RETURN_IF_ERROR(expect("endfacet"));
     }
   }
   if (solids == 0) return absl::InvalidArgumentError("no \"solid\" in the file");
