@@ -24,6 +24,8 @@ namespace cmaps {
 namespace {
 
 namespace fs = std::filesystem;
+using ::testing::HasSubstr;
+using ::testing::StartsWith;
 constexpr int kShapes = 5;
 
 struct TestCollection {
@@ -295,6 +297,40 @@ TEST(BuildPipelineTest, BadInitialMapsFailNamingTheLine) {
   ASSERT_FALSE(built.ok());
   EXPECT_THAT(built.status().message(), ::testing::HasSubstr("3"));
   EXPECT_THAT(built.status().message(), ::testing::HasSubstr("nosuch"));
+}
+
+TEST(BuildPipelineTest, FullReportHoldsTheNestedReports) {
+  BuildSummary summary;
+  summary.num_shapes = 3;
+  summary.skipped.push_back({"bad.off", "the file is empty"});
+  summary.input_notes.push_back("a.off: 2 degenerate faces removed");
+  summary.initial_maps = 6;
+  summary.initial_maps_source = "matcher";
+  summary.matcher.num_maps = 6;
+  BaseIteration kept, dropped;
+  kept.base = 2;
+  kept.diffusion.base = 2;
+  kept.diffusion.num_threads = 2;
+  dropped.base = 0;
+  summary.maps.iterations = {kept, dropped};
+  summary.maps.kept_iterations = 1;
+  summary.maps.stop_reason = "max_bases";
+  const std::string report = summary.FullReport();
+  EXPECT_THAT(report, StartsWith(summary.BriefReport()));
+  EXPECT_THAT(report, HasSubstr("skipped bad.off: the file is empty"));
+  EXPECT_THAT(report, HasSubstr("note: a.off: 2 degenerate faces removed"));
+  EXPECT_THAT(report,
+              HasSubstr("6 initial maps from matcher; " + summary.matcher.BriefReport()));
+  EXPECT_THAT(report, HasSubstr(summary.maps.FullReport()));
+  const std::string maps = summary.maps.FullReport();
+  EXPECT_THAT(maps, StartsWith(summary.maps.BriefReport()));
+  EXPECT_THAT(maps, HasSubstr("base 1 (shape 2, kept)"));
+  EXPECT_THAT(maps, HasSubstr("base 2 (shape 0, dropped)"));
+  EXPECT_THAT(maps, HasSubstr(kept.diffusion.BriefReport()));
+  EXPECT_THAT(maps, HasSubstr("2 threads"));
+  EXPECT_THAT(maps, HasSubstr(kept.joint.BriefReport()));
+  EXPECT_THAT(maps, HasSubstr(kept.network.BriefReport()));
+  EXPECT_THAT(maps, HasSubstr(kept.quality.BriefReport()));
 }
 
 }  // namespace

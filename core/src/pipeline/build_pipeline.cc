@@ -208,6 +208,22 @@ std::string BuildSummary::BriefReport() const {
   return report;
 }
 
+std::string BuildSummary::FullReport() const {
+  std::string report = BriefReport();
+  for (const SkippedInput& input : skipped) {
+    absl::StrAppend(&report, "\nskipped ", input.file, ": ", input.reason);
+  }
+  for (const std::string& note : input_notes) absl::StrAppend(&report, "\nnote: ", note);
+  if (!initial_maps_source.empty()) {
+    absl::StrAppend(&report, "\n", initial_maps, " initial maps from ",
+                    initial_maps_source);
+    if (initial_maps_source == "matcher")
+      absl::StrAppend(&report, "; ", matcher.BriefReport());
+  }
+  if (!maps.iterations.empty()) absl::StrAppend(&report, "\n", maps.FullReport());
+  return report;
+}
+
 int BuiltCollection::FindShape(std::string_view name) const {
   for (size_t i = 0; i < shapes.size(); ++i) {
     if (shapes[i].name == name) return static_cast<int>(i);

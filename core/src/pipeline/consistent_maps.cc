@@ -49,6 +49,19 @@ std::string ConsistentMapsSummary::BriefReport() const {
   return report;
 }
 
+std::string ConsistentMapsSummary::FullReport() const {
+  std::string report = BriefReport();
+  for (size_t k = 0; k < iterations.size(); ++k) {
+    const BaseIteration& it = iterations[k];
+    absl::StrAppendFormat(&report, "\nbase %d (shape %d%s):\n  %s\n  %s\n  %s\n  %s",
+                          static_cast<int>(k) + 1, it.base,
+                          static_cast<int>(k) < kept_iterations ? ", kept" : ", dropped",
+                          it.diffusion.BriefReport(), it.joint.BriefReport(),
+                          it.network.BriefReport(), it.quality.BriefReport());
+  }
+  return report;
+}
+
 int FirstBaseShape(const ModelGraph& initial) {
   int best = 0;
   double best_weight = -1.0;

@@ -12,6 +12,7 @@
 
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
+#include "cmaps/base/status_macros.h"
 
 namespace cmaps {
 namespace {
@@ -203,10 +204,10 @@ std::string DiffusionResult::BriefReport() const {
   const int others = std::max(0, static_cast<int>(soft_maps.size()) - 1);
   return absl::StrFormat(
       "diffusion from base %d: k_max %d%s, G %.3g, t %.3g, reached %d of %d shapes, "
-      "nonzeros/row %.2f, %d empty rows, %d sharpen calls, %.3f s",
+      "nonzeros/row %.2f, %d empty rows, %d sharpen calls, %d threads, %.3f s",
       base, steps, hit_max_steps ? " (max_steps)" : "", average_valence, t,
       others - unreached_shapes, others, mean_row_nonzeros, empty_rows, sharpen_calls,
-      seconds);
+      num_threads, seconds);
 }
 
 std::string DiffusionResult::FullReport() const {
@@ -226,7 +227,7 @@ absl::StatusOr<DiffusionResult> DiffuseFromBase(const ModelGraph& graph,
                                                 const DiffusionOptions& options) {
   using Clock = std::chrono::steady_clock;
   const Clock::time_point start = Clock::now();
-  if (absl::Status status = options.Validate(); !status.ok()) return status;
+  CMAPS_RETURN_IF_ERROR(options.Validate());
   const int n = graph.num_shapes();
   if (static_cast<int>(shapes.size()) != n) {
     return absl::InvalidArgumentError(
@@ -283,6 +284,7 @@ absl::StatusOr<DiffusionResult> DiffuseFromBase(const ModelGraph& graph,
 
   const int threads =
       options.num_threads > 0 ? options.num_threads : omp_get_max_threads();
+  result.num_threads = threads;
   const bool sharpening = options.sharpen_during || options.sharpen_after;
   std::vector<std::optional<SharpeningContext>> contexts(n);
   if (sharpening) {

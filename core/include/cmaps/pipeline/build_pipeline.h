@@ -73,6 +73,9 @@ struct BuildSummary {
   std::string completed_stage;
   ConsistentMapsSummary maps;  // when the maps were computed
   std::string BriefReport() const;
+  // BriefReport, the skipped inputs and notes, where M_init came from (with the
+  // matcher's report), then maps.FullReport(): everything a log of the build needs.
+  std::string FullReport() const;
 };
 
 struct BuiltCollection {

@@ -72,6 +72,10 @@ struct ConsistentMapsSummary {
   int kept_iterations = 0;  // the network returned has this many bases
   std::string stop_reason;
   std::string BriefReport() const;
+  // BriefReport, then per base tried (the bases the loop chose, in order; the first
+  // kept_iterations are in the network): the base and the reports of its diffusion,
+  // joint optimisation, network and quality. For logs (the server logs it per build).
+  std::string FullReport() const;
 };
 
 struct ConsistentMaps {

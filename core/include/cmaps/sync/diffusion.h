@@ -1,9 +1,9 @@
 // Soft maps from one base shape S_b to every other shape by diffusion-and-sharpening
 // over the model graph M_init (Sec. 3.1, eqs 1-2).
 //
-// Convention (DESIGN.md): a soft map from S_b to S_i is an M_b x M_i row-major sparse
-// matrix; row s is the distribution of base sample s over the samples of S_i, and the
-// composition S_b -> S_j -> S_i is C_bj * X_ji.
+// Convention (docs/ARCHITECTURE.md): a soft map from S_b to S_i is an M_b x M_i row-major
+// sparse matrix; row s is the distribution of base sample s over the samples of S_i, and
+// the composition S_b -> S_j -> S_i is C_bj * X_ji.
 //
 // Walks. W_i^(k) = w_bi^(k) C_bi^(k) (stored unnormalised) sums the contributions of all
 // walks of length k from S_b to S_i in M_init:
@@ -138,6 +138,7 @@ struct DiffusionResult {
   int64_t empty_rows = 0;          // rows of the output maps (i != b) without mass
   std::vector<DiffusionStepStats> step_stats;
   int sharpen_calls = 0;
+  int num_threads = 0;  // threads used: options.num_threads, or OpenMP's default for 0
   double seconds = 0.0;
 
   std::string BriefReport() const;
