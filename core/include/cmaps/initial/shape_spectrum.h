@@ -1,5 +1,5 @@
 // Everything the functional-map matcher needs about one shape, computed once per shape
-// and never per pair ("Initial maps: what the field has learned", docs/DESIGN.md):
+// and never per pair (papers: docs/REFERENCES.md):
 // Laplacian and eigenbasis, WKS descriptors, their reduced multiplication operators
 // (descriptor commutativity, Nogneng & Ovsjanikov 2017) and orientation operators (Ren
 // et al. 2018), and the points on which ZoomOut runs.

@@ -2,7 +2,8 @@
 // template, eval/ground_truth.h) with seeded, controlled corruption of three kinds the
 // field meets in real initial maps: wrong correspondences (outliers), local jitter
 // (slightly misplaced correspondences) and whole maps flipped left-right (intrinsic
-// descriptors cannot tell a body from its mirror image; DESIGN.md).
+// descriptors cannot tell a body from its mirror image: Ren et al. 2018,
+// docs/REFERENCES.md).
 //
 // For a pair (S, T) with templates gt_S, gt_T there is one row per template point k:
 // source vertex gt_S[k] -> target vertex gt_T[k], or gt_T_mirrored[k] for a flipped

@@ -1,4 +1,4 @@
-// The query index of the correspondence network G (DESIGN.md "The query index"; eq 15).
+// The query index of the correspondence network G (Huang et al. 2012, eq 15).
 //
 // Edges of G leave a non-base point only towards base points (its Y maps), so for a
 // non-base s in S_i,

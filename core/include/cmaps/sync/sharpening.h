@@ -4,7 +4,7 @@
 // graph (k = 6). Solved by the climbing method (Leordeanu and Hebert 2006): a
 // multiplicative Baum-Eagon update per simplex that never decreases F.
 //
-// Conventions (docs/DESIGN.md): a soft map from S to T is an M_S x M_T row-major
+// Conventions (docs/ARCHITECTURE.md): a soft map from S to T is an M_S x M_T row-major
 // sparse matrix; row s is the (unnormalised) distribution of s over the samples of T.
 // Distances are those of Shape::distances (normalised units); sigma is in the same
 // units.
