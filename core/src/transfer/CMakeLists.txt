@@ -3,4 +3,4 @@ cmaps_cc_library(
   NAME transfer
   HDRS cmaps/transfer/attributes.h
   SRCS attributes.cc
-  DEPS absl::status absl::statusor absl::strings)
+  DEPS cmaps::base absl::status absl::statusor absl::strings)

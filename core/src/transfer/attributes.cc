@@ -1,6 +1,7 @@
 #include "cmaps/transfer/attributes.h"
 
 #include "absl/strings/str_cat.h"
+#include "cmaps/base/status_macros.h"
 
 namespace cmaps {
 
@@ -45,9 +46,7 @@ absl::StatusOr<std::vector<AttributeChannel>> TransferAttributes(
     std::span<const AttributeChannel> source, int64_t source_vertices,
     std::span<const int> target_to_source) {
   for (const AttributeChannel& channel : source) {
-    if (absl::Status status = channel.Validate(source_vertices); !status.ok()) {
-      return status;
-    }
+    CMAPS_RETURN_IF_ERROR(channel.Validate(source_vertices));
   }
   for (size_t v = 0; v < target_to_source.size(); ++v) {
     if (target_to_source[v] < 0 || target_to_source[v] >= source_vertices) {
