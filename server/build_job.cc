@@ -86,7 +86,8 @@ void BuildJob::BeginStage(std::string_view stage, int total) {
 void BuildJob::Advance(int done) {
   std::unique_lock lock(mutex_);
   done_ = std::max(done_, done);  // OpenMP workers may report out of order
-  Changed(lock, false);
+  // The end of a stage is always told, or a watcher would see "5/6" before the next.
+  Changed(lock, total_ > 0 && done_ >= total_);
 }
 
 void BuildJob::Note(std::string_view message) {

@@ -19,8 +19,8 @@ ABSL_FLAG(std::string, listen, "127.0.0.1:50051",
 ABSL_FLAG(std::string, data_dir, "",
           "folder of the collections and job records (required)");
 ABSL_FLAG(std::string, token_file, "",
-          "file with the bearer token that mutating RPCs need (and reads, unless "
-          "--read-token-file is given too)");
+          "file with the bearer token that mutating RPCs need (reads stay open "
+          "unless --read-token-file is given too)");
 ABSL_FLAG(std::string, read_token_file, "", "file with a bearer token for reads only");
 ABSL_FLAG(std::string, tls_cert, "", "PEM certificate chain: serve TLS (with --tls-key)");
 ABSL_FLAG(std::string, tls_key, "", "PEM private key of --tls-cert");
