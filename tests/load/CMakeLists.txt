@@ -1,0 +1,13 @@
+# The load generator's parts (loopback check, histogram, options), and the CI load
+# test: cmaps-load spawns a real cmaps-server on loopback, builds a small generated
+# collection over RPC, runs every scenario from 8 clients for 20 s with a rebuild
+# (version swap) half way, checks every answer against the library (--verify) and
+# fails on any error. It gates on correctness only, never on speed; the report is
+# printed and left in build/load/load_test.json.
+cmaps_cc_test(NAME load_client_test SRCS load_client_test.cc DEPS cmaps::load_client)
+
+add_test(NAME load_test
+  COMMAND cmaps-load --spawn-server --verify --clients 8 --shapes 4 --min-vertices 1500
+          --max-vertices 2500 --warmup 3 --duration 20 --swap-at 10
+          --json ${CMAKE_BINARY_DIR}/load/load_test.json)
+set_tests_properties(load_test PROPERTIES TIMEOUT 900)
