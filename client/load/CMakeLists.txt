@@ -17,6 +17,6 @@ cmaps_cc_library(
        absl::str_format absl::flat_hash_map absl::status absl::statusor)
 
 add_executable(cmaps-load main.cc)
-target_link_libraries(cmaps-load PRIVATE cmaps::load_client)
+target_link_libraries(cmaps-load PRIVATE cmaps::load_client absl::synchronization)
 cmaps_target_defaults(cmaps-load)
 add_dependencies(cmaps-load cmaps-server)  # --spawn-server runs it

@@ -24,6 +24,7 @@ const std::vector<FlagSpec>& Specs() {
                                               {"data-dir", true},
                                               {"server-cpus", true},
                                               {"client-cpus", true},
+                                              {"server-pid", true},
                                               {"server-worker-threads", true},
                                               {"collection", true},
                                               {"build", false},
@@ -93,6 +94,7 @@ absl::Status ParseServer(const ParsedFlags& flags, LoadOptions& o) {
   }
   CMAPS_ASSIGN_OR_RETURN(o.server_worker_threads,
                          flags.GetInt("server-worker-threads", 0, 0, 64));
+  CMAPS_ASSIGN_OR_RETURN(o.server_pid, flags.GetInt("server-pid", 0, 0, 1 << 30));
   o.build = o.spawn_server || flags.Has("build");
   if (flags.Has("verify") && !o.spawn_server && o.data_dir.empty()) {
     return absl::InvalidArgumentError(
@@ -204,6 +206,7 @@ Server
   --server-cpus LIST       pin the spawned server (e.g. 0 or 0-1)
   --client-cpus LIST       pin this process
   --server-worker-threads N  the spawned server's --worker-threads
+  --server-pid PID         with --server: the local server's pid, for its CPU and RSS
 Collection (generated figures, initial maps from ground truth)
   --collection NAME (load)  --build (implied by --spawn-server)  --shapes N (4)
   --min-vertices N (1500)  --max-vertices N (2500)  --samples M (128)

@@ -2,6 +2,7 @@
 
 #include <stdlib.h>
 
+#include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <thread>
@@ -19,6 +20,14 @@ namespace cmaps::load {
 namespace {
 
 namespace fs = std::filesystem;
+
+// A progress line on stderr, with the seconds since the start.
+void Progress(const std::string& what) {
+  static const auto start = std::chrono::steady_clock::now();
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  std::fprintf(stderr, "cmaps-load [%6.1f s] %s\n", seconds, what.c_str());
+}
 
 // The server, its address and (when spawned) its process.
 struct Server {
@@ -106,8 +115,8 @@ absl::StatusOr<Target> DescribeCollection(v1::Collections::Stub& stub,
 // clock runs, for every pair the scenarios use.
 absl::Status PrimeDenseMaps(const LoadContext& context) {
   const LoadOptions& options = *context.options;
-  if (!options.Has("getmap_vertices") && !options.Has("transfer"))
-    return absl::OkStatus();
+  const bool transfer_pairs = options.Has("transfer") && !options.transfer_self;
+  if (!options.Has("getmap_vertices") && !transfer_pairs) return absl::OkStatus();
   for (const auto& [i, j] : context.target.dense_pairs) {
     auto call = context.NewContext();
     v1::GetMapRequest request;
@@ -131,13 +140,14 @@ absl::Status PrimeDenseMaps(const LoadContext& context) {
 // Runs the scenarios against a served collection and reports; returns the exit code.
 int Measure(const LoadOptions& options, LoadContext& context, Server& server,
             const Driver::Swap& swap) {
+  Progress("priming the dense maps");
   if (absl::Status primed = PrimeDenseMaps(context); !primed.ok()) {
     std::fprintf(stderr, "cmaps-load: %s\n", std::string(primed.message()).c_str());
     return 1;
   }
   std::vector<std::unique_ptr<Scenario>> owned;
   std::vector<Scenario*> scenarios;
-  const pid_t pid = server.process ? server.process->pid() : -1;
+  const pid_t pid = server.process ? server.process->pid() : options.server_pid;
   // Static: callbacks that outlive an undrained run may still read it.
   static std::atomic<Phase> phase{Phase::kWarmup};
   for (const std::string& name : options.scenarios) {
@@ -146,8 +156,10 @@ int Measure(const LoadOptions& options, LoadContext& context, Server& server,
   }
   auto driver = std::make_unique<Driver>(options, scenarios, &phase, pid, swap);
   Report report;
+  Progress(absl::StrCat("running ", options.scenarios.size(), " scenarios"));
   report.run = driver->Run();
   if (context.digests != nullptr) {
+    Progress("checking the maps received against the library's");
     report.maps_verified = context.digests->Check(*context.reference);
     report.verified = true;
   }
@@ -190,13 +202,16 @@ int RunLoad(const LoadOptions& options) {
   if (!server.ok()) return fail(server.status());
   auto channel = grpc::CreateChannel(server->address, grpc::InsecureChannelCredentials());
   auto collections = v1::Collections::NewStub(channel);
+  Progress(absl::StrCat("server at ", server->address));
   if (absl::Status serving = WaitServing(channel); !serving.ok()) return fail(serving);
   GeneratedFiles files;
   if (options.build) {
+    Progress("generating the collection");
     absl::StatusOr<GeneratedFiles> generated = GenerateCollectionFiles(
         {options.shapes, options.min_vertices, options.max_vertices}, *root / "shapes");
     if (!generated.ok()) return fail(generated.status());
     files = *std::move(generated);
+    Progress("building it over RPC");
     absl::StatusOr<uint64_t> built =
         BuildOverRpc(*collections, options.collection, files, options.samples);
     if (!built.ok()) return fail(built.status());
@@ -221,6 +236,7 @@ int RunLoad(const LoadOptions& options) {
     return BuildOverRpc(*collections, options.collection, files, options.samples);
   };
   const int code = Measure(options, context, *server, swap);
+  Progress("stopping");
   if (server->process) server->process->Stop();
   fs::remove_all(*root);
   return code;

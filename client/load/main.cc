@@ -5,10 +5,14 @@
 #include <string>
 #include <vector>
 
+#include "absl/synchronization/mutex.h"
 #include "load_options.h"
 #include "load_run.h"
 
 int main(int argc, char** argv) {
+  // Debian's Abseil is built with Mutex deadlock detection on: every lock of gRPC's
+  // mutexes then updates a lock graph (GraphCycles, ~4% of a server's profile).
+  absl::SetMutexDeadlockDetectionMode(absl::OnDeadlockCycle::kIgnore);
   const std::vector<std::string> args(argv + 1, argv + argc);
   bool help = false;
   const absl::StatusOr<cmaps::load::LoadOptions> options =
