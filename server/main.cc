@@ -12,6 +12,7 @@
 #include "absl/flags/flag.h"
 #include "absl/flags/parse.h"
 #include "absl/flags/usage.h"
+#include "absl/synchronization/mutex.h"
 #include "cmaps_server.h"
 
 ABSL_FLAG(std::string, listen, "127.0.0.1:50051",
@@ -84,6 +85,10 @@ std::vector<std::string> DashesToUnderscores(int argc, char** argv) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  // Debian's Abseil is built with Mutex deadlock detection on: every lock of gRPC's
+  // mutexes then updates a lock graph (GraphCycles, ~4% of the server's CPU under
+  // unary lookups, measured by perf).
+  absl::SetMutexDeadlockDetectionMode(absl::OnDeadlockCycle::kIgnore);
   absl::SetProgramUsageMessage(
       "serves cycle-consistent shape maps over gRPC.\n"
       "usage: cmaps-server --data-dir DIR [--listen HOST:PORT] [--token-file F] ...");
