@@ -93,6 +93,7 @@ absl::StatusOr<Target> DescribeCollection(v1::Collections::Stub& stub,
   }
   Target target;
   target.collection = options.collection;
+  target.version = info.version();
   for (const v1::ShapeInfo& shape : info.shapes()) {
     if (!target.vertices.empty() &&
         shape.num_vertices() > target.vertices[target.largest]) {
@@ -231,6 +232,11 @@ int RunLoad(const LoadOptions& options) {
     digests = std::make_unique<MapDigests>();
     context.reference = reference.get();
     context.digests = digests.get();
+    // Loaded now, not in a gRPC callback at the first answer (a snapshot without dense
+    // data would have it computed there, for seconds).
+    Progress("loading the reference from the snapshot");
+    absl::StatusOr<VersionReference*> loaded = reference->Get(context.target.version);
+    if (!loaded.ok()) return fail(loaded.status());
   }
   const Driver::Swap swap = [&] {
     return BuildOverRpc(*collections, options.collection, files, options.samples);

@@ -1,6 +1,7 @@
 #include "reference.h"
 
 #include "absl/strings/str_format.h"
+#include "cmaps/base/progress.h"
 #include "cmaps/base/status_macros.h"
 #include "cmaps/pipeline/dense_maps.h"
 #include "cmaps/pipeline/snapshot_conversion.h"
@@ -20,6 +21,9 @@ absl::StatusOr<std::unique_ptr<VersionReference>> VersionReference::Load(
   if (!collection.maps) {
     return absl::FailedPreconditionError(snapshot.string() + ": no network");
   }
+  // A snapshot written without dense-map data gets it here, as the server's load does.
+  NullProgress progress;
+  CMAPS_RETURN_IF_ERROR(AddDenseData(collection, DenseMapsOptions{}, progress));
   return std::unique_ptr<VersionReference>(new VersionReference(std::move(collection)));
 }
 
@@ -66,38 +70,13 @@ absl::StatusOr<std::shared_ptr<const SampleRows>> VersionReference::Samples(int 
   return slot;
 }
 
-// dense_mutex_ held.
-absl::StatusOr<const ShapeSpectrum*> VersionReference::Spectrum(int shape) {
-  auto& slot = spectra_[shape];
-  if (!slot) {
-    CMAPS_ASSIGN_OR_RETURN(
-        ShapeSpectrum spectrum,
-        ComputeShapeSpectrum(collection_.shapes[shape], DenseMapsOptions{}.spectrum));
-    slot = std::make_unique<ShapeSpectrum>(std::move(spectrum));
-  }
-  return slot.get();
-}
-
 absl::StatusOr<std::shared_ptr<const std::vector<int>>> VersionReference::Dense(int i,
                                                                                 int j) {
   std::lock_guard lock(dense_mutex_);
   auto& slot = dense_[{i, j}];
   if (slot) return slot;
-  if (i == j) {
-    auto identity =
-        std::make_shared<std::vector<int>>(collection_.shapes[i].mesh.num_vertices());
-    for (size_t v = 0; v < identity->size(); ++v) (*identity)[v] = static_cast<int>(v);
-    slot = std::move(identity);
-    return slot;
-  }
-  CMAPS_ASSIGN_OR_RETURN(const ShapeSpectrum* source, Spectrum(i));
-  CMAPS_ASSIGN_OR_RETURN(const ShapeSpectrum* target, Spectrum(j));
-  CMAPS_ASSIGN_OR_RETURN(const PointMap samples,
-                         collection_.maps->network.MapSamples(i, j));
-  CMAPS_ASSIGN_OR_RETURN(
-      std::vector<int> map,
-      DenseVertexMap(collection_.shapes[i], *source, collection_.shapes[j], *target,
-                     samples, DenseMapsOptions{}.dense));
+  // As the server does: from the snapshot's per-shape dense data (DENS).
+  CMAPS_ASSIGN_OR_RETURN(std::vector<int> map, DenseNetworkMap(collection_, i, j));
   slot = std::make_shared<const std::vector<int>>(std::move(map));
   return slot;
 }

@@ -16,7 +16,6 @@
 
 #include "absl/container/flat_hash_map.h"
 #include "absl/status/statusor.h"
-#include "cmaps/initial/shape_spectrum.h"
 #include "cmaps/network/quality.h"
 #include "cmaps/pipeline/build_pipeline.h"
 
@@ -45,22 +44,20 @@ class VersionReference {
   // Every sample of shape i looked up toward j (Network::Lookup, no route).
   absl::StatusOr<std::shared_ptr<const std::vector<SampleImage>>> Lookups(int i, int j);
   absl::StatusOr<std::shared_ptr<const SampleRows>> Samples(int i, int j);
-  // phi_ij made dense as the server makes it (spectra at their first use).
+  // phi_ij made dense as the server makes it (DenseNetworkMap on the snapshot's data).
   absl::StatusOr<std::shared_ptr<const std::vector<int>>> Dense(int i, int j);
   absl::StatusOr<QualityReport> Quality();
 
  private:
   explicit VersionReference(BuiltCollection collection);
-  absl::StatusOr<const ShapeSpectrum*> Spectrum(int shape);
 
   BuiltCollection collection_;
   absl::flat_hash_map<std::string, int> index_;
   std::mutex mutex_;        // guards lookups_, samples_ and quality_
-  std::mutex dense_mutex_;  // guards dense_ and spectra_ (slow: held for seconds)
+  std::mutex dense_mutex_;  // guards dense_ (slow: held while a map is computed)
   std::map<std::pair<int, int>, std::shared_ptr<const std::vector<SampleImage>>> lookups_;
   std::map<std::pair<int, int>, std::shared_ptr<const SampleRows>> samples_;
   std::map<std::pair<int, int>, std::shared_ptr<const std::vector<int>>> dense_;
-  std::map<int, std::unique_ptr<ShapeSpectrum>> spectra_;
   std::unique_ptr<QualityReport> quality_;
 };
 

@@ -36,6 +36,7 @@ struct Client {
 // The collection as the scenarios see it (from GetCollection).
 struct Target {
   std::string collection;
+  uint64_t version = 0;  // current when the run started
   std::vector<std::string> shapes;
   std::vector<int> vertices;  // per shape
   // Vertex-level pairs: (k, k+1) and (k+1, k) for the first --dense-pairs k.
