@@ -14,12 +14,12 @@ namespace {
 
 using MapWriter = grpc::ServerWriteReactor<v1::MapChunk>;
 
-grpc::Status CheckLevel(v1::MapLevel level) {
+absl::Status CheckLevel(v1::MapLevel level) {
   if (level == v1::MAP_LEVEL_SAMPLES || level == v1::MAP_LEVEL_VERTICES) {
-    return grpc::Status::OK;
+    return absl::OkStatus();
   }
-  return grpc::Status(grpc::StatusCode::INVALID_ARGUMENT,
-                      "level: must be MAP_LEVEL_SAMPLES or MAP_LEVEL_VERTICES");
+  return absl::InvalidArgumentError(
+      "level: must be MAP_LEVEL_SAMPLES or MAP_LEVEL_VERTICES");
 }
 
 // The pair's shape indices, or NOT_FOUND naming the field.
@@ -92,17 +92,23 @@ class CycleErrorStream final : public StreamWriter<v1::CycleErrorChunk> {
 
 }  // namespace
 
+absl::StatusOr<VersionPtr> MapsService::OpenMapRequest(
+    const grpc::CallbackServerContext& context, const v1::CollectionRef& ref,
+    v1::MapLevel level) const {
+  if (grpc::Status s = service_.auth->Check(context, Access::kRead); !s.ok()) {
+    return absl::Status(static_cast<absl::StatusCode>(s.error_code()), s.error_message());
+  }
+  if (absl::Status s = CheckLevel(level); !s.ok()) return s;
+  return service_.registry->Resolve(ref);
+}
+
 MapWriter* MapsService::GetMap(grpc::CallbackServerContext* context,
                                const v1::GetMapRequest* request) {
-  if (grpc::Status s = service_.auth->Check(*context, Access::kRead); !s.ok()) {
-    return new RefusedWrite<v1::MapChunk>(s);
-  }
-  if (grpc::Status s = CheckLevel(request->level()); !s.ok()) {
-    return new RefusedWrite<v1::MapChunk>(s);
-  }
-  absl::StatusOr<VersionPtr> version = service_.registry->Resolve(request->ref());
-  if (!version.ok())
+  absl::StatusOr<VersionPtr> version =
+      OpenMapRequest(*context, request->ref(), request->level());
+  if (!version.ok()) {
     return new RefusedWrite<v1::MapChunk>(ToGrpcStatus(version.status()));
+  }
   absl::StatusOr<int> i = (*version)->FindShape(request->source(), "source");
   if (!i.ok()) return new RefusedWrite<v1::MapChunk>(ToGrpcStatus(i.status()));
   absl::StatusOr<int> j = (*version)->FindShape(request->target(), "target");
@@ -113,15 +119,11 @@ MapWriter* MapsService::GetMap(grpc::CallbackServerContext* context,
 
 MapWriter* MapsService::GetMaps(grpc::CallbackServerContext* context,
                                 const v1::GetMapsRequest* request) {
-  if (grpc::Status s = service_.auth->Check(*context, Access::kRead); !s.ok()) {
-    return new RefusedWrite<v1::MapChunk>(s);
-  }
-  if (grpc::Status s = CheckLevel(request->level()); !s.ok()) {
-    return new RefusedWrite<v1::MapChunk>(s);
-  }
-  absl::StatusOr<VersionPtr> version = service_.registry->Resolve(request->ref());
-  if (!version.ok())
+  absl::StatusOr<VersionPtr> version =
+      OpenMapRequest(*context, request->ref(), request->level());
+  if (!version.ok()) {
     return new RefusedWrite<v1::MapChunk>(ToGrpcStatus(version.status()));
+  }
   std::vector<std::pair<int, int>> pairs;
   if (request->pairs().empty()) {
     const int n = (*version)->num_shapes();

@@ -4,6 +4,7 @@
 #define CMAPS_SERVER_MAPS_SERVICE_H_
 
 #include "cmaps/v1/maps.grpc.pb.h"
+#include "collection_registry.h"
 #include "service_context.h"
 
 namespace cmaps::server {
@@ -29,6 +30,11 @@ class MapsService final : public v1::Maps::CallbackService {
       const v1::StreamCycleErrorsRequest* request) override;
 
  private:
+  // The token check, the level check and the version of a GetMap / GetMaps request.
+  absl::StatusOr<VersionPtr> OpenMapRequest(const grpc::CallbackServerContext& context,
+                                            const v1::CollectionRef& ref,
+                                            v1::MapLevel level) const;
+
   const ServiceContext& service_;
 };
 
