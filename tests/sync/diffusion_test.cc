@@ -413,6 +413,40 @@ TEST(DiffusionTest, UnreachableShapesAndPartialMapsGiveEmptyRows) {
   EXPECT_NEAR(result->weights[2], result->t * result->t / 2 * 2.0 / c.m, 1e-12);
 }
 
+TEST(DiffusionTest, PruningNeverEmptiesARow) {
+  // 0 -> 2, 0 -> 3, then 2 -> 1 (true, weight 1) and 3 -> 1 (shifted by one, weight
+  // 0.8): every row of W_1^(2) holds two entries, 5/9 and 4/9 of its mass, both below a
+  // prune threshold of 0.6. The pruning keeps the larger (the true image), as the
+  // sharpening's does, instead of dropping the row.
+  const Collection c = Clouds(4, 12);
+  ModelGraph graph(4);
+  auto add = [&](int i, int j, PointMap map, double weight) {
+    InitialMap initial;
+    initial.source = i;
+    initial.target = j;
+    initial.weight = weight;
+    initial.map = std::move(map);
+    ASSERT_TRUE(graph.AddMap(initial, c.samples()).ok());
+  };
+  add(0, 2, c.TrueMap(0, 2), 1.0);
+  add(0, 3, c.TrueMap(0, 3), 1.0);
+  add(2, 1, c.TrueMap(2, 1), 1.0);
+  PointMap shifted = c.TrueMap(3, 1);
+  for (int& t : shifted) t = (t + 1) % c.m;
+  add(3, 1, shifted, 0.8);
+  DiffusionOptions options = PlainDiffusion();
+  options.prune_threshold = 0.6;
+  const absl::StatusOr<DiffusionResult> result =
+      DiffuseFromBase(graph, c.shapes, 0, options);
+  ASSERT_TRUE(result.ok()) << result.status();
+  EXPECT_EQ(result->empty_rows, 0) << result->FullReport();
+  ASSERT_EQ(result->soft_maps[1].rows(), c.m);
+  for (int s = 0; s < c.m; ++s) {
+    EXPECT_EQ(RowArgmax(result->soft_maps[1], s), c.TrueImage(0, 1, s)) << "row " << s;
+  }
+  EXPECT_EQ(result->soft_maps[1].nonZeros(), c.m);
+}
+
 TEST(DiffusionTest, SharpeningKeepsTheMapsSparserThanPlainDiffusion) {
   // Jittered maps (every image moved by -1, 0 or +1 at random) on a complete graph:
   // plain diffusion spreads the rows, sharpening throughout keeps them narrow (the
@@ -440,13 +474,30 @@ TEST(DiffusionTest, SharpeningKeepsTheMapsSparserThanPlainDiffusion) {
   ASSERT_TRUE(a.ok() && b.ok());
   EXPECT_GT(a->mean_row_nonzeros, 2.0 * b->mean_row_nonzeros) << a->FullReport() << "\n"
                                                               << b->FullReport();
-  EXPECT_GT(b->sharpen_calls, 0);
-  // Pruning with a cap keeps plain diffusion bounded as well.
+  // Sparser without being less right: a sharpening that kept an arbitrary entry per
+  // row would be as sparse. (The jitter moves two thirds of the images to unrelated
+  // points of the cloud, so neither method gets every row right.)
+  int right = 0, plain_right = 0;
+  for (int i = 1; i < 5; ++i) {
+    for (int s = 0; s < c.m; ++s) {
+      right += RowArgmax(b->soft_maps[i], s) == c.TrueImage(0, i, s);
+      plain_right += RowArgmax(a->soft_maps[i], s) == c.TrueImage(0, i, s);
+    }
+  }
+  EXPECT_GT(right, plain_right);
+  // Pruning with a cap keeps plain diffusion bounded as well: without it some step's
+  // rows hold more than 4 entries, with it none does.
+  double widest = 0.0;
+  for (const DiffusionStepStats& stats : a->step_stats) {
+    widest = std::max(widest, stats.mean_row_nonzeros);
+  }
+  EXPECT_GT(widest, 4.0);
   plain.max_row_nonzeros = 4;
   plain.prune_threshold = 1e-4;
   const absl::StatusOr<DiffusionResult> capped =
       DiffuseFromBase(graph, c.shapes, 0, plain);
   ASSERT_TRUE(capped.ok());
+  ASSERT_EQ(capped->step_stats.size(), a->step_stats.size());
   for (const DiffusionStepStats& stats : capped->step_stats) {
     EXPECT_LE(stats.mean_row_nonzeros, 4.0);
   }

@@ -46,7 +46,8 @@ class RowAccumulator {
     value_[col] += v;
   }
 
-  // Appends the row to `out` after pruning: entries below prune_threshold x mass go,
+  // Appends the row to `out` after pruning: entries below prune_threshold x mass go
+  // (but a row with mass always keeps its largest entry, the lowest column on a tie),
   // then only the `cap` largest stay (cap 0: all); the kept entries are rescaled to the
   // row's mass. Clears the accumulator.
   void Emit(double prune_threshold, int cap, RowBuilder& out) {
@@ -55,9 +56,17 @@ class RowAccumulator {
     kept_.clear();
     if (mass > 0.0) {
       const double floor = prune_threshold * mass;
+      int largest = -1;
       for (const int c : touched_) {
         if (value_[c] > 0.0 && value_[c] >= floor) kept_.push_back(c);
+        if (value_[c] > 0.0 && (largest < 0 || value_[c] > value_[largest] ||
+                                (value_[c] == value_[largest] && c < largest))) {
+          largest = c;
+        }
       }
+      // Every entry below the floor (more than 1 / prune_threshold of them): the row
+      // keeps its largest entry, as the sharpening's pruning does, rather than vanish.
+      if (kept_.empty() && largest >= 0) kept_.push_back(largest);
       if (cap > 0 && static_cast<int>(kept_.size()) > cap) {
         std::nth_element(
             kept_.begin(), kept_.begin() + cap, kept_.end(), [&](int a, int b) {

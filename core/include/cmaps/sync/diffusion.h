@@ -93,18 +93,19 @@ struct DiffusionOptions {
   SharpeningOptions sharpening = DefaultDiffusionSharpening();
   double sigma = 0.0;  // sharpening kernel width; 0: CollectionSigma(shapes)
   // Sparsity of the walks: after every product, entries below prune_threshold times
-  // their row's mass are dropped, then only the max_row_nonzeros largest are kept
-  // (0: no cap), and the row is rescaled to its mass before pruning (so weights are
-  // unaffected). 1% of a row is far below what the joint optimisation looks at (its
-  // candidates need C > delta = 0.05 of a normalised row, eq 8). Measured on 10 faust5k
-  // shapes (M = 256, G = 4, 30% of every initial map wrong in patches, base 0,
-  // sharpening throughout): 1e-4 / 64 gave a mean argmax error of 0.162, 45 entries
-  // per row and 60 s; 0.01 / 32 gave 0.160, 12.6 entries per row and 20 s. A cap of 8
-  // both sharpens and speeds up further: on 20 faust5k shapes (M = 512, G = 6, 20%
-  // wrong in patches, bench/collection_bench with 2 bases) the consistent maps' mean
-  // error was 0.0390 with 32 and 0.0375 with 8, and the soft maps took half the time
-  // (the sharpening's cost grows with the square of the support per row; the joint
-  // optimisation's candidates are the entries above delta = 0.05, at most 20 per row).
+  // their row's mass are dropped (a row with mass keeps at least its largest entry),
+  // then only the max_row_nonzeros largest are kept (0: no cap), and the row is rescaled
+  // to its mass before pruning (so weights are unaffected). 1% of a row is far below what
+  // the joint optimisation looks at (its candidates need C > delta = 0.05 of a normalised
+  // row, eq 8). Measured on 10 faust5k shapes (M = 256, G = 4, 30% of every initial map
+  // wrong in patches, base 0, sharpening throughout): 1e-4 / 64 gave a mean argmax error
+  // of 0.162, 45 entries per row and 60 s; 0.01 / 32 gave 0.160, 12.6 entries per row and
+  // 20 s. A cap of 8 both sharpens and speeds up further: on 20 faust5k shapes (M = 512,
+  // G = 6, 20% wrong in patches, bench/collection_bench with 2 bases) the consistent
+  // maps' mean error was 0.0390 with 32 and 0.0375 with 8, and the soft maps took half
+  // the time (the sharpening's cost grows with the square of the support per row; the
+  // joint optimisation's candidates are the entries above delta = 0.05, at most 20 per
+  // row).
   double prune_threshold = 0.01;  // in [0, 1)
   int max_row_nonzeros = 8;       // >= 0
   int num_threads = 0;            // OpenMP threads over target shapes; 0: default
