@@ -32,19 +32,20 @@ std::string QualityJson(const BuiltCollection& collection, const QualityReport& 
   }
   absl::StrAppendFormat(
       &json,
-      "],\n  \"overall\": {\"neighbor_mean\": %.6g, \"neighbor_max\": %.6g, "
-      "\"cycle_mean\": %.6g, \"cycle_max\": %.6g, \"qual_nb\": %.6g, "
-      "\"qual_cycle\": %.6g, \"cycles_sampled\": %s},\n  \"per_shape\": [",
-      q.neighbor.mean, q.neighbor.max, q.cycle.mean, q.cycle.max, q.qual_nb, q.qual_cycle,
+      "],\n  \"overall\": {\"neighbor_mean\": %s, \"neighbor_max\": %s, "
+      "\"cycle_mean\": %s, \"cycle_max\": %s, \"qual_nb\": %s, "
+      "\"qual_cycle\": %s, \"cycles_sampled\": %s},\n  \"per_shape\": [",
+      JsonNumber(q.neighbor.mean), JsonNumber(q.neighbor.max), JsonNumber(q.cycle.mean),
+      JsonNumber(q.cycle.max), JsonNumber(q.qual_nb), JsonNumber(q.qual_cycle),
       q.cycles_sampled ? "true" : "false");
   for (size_t i = 0; i < q.per_shape.size(); ++i) {
     const ShapeQuality& s = q.per_shape[i];
     absl::StrAppendFormat(
         &json,
-        "%s\n    {\"shape\": %s, \"neighbor_mean\": %.6g, \"neighbor_max\": "
-        "%.6g, \"cycle_mean\": %.6g, \"cycle_max\": %.6g}",
-        i ? "," : "", JsonString(collection.shapes[i].name), s.neighbor.mean,
-        s.neighbor.max, s.cycle.mean, s.cycle.max);
+        "%s\n    {\"shape\": %s, \"neighbor_mean\": %s, \"neighbor_max\": "
+        "%s, \"cycle_mean\": %s, \"cycle_max\": %s}",
+        i ? "," : "", JsonString(collection.shapes[i].name), JsonNumber(s.neighbor.mean),
+        JsonNumber(s.neighbor.max), JsonNumber(s.cycle.mean), JsonNumber(s.cycle.max));
   }
   absl::StrAppend(&json, "\n  ]\n}\n");
   return json;

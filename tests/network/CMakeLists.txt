@@ -4,3 +4,4 @@ cmaps_cc_test(NAME network_edge_weights_test SRCS edge_weights_test.cc DEPS cmap
 cmaps_cc_test(NAME network_quality_test SRCS quality_test.cc DEPS cmaps::network)
 cmaps_cc_test(NAME network_network_test SRCS network_test.cc DEPS cmaps::network)
 cmaps_cc_test(NAME network_network_codec_test SRCS network_codec_test.cc DEPS cmaps::network)
+cmaps_cc_test(NAME network_cycle_errors_test SRCS cycle_errors_test.cc DEPS cmaps::network)

@@ -3,6 +3,7 @@
 #include "cmaps/network/quality.h"
 
 #include <cmath>
+#include <limits>
 #include <random>
 
 #include "gtest/gtest.h"
@@ -101,6 +102,33 @@ TEST(QualityTest, DoublingMapHasClosedFormNeighbourTerms) {
   EXPECT_NEAR(r->neighbor.max, term, 1e-4);
   EXPECT_NEAR(r->per_shape[0].neighbor.mean, term, 1e-4);
   EXPECT_NEAR(r->per_shape[1].neighbor.mean, 0.0, 1e-5);
+}
+
+TEST(QualityTest, AMapWithNothingMappedIsTheWorstNotPerfect) {
+  // phi_01 maps no sample: its neighbour terms and the cycles through it have nothing to
+  // measure. They must not score 0 (perfect); the mapped maps keep their values.
+  const double sigma = 0.1;
+  std::vector<Shape> shapes(3, Circle());
+  std::vector<std::vector<int>> phi(9, Rotation(0));
+  phi[0 * 3 + 1].assign(kM, kUnmapped);
+  phi[2 * 3 + 0] = Rotation(1);
+  QualityOptions options;
+  options.neighbors = 2;
+  absl::StatusOr<QualityReport> r = EvaluateMapQuality(shapes, phi, sigma, options);
+  ASSERT_TRUE(r.ok()) << r.status();
+  const double inf = std::numeric_limits<double>::infinity();
+  EXPECT_EQ(r->qual_nb, inf);
+  EXPECT_EQ(r->mean_map_nb, inf);
+  EXPECT_EQ(r->per_shape[0].map_max, inf);
+  EXPECT_EQ(r->qual_cycle, inf);  // the 2-cycle (0, 1) and the 3-cycles via phi_01
+  EXPECT_EQ(r->per_shape[0].cycle_max, inf);
+  EXPECT_EQ(r->per_shape[1].cycle_max, inf);  // (1, 2, 0) ends with phi_01
+  EXPECT_GT(r->unmapped_terms, 0);
+  // Term statistics stay over the terms that exist: phi_02 is exact, phi_20 a rotation.
+  EXPECT_NEAR(r->per_shape[0].neighbor.mean, 0.0, 1e-5);
+  EXPECT_TRUE(std::isfinite(r->neighbor.mean));
+  EXPECT_TRUE(std::isfinite(r->cycle.mean));
+  EXPECT_NEAR(r->per_shape[2].map_max, 0.0, 1e-5);
 }
 
 TEST(QualityTest, LargeCollectionsUseAFixedCycleSample) {

@@ -8,11 +8,13 @@
 namespace cmaps {
 namespace {
 
-std::string Number(double value) {
-  return std::isfinite(value) ? absl::StrFormat("%.6g", value) : "null";
-}
+std::string Number(double value) { return JsonNumber(value); }
 
 }  // namespace
+
+std::string JsonNumber(double value) {
+  return std::isfinite(value) ? absl::StrFormat("%.6g", value) : "null";
+}
 
 std::string JsonString(std::string_view text) {
   std::string out = "\"";

@@ -18,7 +18,8 @@ namespace cmaps {
 
 struct CycleError {
   std::vector<int> shapes;  // the cycle: shapes[0] = the start, then the shapes visited
-  double mean = 0.0;        // mean over the start's samples mapped all the way round
+  double mean = 0.0;        // mean over the start's samples mapped all the way round;
+                            // +infinity when none is (the worst, never a perfect 0)
   double max = 0.0;
   int64_t unmapped = 0;  // samples left out: unmapped somewhere along the cycle
 };

@@ -25,7 +25,11 @@
 // distinct cycles, drawn uniformly with `seed`, is evaluated instead (all cycles up to
 // n = 12 with the default 1500; 2-cycles exhaustively up to n = 39). Maxima over a sample
 // are lower bounds of the true maxima. Points whose image is kUnmapped somewhere along a
-// map or cycle are left out of that term (counted in unmapped_terms).
+// map or cycle are left out of that term (counted in unmapped_terms); a map or cycle all
+// of whose terms are left out has the per-map / per-cycle mean +infinity (the worst, not
+// a perfect 0), so qual_nb, qual_cycle, mean_map_nb and the per-shape maxima are then
+// +infinity too. The Table 1 statistics stay over the terms that exist (infinite only
+// when no term exists at all).
 #ifndef CMAPS_NETWORK_QUALITY_H_
 #define CMAPS_NETWORK_QUALITY_H_
 

@@ -25,6 +25,10 @@ std::string BuildSummaryJson(const BuildSummary& summary,
 // `text` as a JSON string literal, quotes included.
 std::string JsonString(std::string_view text);
 
+// A JSON number: %.6g for a finite value, null otherwise (JSON has no infinity; an
+// unmapped map's quality is +infinity, cmaps/network/quality.h).
+std::string JsonNumber(double value);
+
 }  // namespace cmaps
 
 #endif  // CMAPS_PIPELINE_SUMMARY_JSON_H_

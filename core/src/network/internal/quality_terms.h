@@ -6,6 +6,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <limits>
 #include <span>
 #include <vector>
 
@@ -21,7 +22,13 @@ struct TermSum {
   double max = 0.0;
   int64_t count = 0;
   int64_t unmapped = 0;
-  double mean() const { return count > 0 ? sum / static_cast<double>(count) : 0.0; }
+  // The mean of the measured terms; +infinity when every term was unmapped (a map or a
+  // cycle that maps nothing is the worst, never perfect), 0 when there were no terms at
+  // all (nothing to measure, e.g. a kNN graph without edges).
+  double mean() const {
+    if (count > 0) return sum / static_cast<double>(count);
+    return unmapped > 0 ? std::numeric_limits<double>::infinity() : 0.0;
+  }
   void Merge(const TermSum& o);
 };
 
