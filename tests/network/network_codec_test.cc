@@ -2,11 +2,34 @@
 // flips at every position) give an error or a valid network, never a crash.
 #include "cmaps/network/network_codec.h"
 
+#include <atomic>
 #include <cmath>
+#include <cstdlib>
 #include <iostream>
+#include <new>
 
+#include "cmaps/store/byte_io.h"
 #include "gtest/gtest.h"
 #include "network/network_test_util.h"
+
+// The largest single allocation while `g_watch_allocations` is set (this binary
+// replaces the global operator new; the default array and aligned forms call it).
+namespace {
+std::atomic<bool> g_watch_allocations{false};
+std::atomic<size_t> g_largest_allocation{0};
+}  // namespace
+
+void* operator new(size_t size) {
+  if (g_watch_allocations.load(std::memory_order_relaxed)) {
+    size_t seen = g_largest_allocation.load(std::memory_order_relaxed);
+    while (size > seen && !g_largest_allocation.compare_exchange_weak(seen, size)) {
+    }
+  }
+  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
+  throw std::bad_alloc();
+}
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete(void* p, size_t) noexcept { std::free(p); }
 
 namespace cmaps {
 namespace {
@@ -61,6 +84,30 @@ TEST(NetworkCodecTest, RejectsShapesThatDoNotFit) {
   std::vector<Shape> other = c.shapes;
   other[1] = MakeCollection(1, 7, 0.02, 6).shapes[0];
   EXPECT_FALSE(DecodeNetwork(bytes, other).ok());
+}
+
+TEST(NetworkCodecTest, APairCountIsNotTrustedForAllocation) {
+  // A record claiming as many pairs as 17-byte slots remain, whose first pair is
+  // invalid: the decoder must fail without allocating room for all the claimed pairs
+  // (a SeedPair is several times 17 bytes).
+  std::vector<Shape> shapes = {MakeCollection(1, 1, 0.0, 1).shapes[0],
+                               MakeCollection(1, 1, 0.0, 2).shapes[0]};
+  const size_t padding = 17 * 100'000;
+  ByteWriter w;
+  w.Put<uint32_t>(0x574E4D43);  // "CMNW"
+  w.Put<uint32_t>(1);
+  w.Put<uint32_t>(2);                              // shapes
+  for (int k = 0; k < 2; ++k) w.Put<uint32_t>(1);  // samples
+  w.Put<uint32_t>(1);                              // bases
+  w.Put<uint32_t>(0);
+  w.Put<uint32_t>(padding / 17);                                 // pairs
+  std::string bytes = w.Release() + std::string(padding, '\0');  // pair (0, 0): invalid
+  g_largest_allocation = 0;
+  g_watch_allocations = true;
+  const absl::StatusOr<Network> decoded = DecodeNetwork(bytes, shapes);
+  g_watch_allocations = false;
+  EXPECT_EQ(decoded.status().code(), absl::StatusCode::kDataLoss) << decoded.status();
+  EXPECT_LE(g_largest_allocation.load(), bytes.size());
 }
 
 TEST(NetworkCodecTest, CorruptBytesNeverCrash) {

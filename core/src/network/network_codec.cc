@@ -74,10 +74,18 @@ absl::StatusOr<Network> DecodeNetwork(std::string_view bytes,
     bases[k] = static_cast<int>(b);
   }
   CMAPS_ASSIGN_OR_RETURN(const uint32_t num_pairs, r.Get<uint32_t>());
-  // A pair holds at least 17 bytes plus its maps: bound the count before reserving.
+  // A pair holds at least 17 bytes plus its maps: a first bound on the count. The
+  // vector still grows only with the pairs actually read (a SeedPair takes several
+  // times 17 bytes of memory, so sizing it from the count alone would not be bounded
+  // by the record's size).
   if (num_pairs > r.remaining() / 17) return Corrupt("pair count exceeds the record");
-  std::vector<SeedPair> seed(num_pairs);
-  for (SeedPair& p : seed) {
+  // Pairs are distinct (base, shape) with the base listed: at most |B| (n - 1).
+  if (num_pairs > static_cast<uint64_t>(num_bases) * (n - 1)) {
+    return Corrupt("more pairs than base shapes times shapes");
+  }
+  std::vector<SeedPair> seed;
+  for (uint32_t k = 0; k < num_pairs; ++k) {
+    SeedPair& p = seed.emplace_back();
     CMAPS_ASSIGN_OR_RETURN(const uint32_t base, r.Get<uint32_t>());
     CMAPS_ASSIGN_OR_RETURN(const uint32_t shape, r.Get<uint32_t>());
     if (base >= n || shape >= n || base == shape)
