@@ -48,6 +48,21 @@ absl::StatusOr<Shape> DecodeShape(ByteReader& in) {
     if (!(d >= 0.0f) || !std::isfinite(d))
       return Corrupt(absl::StrCat(name, ": distance"));
   }
+  // Shape::distances is symmetric with a zero diagonal (shape.cc makes it so); the
+  // sharpening and the quality terms read d(s, s') for d(s', s).
+  for (int64_t a = 0; a < num_samples; ++a) {
+    if (distances[a * num_samples + a] != 0.0f) {
+      return Corrupt(absl::StrCat(name, ": distance matrix diagonal not zero"));
+    }
+    for (int64_t b = a + 1; b < num_samples; ++b) {
+      if (distances[a * num_samples + b] != distances[b * num_samples + a]) {
+        return Corrupt(absl::StrCat(name, ": distance matrix not symmetric"));
+      }
+    }
+  }
+  for (const double x : vertices) {
+    if (!std::isfinite(x)) return Corrupt(absl::StrCat(name, ": vertex not finite"));
+  }
   shape.metric = metric == 0 ? Metric::kGeodesic : Metric::kEuclidean;
   shape.area = area;
   shape.scale = std::sqrt(area);

@@ -16,7 +16,8 @@ inline constexpr char kShapesSectionTag[] = "SHPS";
 std::string EncodeShapes(std::span<const Shape> shapes);
 
 // Validates everything it reads: counts against the bytes left, vertex and sample ids
-// against their ranges, finite non-negative distances.
+// against their ranges, finite non-negative distances forming a symmetric matrix with a
+// zero diagonal, finite vertex coordinates.
 absl::StatusOr<std::vector<Shape>> DecodeShapes(std::string_view bytes);
 
 }  // namespace cmaps
