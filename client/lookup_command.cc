@@ -40,8 +40,9 @@ absl::Status Lookup(const ParsedFlags& flags) {
   const Shape& target = collection.shapes[j];
   std::printf("source_vertex,source_sample,target_sample,target_vertex,distance,route\n");
   const auto lookup = [&](int vertex, int sample) -> absl::Status {
-    CMAPS_ASSIGN_OR_RETURN(const PointLookup found,
-                           collection.maps->network.Lookup(i, sample, j));
+    CMAPS_ASSIGN_OR_RETURN(
+        const PointLookup found,
+        collection.maps->network.Lookup(i, sample, j, /*with_route=*/true));
     std::vector<std::string> route;
     for (const int shape : found.route) route.push_back(collection.shapes[shape].name);
     std::printf("%d,%d,%d,%d,%.6g,%s\n", vertex, sample, found.image,

@@ -75,7 +75,7 @@ void CheckAgainstDijkstra(const Network& network, Coverage* coverage) {
         double best = INFINITY;
         for (int t = g.offset[j]; t < g.offset[j + 1]; ++t) best = std::min(best, d[t]);
         if (i == j) best = 0.0;
-        absl::StatusOr<PointLookup> r = network.Lookup(i, s, j);
+        absl::StatusOr<PointLookup> r = network.Lookup(i, s, j, /*with_route=*/true);
         ASSERT_TRUE(r.ok()) << r.status();
         absl::StatusOr<PointMap> map = network.MapSamples(i, j);
         ASSERT_TRUE(map.ok());
@@ -151,11 +151,17 @@ TEST(QueryIndexTest, MemoryIsPerBasePoint) {
   EXPECT_GE(network->index().MemoryBytes(), 3u * 4u * 12u);
   EXPECT_LT(network->index().MemoryBytes(), 3u * 4u * 12u + 200u);
   // Shape 1 -> shape 2 goes through the base: 1 -> 0 -> 2, distance 2.
-  absl::StatusOr<PointLookup> r = network->Lookup(1, 3, 2);
+  absl::StatusOr<PointLookup> r = network->Lookup(1, 3, 2, /*with_route=*/true);
   ASSERT_TRUE(r.ok());
   EXPECT_EQ(r->image, 3);
   EXPECT_DOUBLE_EQ(r->distance, 2.0);
   EXPECT_THAT(r->route, testing::ElementsAre(1, 0, 2));
+  // The route costs O(|B|^2) where the image costs O(|B|): only on request.
+  absl::StatusOr<PointLookup> plain = network->Lookup(1, 3, 2);
+  ASSERT_TRUE(plain.ok());
+  EXPECT_EQ(plain->image, 3);
+  EXPECT_DOUBLE_EQ(plain->distance, 2.0);
+  EXPECT_TRUE(plain->route.empty());
 }
 
 TEST(QueryIndexTest, RejectsBadIdsAndBadGraphs) {

@@ -121,8 +121,9 @@ class Network {
   const std::vector<SeedPair>& seed() const { return seed_; }
   const QueryIndex& index() const { return index_; }
 
-  // phi_ij(s) (eq 15), its dist_G and the shapes its path visits. See QueryIndex.
-  absl::StatusOr<PointLookup> Lookup(int i, int s, int j, bool with_route = true) const {
+  // phi_ij(s) (eq 15), its dist_G and, when with_route, the shapes its path visits.
+  // See QueryIndex.
+  absl::StatusOr<PointLookup> Lookup(int i, int s, int j, bool with_route = false) const {
     return index_.Lookup(i, s, j, with_route);
   }
   absl::StatusOr<PointMap> MapSamples(int i, int j) const {

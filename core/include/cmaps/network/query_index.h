@@ -91,9 +91,10 @@ class QueryIndex {
 
   const VertexLayout& layout() const { return layout_; }
 
-  // phi_ij(s) (eq 15) with its distance, and the route through G when with_route.
+  // phi_ij(s) (eq 15) with its distance, and the route through G when with_route
+  // (off by default: the route costs O(|B|^2) reads, the image O(|B|)).
   // InvalidArgument for ids out of range.
-  absl::StatusOr<PointLookup> Lookup(int i, int s, int j, bool with_route = true) const;
+  absl::StatusOr<PointLookup> Lookup(int i, int s, int j, bool with_route = false) const;
   // phi_ij on every sample of S_i (M_i entries, kUnmapped where unreachable).
   absl::StatusOr<PointMap> MapSamples(int i, int j) const;
   // Global vertex ids of a shortest path from (i, s) to phi_ij(s), both ends included
