@@ -3,3 +3,4 @@ cmaps_cc_test(NAME pipeline_build_pipeline_test SRCS build_pipeline_test.cc DEPS
 cmaps_cc_test(NAME pipeline_dense_maps_test SRCS dense_maps_test.cc DEPS cmaps::pipeline cmaps::collection)
 cmaps_cc_test(NAME pipeline_dense_data_codec_test SRCS dense_data_codec_test.cc
   DEPS cmaps::pipeline)
+cmaps_cc_test(NAME pipeline_consistent_maps_test SRCS consistent_maps_test.cc DEPS cmaps::pipeline)

@@ -159,7 +159,8 @@ absl::StatusOr<ConsistentMaps> ComputeConsistentMaps(const ModelGraph& initial,
       best = {bases, base_maps, std::move(network), quality};
       summary->kept_iterations = static_cast<int>(bases.size());
       if (stable) {
-        summary->stop_reason = "quality changed by less than 1%";
+        summary->stop_reason = absl::StrFormat("quality changed by less than %g%%",
+                                               100.0 * options.stop_relative_change);
         break;
       }
     } else {
