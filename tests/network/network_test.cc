@@ -3,6 +3,8 @@
 // the acceptance rule (Network::Create + EvaluateQuality per candidate).
 #include "cmaps/network/network.h"
 
+#include <omp.h>
+
 #include <algorithm>
 #include <cmath>
 #include <iostream>
@@ -285,6 +287,50 @@ TEST(NetworkTest, LookupsOfABuiltNetworkFollowG) {
       }
     }
   }
+}
+
+TEST(NetworkTest, ThreadCountDoesNotChangeTheResult) {
+  // 16 shapes of 256 samples: |V| n = 65536, the size from which the seed search, the
+  // query index and the quality run their OpenMP branches (below it all are serial).
+  const auto c = MakeCollection(16, 256, 0.01, 21);
+  const auto bases = MakeBaseMaps(c, {0, 7}, 0.15, 0.05, 22);
+  const double sigma = CollectionSigma(c.shapes);
+  const int threads = omp_get_max_threads();
+  std::vector<absl::StatusOr<Network>> networks;
+  std::vector<absl::StatusOr<QualityReport>> reports;
+  for (const int t : {1, 2}) {
+    omp_set_num_threads(t);
+    NetworkSummary summary;
+    networks.push_back(BuildNetwork(c.shapes, bases, sigma, NetworkOptions(), &summary));
+    // The greedy tried candidates: SeedSearch::Try (and its undo) ran.
+    EXPECT_GT(summary.candidates_considered, 0);
+    ASSERT_TRUE(networks.back().ok()) << networks.back().status();
+    reports.push_back(EvaluateQuality(*networks.back(), c.shapes, sigma));
+    ASSERT_TRUE(reports.back().ok()) << reports.back().status();
+  }
+  omp_set_num_threads(threads);
+  const Network& a = *networks[0];
+  const Network& b = *networks[1];
+  ASSERT_EQ(a.seed().size(), b.seed().size());
+  for (size_t k = 0; k < a.seed().size(); ++k) {
+    const SeedPair& x = a.seed()[k];
+    const SeedPair& y = b.seed()[k];
+    EXPECT_EQ(x.base, y.base);
+    EXPECT_EQ(x.shape, y.shape);
+    EXPECT_EQ(x.in_tree, y.in_tree);
+    EXPECT_EQ(x.align_weight, y.align_weight);
+    EXPECT_EQ(x.x_weights, y.x_weights);
+    EXPECT_EQ(x.y_weights, y.y_weights);
+  }
+  for (int i = 0; i < 16; i += 5) {
+    for (int j = 0; j < 16; j += 3) {
+      EXPECT_EQ(*a.MapSamples(i, j), *b.MapSamples(i, j)) << i << " " << j;
+    }
+  }
+  EXPECT_EQ(reports[0]->neighbor.mean, reports[1]->neighbor.mean);
+  EXPECT_EQ(reports[0]->cycle.mean, reports[1]->cycle.mean);
+  EXPECT_EQ(reports[0]->qual_cycle, reports[1]->qual_cycle);
+  EXPECT_EQ(reports[0]->qual_nb, reports[1]->qual_nb);
 }
 
 TEST(NetworkTest, RejectsInputsThatDoNotFit) {

@@ -3,6 +3,8 @@
 // (joint_test_instances.h), the solver against exhaustive search and ground truth.
 #include "cmaps/sync/joint_optimization.h"
 
+#include <omp.h>
+
 #include <Eigen/Core>
 #include <Eigen/SparseCore>
 #include <algorithm>
@@ -523,6 +525,32 @@ TEST(JointOptimizationTest, PointsWithoutCandidatesStaySolvableAndAreCounted) {
   EXPECT_TRUE(maps->x[0].empty());
   EXPECT_TRUE(maps->y[0].empty());
   EXPECT_FALSE(summary.BriefReport().empty());
+}
+
+TEST(JointOptimizationTest, ThreadCountDoesNotChangeTheResult) {
+  // 12 shapes of about 350 samples with dense random soft maps: n M_b >= 4096 (the
+  // candidate selection's parallel loop) and far more than kJointParallelSlots slots
+  // (the solver's and the problem's parallel loops).
+  std::mt19937 rng(31);
+  const Instance in = RandomInstance(rng, 12, 345, 360, 0.4);
+  ASSERT_GE(12 * in.shapes[in.base].num_samples(), 4096);
+  const int threads = omp_get_max_threads();
+  std::vector<absl::StatusOr<BaseMaps>> maps;
+  std::vector<JointOptimizationSummary> summaries(2);
+  for (const int t : {1, 2}) {
+    omp_set_num_threads(t);
+    maps.push_back(OptimizeJointMaps(in.graph, in.shapes, in.base, in.soft, in.sigma,
+                                     JointOptimizationOptions(), &summaries[t - 1]));
+    ASSERT_TRUE(maps.back().ok()) << maps.back().status();
+  }
+  omp_set_num_threads(threads);
+  EXPECT_GE(summaries[0].num_candidates, sync_internal::kJointParallelSlots);
+  EXPECT_EQ(summaries[0].num_candidates, summaries[1].num_candidates);
+  EXPECT_EQ(summaries[0].rows_capped, summaries[1].rows_capped);
+  for (size_t i = 0; i < in.shapes.size(); ++i) {
+    EXPECT_EQ(maps[0]->x[i], maps[1]->x[i]) << i;
+    EXPECT_EQ(maps[0]->y[i], maps[1]->y[i]) << i;
+  }
 }
 
 TEST(JointOptimizationTest, RejectsBadInputs) {
