@@ -9,6 +9,8 @@
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <iostream>
+#include <limits>
 #include <numeric>
 #include <random>
 
@@ -111,7 +113,7 @@ absl::StatusOr<BuiltCollection> Build(const TestCollection& c, const fs::path& c
   return BuildCollection(c.files, options, progress, summary);
 }
 
-TEST(BuildPipelineTest, ExactInitialMapsGiveTheGroundTruth) {
+TEST(BuildPipelineTest, ExactInitialMapsGiveTheGroundTruthUpToNearbySamples) {
   const fs::path dir = fs::path(testing::TempDir()) / "pipeline_exact";
   const TestCollection c = MakeCollection(dir);
   BuildSummary summary;
@@ -129,6 +131,53 @@ TEST(BuildPipelineTest, ExactInitialMapsGiveTheGroundTruth) {
   EXPECT_EQ(accuracy->consistent.num_pairs, kShapes * (kShapes - 1));
   EXPECT_GE(accuracy->consistent.plain.fraction_under_025, 0.99);
   EXPECT_LE(accuracy->consistent.plain.mean, accuracy->initial.plain.mean * 1.25);
+  // The ground truth on the samples: sample s of S_i (vertex v) goes to the sample of
+  // S_j whose cell holds v's true vertex. The snapped input holds it for 96% of the
+  // samples (the rest a next-door sample); the network, which composes two snapped maps
+  // through a base and whose joint optimisation trades single images for neighbourhood
+  // preservation, gives it exactly for about 72% (78% on the maps of the base itself,
+  // measured), and every other image is a nearby sample: within 3 times the largest
+  // distance of a sample of S_j to its nearest other sample.
+  const Network& network = built->maps->network;
+  const std::vector<int>& bases = built->maps->bases;
+  int exact = 0, total = 0, base_exact = 0, base_total = 0;
+  double worst = 0.0;  // in sample spacings
+  for (int i = 0; i < kShapes; ++i) {
+    const Shape& si = built->shapes[i];
+    std::vector<int> blob_of(c.perm[i].size());  // blob vertex of each vertex of S_i
+    for (size_t v = 0; v < c.perm[i].size(); ++v) blob_of[c.perm[i][v]] = v;
+    for (int j = 0; j < kShapes; ++j) {
+      if (i == j) continue;
+      const Shape& sj = built->shapes[j];
+      double spacing = 0.0;
+      for (int t = 0; t < sj.num_samples(); ++t) {
+        double nearest = std::numeric_limits<double>::infinity();
+        for (int u = 0; u < sj.num_samples(); ++u) {
+          if (u != t) nearest = std::min<double>(nearest, sj.distances(t, u));
+        }
+        spacing = std::max(spacing, nearest);
+      }
+      const bool from_base = std::count(bases.begin(), bases.end(), i) > 0;
+      const absl::StatusOr<PointMap> phi = network.MapSamples(i, j);
+      ASSERT_TRUE(phi.ok()) << phi.status();
+      for (int s = 0; s < si.num_samples(); ++s) {
+        const int truth = sj.vertex_to_sample[c.perm[j][blob_of[si.samples[s]]]];
+        ASSERT_NE((*phi)[s], kUnmapped);
+        const bool right = (*phi)[s] == truth;
+        exact += right;
+        ++total;
+        base_exact += from_base && right;
+        base_total += from_base;
+        worst = std::max<double>(worst, sj.distances((*phi)[s], truth) / spacing);
+      }
+    }
+  }
+  std::cout << exact << " of " << total << " sample images are the ground truth ("
+            << base_exact << " of " << base_total << " from a base), the others within "
+            << worst << " sample spacings\n";
+  EXPECT_GE(exact, 0.68 * total);
+  EXPECT_GE(base_exact, 0.72 * base_total);
+  EXPECT_LE(worst, 3.0);
 }
 
 TEST(BuildPipelineTest, CorruptedInitialMapsAreImproved) {
@@ -288,13 +337,20 @@ TEST(BuildPipelineTest, BadInitialMapsFailNamingTheLine) {
   const fs::path dir = fs::path(testing::TempDir()) / "pipeline_bad_csv";
   const TestCollection c = MakeCollection(dir);
   const fs::path csv = dir / "bad.csv";
+  // The bad row is line 4 (the header is line 1); its fields hold no 4.
   std::ofstream(csv) << "source_shape,target_shape,source_vertex,target_vertex\n"
-                     << "shape0,shape1,0,1\nshape0,nosuch,0,1\n";
+                     << "shape0,shape1,0,1\nshape1,shape2,3,3\nshape0,nosuch,0,1\n"
+                     << "shape2,shape3,1,2\n";
   BuildSummary summary;
   const absl::StatusOr<BuiltCollection> built = Build(c, csv, &summary);
   ASSERT_FALSE(built.ok());
-  EXPECT_THAT(built.status().message(), ::testing::HasSubstr("3"));
-  EXPECT_THAT(built.status().message(), ::testing::HasSubstr("nosuch"));
+  EXPECT_EQ(built.status().code(), absl::StatusCode::kInvalidArgument);
+  const std::string message(built.status().message());
+  EXPECT_THAT(message, ::testing::ContainsRegex("(^|[^0-9])line 4: "));
+  EXPECT_THAT(message, ::testing::HasSubstr("nosuch"));
+  EXPECT_THAT(message, ::testing::HasSubstr("bad.csv"));
+  EXPECT_THAT(message, ::testing::Not(::testing::HasSubstr("line 3")));
+  EXPECT_THAT(message, ::testing::Not(::testing::HasSubstr("line 5")));
 }
 
 }  // namespace
