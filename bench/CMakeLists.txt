@@ -29,3 +29,7 @@ cmaps_cc_bench(NAME service_bench SRCS service_bench.cc DEPS cmaps::server cmaps
 # snapshot, per-pair time at 5k vertices (1 and 2 threads), optionally the method before.
 cmaps_cc_bench(NAME dense_maps_bench SRCS dense_maps_bench.cc
   DEPS cmaps::pipeline cmaps::collection)
+# Point lookups of one snapshot three ways in one run: a dense table of the answers (the
+# floor), the query index in-process, and unary gRPC on loopback (1 and 256 points).
+cmaps_cc_bench(NAME lookup_floor_bench SRCS lookup_floor_bench.cc
+  DEPS cmaps::server cmaps::pipeline cmaps::command_line)

@@ -81,7 +81,10 @@ void CheckAgainstDijkstra(const Network& network, Coverage* coverage) {
         absl::StatusOr<PointMap> map = network.MapSamples(i, j);
         ASSERT_TRUE(map.ok());
         EXPECT_EQ((*map)[s], r->image);
+        float image_distance = 0.0f;
+        EXPECT_EQ(network.index().Image(i, s, j, &image_distance), r->image);
         if (std::isinf(best)) {
+          EXPECT_TRUE(std::isinf(image_distance));
           EXPECT_EQ(r->image, kUnmapped);
           EXPECT_TRUE(std::isinf(r->distance));
           EXPECT_TRUE(r->route.empty());
@@ -91,6 +94,7 @@ void CheckAgainstDijkstra(const Network& network, Coverage* coverage) {
         const double tol = 1e-5 * (1.0 + best);
         ASSERT_NE(r->image, kUnmapped);
         EXPECT_NEAR(r->distance, best, tol);
+        EXPECT_NEAR(image_distance, best, tol);
         if (i == j) {
           EXPECT_EQ(r->image, s);
           EXPECT_THAT(r->route, testing::ElementsAre(i));

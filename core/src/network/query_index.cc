@@ -192,20 +192,9 @@ absl::StatusOr<PointLookup> QueryIndex::Lookup(int i, int s, int j,
     if (with_route) result.route = {i};
     return result;
   }
-  const int v = layout_.vertex(i, s);
-  const int u = layout_.base_point(v);
-  if (u >= 0) {
-    const Entry& e = At(j, u);
-    result.image = e.image;
-    result.distance = e.distance;
-  } else {
-    float d;
-    const int best = BestOutEdge(v, j, &d);
-    if (best >= 0 && std::isfinite(d)) {
-      result.image = At(j, best).image;
-      result.distance = d;
-    }
-  }
+  float distance;
+  result.image = Resolve(layout_.vertex(i, s), j, &distance);
+  result.distance = distance;
   if (result.image == kUnmapped) {
     result.distance = std::numeric_limits<double>::infinity();
     return result;
@@ -217,6 +206,23 @@ absl::StatusOr<PointLookup> QueryIndex::Lookup(int i, int s, int j,
     for (int w : *path) result.route.push_back(layout_.shape_of(w));
   }
   return result;
+}
+
+int QueryIndex::Resolve(int v, int j, float* distance) const {
+  const int u = layout_.base_point(v);
+  if (u >= 0) {
+    const Entry& e = At(j, u);
+    *distance = e.distance;
+    return e.image;
+  }
+  const int best = BestOutEdge(v, j, distance);
+  return best >= 0 && std::isfinite(*distance) ? At(j, best).image : kUnmapped;
+}
+
+int QueryIndex::Image(int i, int s, int j, float* distance) const {
+  if (i != j) return Resolve(layout_.vertex(i, s), j, distance);
+  *distance = 0.0f;
+  return s;
 }
 
 absl::StatusOr<PointMap> QueryIndex::MapSamples(int i, int j) const {

@@ -95,6 +95,9 @@ class QueryIndex {
   // (off by default: the route costs O(|B|^2) reads, the image O(|B|)).
   // InvalidArgument for ids out of range.
   absl::StatusOr<PointLookup> Lookup(int i, int s, int j, bool with_route = false) const;
+  // phi_ij(s) (kUnmapped when unreachable) and its distance, for callers that checked
+  // the ids once for many points (the server, per request): no status, no route.
+  int Image(int i, int s, int j, float* distance) const;
   // phi_ij on every sample of S_i (M_i entries, kUnmapped where unreachable).
   absl::StatusOr<PointMap> MapSamples(int i, int j) const;
   // Global vertex ids of a shortest path from (i, s) to phi_ij(s), both ends included
@@ -114,6 +117,8 @@ class QueryIndex {
     return table_[static_cast<size_t>(target) * layout_.num_base_points() + base_point];
   }
   absl::Status CheckIds(int i, int s, int j) const;
+  // phi_ij of global vertex v of S_i != S_j (eq 15) and its distance.
+  int Resolve(int v, int j, float* distance) const;
   // Lightest out-edge of non-base vertex v towards S_j: its base point, or -1.
   int BestOutEdge(int v, int j, float* distance) const;
 
