@@ -204,12 +204,13 @@ void RunSharpening(benchmark::State& state, const Pair& pair, const SoftMap& map
   SharpeningSummary summary;
   SoftMap sharp;
   for (auto _ : state) {
-    sharp = Sharpen(map, *context, options, &summary);
+    absl::StatusOr<SoftMap> result = Sharpen(map, *context, options, &summary);
+    if (!result.ok()) {
+      state.SkipWithError(result.status().ToString().c_str());
+      return;
+    }
+    sharp = *std::move(result);
     benchmark::DoNotOptimize(sharp);
-  }
-  if (!summary.status.ok()) {
-    state.SkipWithError(summary.status.ToString().c_str());
-    return;
   }
   const PeakQuality in = Peaks(map, pair);
   const PeakQuality out = Peaks(sharp, pair);

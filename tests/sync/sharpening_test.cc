@@ -159,6 +159,15 @@ SharpeningContext ContextFor(const Shape& source, const Shape& target, double si
   return *context;
 }
 
+// Sharpen on input the test knows is valid: a failure is a test failure, and the
+// (empty) result then makes the later checks fail too.
+SoftMap SharpenOrDie(const SoftMap& c, const SharpeningContext& context,
+                     const SharpeningOptions& options, SharpeningSummary* summary) {
+  absl::StatusOr<SoftMap> result = Sharpen(c, context, options, summary);
+  EXPECT_TRUE(result.ok()) << result.status();
+  return result.ok() ? *std::move(result) : SoftMap();
+}
+
 // ---------------------------------------------------------------------------------
 
 TEST(SharpeningOptionsTest, DefaultsValidateAndBadValuesDoNot) {
@@ -285,8 +294,7 @@ TEST(SharpenTest, ObjectiveTraceNeverDecreases) {
       options.active_threshold = thresholds[trial % 4];
       options.start = trial < 6 ? SharpeningStart::kUniform : SharpeningStart::kSelfLoop;
       SharpeningSummary summary;
-      Sharpen(c, context, options, &summary);
-      ASSERT_TRUE(summary.status.ok());
+      ASSERT_TRUE(Sharpen(c, context, options, &summary).ok());
       ASSERT_EQ(summary.objective_trace.size(), summary.iterations + 1u);
       for (size_t i = 1; i < summary.objective_trace.size(); ++i) {
         EXPECT_GE(summary.objective_trace[i],
@@ -324,8 +332,9 @@ TEST(SharpenTest, PreservesRowMassAndStaysInTheOneRing) {
   dense.row(7) *= 3.5;  // rows need not sum to 1 (eq 1 scales them by weights)
   const SoftMap c = dense.sparseView();
   SharpeningSummary summary;
-  const SoftMap sharp = Sharpen(c, context, SharpeningOptions(), &summary);
-  ASSERT_TRUE(summary.status.ok()) << summary.status;
+  absl::StatusOr<SoftMap> result = Sharpen(c, context, SharpeningOptions(), &summary);
+  ASSERT_TRUE(result.ok()) << result.status();
+  const SoftMap& sharp = *result;
   ASSERT_EQ(sharp.rows(), 40);
   ASSERT_EQ(sharp.cols(), 45);
   const auto knn = BruteKnn(target.distances, target_k);
@@ -365,8 +374,8 @@ TEST(SharpenTest, ResultDoesNotDependOnThreads) {
   SharpeningOptions two = one;
   two.num_threads = 2;
   SharpeningSummary a, b;
-  const Eigen::MatrixXd x(Sharpen(c, context, one, &a));
-  const Eigen::MatrixXd y(Sharpen(c, context, two, &b));
+  const Eigen::MatrixXd x(SharpenOrDie(c, context, one, &a));
+  const Eigen::MatrixXd y(SharpenOrDie(c, context, two, &b));
   EXPECT_EQ(a.objective_trace, b.objective_trace);
   EXPECT_EQ((x - y).cwiseAbs().maxCoeff(), 0.0);
 }
@@ -463,7 +472,7 @@ TEST(SharpenTest, ReachesTheGlobalMaximumOnADesignedInstance) {
   options.max_iterations = 200;
   options.relative_tolerance = 1e-10;
   SharpeningSummary summary;
-  const SoftMap sharp = Sharpen(c, context, options, &summary);
+  const SoftMap sharp = SharpenOrDie(c, context, options, &summary);
   EXPECT_GE(summary.final_objective, 0.999 * search.best);
   EXPECT_LE(summary.final_objective, search.best * (1.0 + 1e-6));
   const Eigen::MatrixXd out(sharp);
@@ -507,7 +516,7 @@ TEST(SharpenTest, ComparesWithExhaustiveSearchOnRandomTinyInstances) {
       if (variant < 2) options.start = SharpeningStart::kUniform;
       if (variant % 2 == 0) options.climb_exponent = 1.0;
       SharpeningSummary summary;
-      Sharpen(c, context, options, &summary);
+      ASSERT_TRUE(Sharpen(c, context, options, &summary).ok());
       // 1e-6: the climb's kernel is single precision, the search's double.
       EXPECT_LE(summary.final_objective, search.best * (1.0 + 1e-6))
           << "trial " << trial << " variant " << variant;
@@ -548,8 +557,7 @@ TEST(SharpenTest, SharpensABlurredIdentityOnACircle) {
   }
   const SoftMap c = dense.sparseView();
   SharpeningSummary summary;
-  const Eigen::MatrixXd out(Sharpen(c, context, SharpeningOptions(), &summary));
-  ASSERT_TRUE(summary.status.ok());
+  const Eigen::MatrixXd out(SharpenOrDie(c, context, SharpeningOptions(), &summary));
   EXPECT_NEAR(summary.mean_row_nonzeros_before, 5.0, 1e-12);
   EXPECT_LT(summary.mean_row_nonzeros_after, summary.mean_row_nonzeros_before);
   EXPECT_GT(summary.final_objective, summary.input_objective);
@@ -570,8 +578,8 @@ TEST(SharpenTest, KeepsACorrectPointMap) {
       ContextFor(circle, circle, 0.05 * circle.max_distance, 6, 18);
   const SoftMap identity = Eigen::MatrixXd::Identity(48, 48).sparseView();
   SharpeningSummary summary;
-  const Eigen::MatrixXd out(Sharpen(identity, context, SharpeningOptions(), &summary));
-  ASSERT_TRUE(summary.status.ok());
+  const Eigen::MatrixXd out(
+      SharpenOrDie(identity, context, SharpeningOptions(), &summary));
   for (int s = 0; s < 48; ++s) {
     Eigen::Index peak;
     EXPECT_GT(out.row(s).maxCoeff(&peak), 0.99);
@@ -582,7 +590,7 @@ TEST(SharpenTest, KeepsACorrectPointMap) {
   SharpeningOptions no_guard;
   no_guard.keep_better_input = false;
   SharpeningSummary unguarded;
-  Sharpen(identity, context, no_guard, &unguarded);
+  ASSERT_TRUE(Sharpen(identity, context, no_guard, &unguarded).ok());
   EXPECT_FALSE(unguarded.returned_input);
   RecordProperty("unguarded_ratio",
                  std::to_string(unguarded.pruned_objective / unguarded.input_objective));
@@ -601,7 +609,7 @@ TEST(SharpenTest, IsolatedRowsAreReturnedAsTheyAre) {
   options.keep_better_input = false;  // F(C) = 0: make sure the climb itself keeps them
   SharpeningSummary summary;
   const Eigen::MatrixXd out(
-      Sharpen(SoftMap(dense.sparseView()), context, options, &summary));
+      SharpenOrDie(SoftMap(dense.sparseView()), context, options, &summary));
   EXPECT_EQ(out, dense);
   EXPECT_EQ(summary.final_objective, 0.0);
 }
@@ -611,38 +619,49 @@ TEST(SharpenTest, EmptyMapStaysEmpty) {
   const SharpeningContext context = ContextFor(circle, circle, 0.1, 3, 4);
   const SoftMap empty(10, 10);
   SharpeningSummary summary;
-  const SoftMap out = Sharpen(empty, context, SharpeningOptions(), &summary);
-  EXPECT_TRUE(summary.status.ok());
+  const SoftMap out = SharpenOrDie(empty, context, SharpeningOptions(), &summary);
   EXPECT_EQ(out.nonZeros(), 0);
   EXPECT_EQ(summary.final_objective, 0.0);
 }
 
-TEST(SharpenTest, RejectsInvalidInputAndReturnsItUnchanged) {
+TEST(SharpenTest, RejectsInvalidInputOrOptions) {
   const Shape circle = PointShape(CirclePoints(8));
   const SharpeningContext context = ContextFor(circle, circle, 0.1, 3, 4);
+  const SoftMap identity = Eigen::MatrixXd::Identity(8, 8).sparseView();
   SharpeningSummary summary;
 
+  // A failed call leaves a summary that describes no run, even when it held one.
+  ASSERT_TRUE(Sharpen(identity, context, SharpeningOptions(), &summary).ok());
+  ASSERT_FALSE(summary.objective_trace.empty());
   const SoftMap wrong_size(7, 8);
-  Sharpen(wrong_size, context, SharpeningOptions(), &summary);
-  EXPECT_THAT(summary.status.message(), HasSubstr("7 x 8"));
+  absl::StatusOr<SoftMap> out =
+      Sharpen(wrong_size, context, SharpeningOptions(), &summary);
+  EXPECT_EQ(out.status().code(), absl::StatusCode::kInvalidArgument);
+  EXPECT_THAT(out.status().message(), HasSubstr("7 x 8"));
+  EXPECT_TRUE(summary.objective_trace.empty());
+  EXPECT_EQ(summary.iterations, 0);
 
   Eigen::MatrixXd dense = Eigen::MatrixXd::Identity(8, 8);
   dense(2, 3) = -0.5;
   const SoftMap negative = dense.sparseView();
-  const SoftMap out = Sharpen(negative, context, SharpeningOptions(), &summary);
-  EXPECT_EQ(summary.status.code(), absl::StatusCode::kInvalidArgument);
-  EXPECT_EQ(Eigen::MatrixXd(out), dense);
+  out = Sharpen(negative, context, SharpeningOptions(), &summary);
+  EXPECT_EQ(out.status().code(), absl::StatusCode::kInvalidArgument);
+  EXPECT_THAT(out.status().message(), HasSubstr("(2, 3)"));
   EXPECT_TRUE(std::isnan(SharpeningObjective(negative, context)));
 
   dense(2, 3) = std::nan("");
-  Sharpen(SoftMap(dense.sparseView()), context, SharpeningOptions(), &summary);
-  EXPECT_FALSE(summary.status.ok());
+  out = Sharpen(SoftMap(dense.sparseView()), context, SharpeningOptions());
+  EXPECT_EQ(out.status().code(), absl::StatusCode::kInvalidArgument);
 
   SharpeningContext no_sigma = context;
   no_sigma.sigma = 0.0;
-  Sharpen(SoftMap(Eigen::MatrixXd::Identity(8, 8).sparseView()), no_sigma,
-          SharpeningOptions(), &summary);
-  EXPECT_FALSE(summary.status.ok());
+  out = Sharpen(identity, no_sigma, SharpeningOptions(), &summary);
+  EXPECT_EQ(out.status().code(), absl::StatusCode::kInvalidArgument);
+
+  SharpeningOptions bad_options;
+  bad_options.climb_exponent = 0.5;
+  out = Sharpen(identity, context, bad_options);
+  EXPECT_EQ(out.status().code(), absl::StatusCode::kInvalidArgument);
 
   SharpeningContext no_graph = context;
   no_graph.target_knn = KnnGraph();

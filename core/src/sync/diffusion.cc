@@ -164,9 +164,7 @@ absl::StatusOr<SoftMap> ScaledSharpen(const SoftMap& w_times_c, int base_samples
                                       const SharpeningOptions& options) {
   const double w = Mass(w_times_c) / base_samples;
   if (!(w > 0.0)) return w_times_c;
-  SharpeningSummary summary;
-  SoftMap sharpened = Sharpen(w_times_c / w, context, options, &summary);
-  if (!summary.status.ok()) return summary.status;
+  CMAPS_ASSIGN_OR_RETURN(SoftMap sharpened, Sharpen(w_times_c / w, context, options));
   return SoftMap(sharpened * w);
 }
 

@@ -67,7 +67,6 @@ absl::Status SharpeningOptions::Validate() const {
 }
 
 std::string SharpeningSummary::BriefReport() const {
-  if (!status.ok()) return absl::StrFormat("sharpening failed: %s", status.ToString());
   return absl::StrFormat(
       "sharpening: %d iterations%s, F %.6g -> %.6g (input %.6g, pruned %.6g), "
       "nonzeros/row %.2f -> %.2f%s, %.3f s",
@@ -430,15 +429,15 @@ double SharpeningObjective(const SoftMap& soft_map, const SharpeningContext& con
                                        /*num_threads=*/0, /*gradient=*/nullptr);
 }
 
-SoftMap Sharpen(const SoftMap& soft_map, const SharpeningContext& context,
-                const SharpeningOptions& options, SharpeningSummary* summary) {
+absl::StatusOr<SoftMap> Sharpen(const SoftMap& soft_map, const SharpeningContext& context,
+                                const SharpeningOptions& options,
+                                SharpeningSummary* summary) {
   const auto start_time = std::chrono::steady_clock::now();
   SharpeningSummary local_summary;
   SharpeningSummary& out = summary != nullptr ? *summary : local_summary;
   out = SharpeningSummary();
-  out.status = options.Validate();
-  if (out.status.ok()) out.status = ValidateSharpeningInput(soft_map, context);
-  if (!out.status.ok()) return soft_map;
+  CMAPS_RETURN_IF_ERROR(options.Validate());
+  CMAPS_RETURN_IF_ERROR(ValidateSharpeningInput(soft_map, context));
 
   const int threads =
       options.num_threads > 0 ? options.num_threads : omp_get_max_threads();

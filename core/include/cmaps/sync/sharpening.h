@@ -78,9 +78,8 @@ struct SharpeningOptions {
 };
 
 struct SharpeningSummary {
-  absl::Status status;     // not OK: invalid input, the input was returned unchanged
-  int iterations = 0;      // Baum-Eagon steps taken
-  bool converged = false;  // stopped by relative_tolerance, not max_iterations
+  int iterations = 0;              // Baum-Eagon steps taken
+  bool converged = false;          // stopped by relative_tolerance, not max_iterations
   double input_objective = 0.0;    // F(C) of the input map itself
   double initial_objective = 0.0;  // F at the start of the climb (see SharpeningStart)
   double final_objective = 0.0;    // F after climbing, never below initial_objective
@@ -128,12 +127,14 @@ absl::Status ValidateSharpeningInput(const SoftMap& soft_map,
 // of S(C)(s, .) lies in the 1-ring ({t} and its target neighbours) of the support of
 // C(s, .). Rows without mass stay empty; rows with mass whose source neighbours all
 // lack mass do not enter F and are returned as they are (a partial map's lone rows).
-// On invalid input or options returns the input unchanged and sets summary->status.
+// Fails (InvalidArgument) on invalid options or input (see ValidateSharpeningInput);
+// `summary`, when given, is then left as a default SharpeningSummary.
 // Safe to call concurrently (no shared state); inside an enclosing OpenMP parallel
 // region its own loops run on the calling thread. The result does not depend on the
 // number of threads.
-SoftMap Sharpen(const SoftMap& soft_map, const SharpeningContext& context,
-                const SharpeningOptions& options, SharpeningSummary* summary = nullptr);
+absl::StatusOr<SoftMap> Sharpen(const SoftMap& soft_map, const SharpeningContext& context,
+                                const SharpeningOptions& options,
+                                SharpeningSummary* summary = nullptr);
 
 // F(C) of eq 6, evaluated directly over the supports of the rows (used by tests and
 // summaries): sum over directed edges (s, s') of source_knn of
