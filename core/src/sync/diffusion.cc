@@ -17,6 +17,8 @@
 namespace cmaps {
 namespace {
 
+using Clock = std::chrono::steady_clock;
+
 // Below this many entries to touch, a step runs on one thread.
 constexpr int64_t kSerialWork = 1 << 16;
 
@@ -168,6 +170,336 @@ absl::StatusOr<SoftMap> ScaledSharpen(const SoftMap& w_times_c, int base_samples
   return SoftMap(sharpened * w);
 }
 
+// DiffuseFromBase's checks of its arguments (see diffusion.h).
+absl::Status ValidateDiffusionInput(const ModelGraph& graph,
+                                    std::span<const Shape> shapes, int base,
+                                    const DiffusionOptions& options) {
+  CMAPS_RETURN_IF_ERROR(options.Validate());
+  const int n = graph.num_shapes();
+  if (static_cast<int>(shapes.size()) != n) {
+    return absl::InvalidArgumentError(
+        absl::StrCat(shapes.size(), " shapes given for a model graph of ", n, " shapes"));
+  }
+  if (base < 0 || base >= n) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("base ", base, " outside [0, ", n, ")"));
+  }
+  for (const InitialMap& map : graph.maps()) {
+    const int ms = shapes[map.source].num_samples();
+    const int mt = shapes[map.target].num_samples();
+    bool fits = static_cast<int>(map.map.size()) == ms;
+    for (size_t s = 0; fits && s < map.map.size(); ++s) {
+      fits = map.map[s] == kUnmapped || (map.map[s] >= 0 && map.map[s] < mt);
+    }
+    if (!fits) {
+      return absl::InvalidArgumentError(absl::StrCat(
+          "initial map ", map.source, " -> ", map.target,
+          " does not fit the sample counts of the shapes (", ms, " -> ", mt, ")"));
+    }
+  }
+  if (!(graph.AverageValence() > 0.0)) {
+    return absl::InvalidArgumentError("the model graph has no maps (G = 0)");
+  }
+  if (shapes[base].num_samples() < 1) {
+    return absl::InvalidArgumentError("the base shape has no samples");
+  }
+  return absl::OkStatus();
+}
+
+// Shapes reachable from the base along directed maps: the only ones walks can reach
+// (the base itself only when a walk comes back to it).
+std::vector<char> ReachableFrom(const ModelGraph& graph, int base) {
+  std::vector<char> reachable(graph.num_shapes(), 0);
+  std::vector<char> seen(graph.num_shapes(), 0);
+  std::vector<int> stack = {base};
+  seen[base] = 1;
+  while (!stack.empty()) {
+    const int i = stack.back();
+    stack.pop_back();
+    for (const int index : graph.out_maps(i)) {
+      const int j = graph.maps()[index].target;
+      reachable[j] = 1;
+      if (!seen[j]) {
+        seen[j] = 1;
+        stack.push_back(j);
+      }
+    }
+  }
+  return reachable;
+}
+
+// One sharpening context base -> i per reachable shape (none without sharpening).
+absl::StatusOr<std::vector<std::optional<SharpeningContext>>> MakeContexts(
+    std::span<const Shape> shapes, int base, const std::vector<char>& reachable,
+    const DiffusionOptions& options, int threads) {
+  const int n = static_cast<int>(shapes.size());
+  std::vector<std::optional<SharpeningContext>> contexts(n);
+  if (!options.sharpen_during && !options.sharpen_after) return contexts;
+  const double sigma = options.sigma > 0.0 ? options.sigma : CollectionSigma(shapes);
+  std::vector<absl::Status> errors(n);
+#pragma omp parallel for schedule(dynamic) num_threads(threads)
+  for (int i = 0; i < n; ++i) {
+    if (!reachable[i]) continue;
+    absl::StatusOr<SharpeningContext> context =
+        MakeSharpeningContext(shapes[base], shapes[i], sigma, options.sharpening);
+    if (context.ok()) {
+      contexts[i] = *std::move(context);
+    } else {
+      errors[i] = context.status();
+    }
+  }
+  for (int i = 0; i < n; ++i) {
+    if (!errors[i].ok()) {
+      return absl::Status(errors[i].code(),
+                          absl::StrCat("sharpening context ", base, " -> ", i, ": ",
+                                       errors[i].message()));
+    }
+  }
+  return contexts;
+}
+
+SoftMap Identity(int m) {
+  RowBuilder identity;
+  for (int s = 0; s < m; ++s) {
+    identity.inner.push_back(s);
+    identity.values.push_back(1.0);
+    identity.outer.push_back(s + 1);
+  }
+  return identity.Finish(m, m);
+}
+
+// What every stage of one diffusion reads.
+struct Diffusion {
+  const ModelGraph& graph;
+  std::span<const Shape> shapes;
+  int base = 0;
+  int base_samples = 0;  // M_b
+  const std::vector<char>& reachable;
+  const std::vector<std::optional<SharpeningContext>>& contexts;
+  const DiffusionOptions& options;
+  int threads = 1;
+
+  int num_shapes() const { return graph.num_shapes(); }
+};
+
+// The recursion's matrices, indexed by shape.
+struct WalkState {
+  WalkState(std::span<const Shape> shapes, int base) {
+    const int n = static_cast<int>(shapes.size());
+    const int mb = shapes[base].num_samples();
+    previous.resize(n);
+    for (int i = 0; i < n; ++i) previous[i].resize(mb, shapes[i].num_samples());
+    previous[base] = Identity(mb);
+    sum = previous;
+    sum[base].resize(mb, mb);
+    walks.resize(n);
+    current.resize(n);
+    errors.resize(n);
+    norms.resize(n);
+    masses.resize(n);
+    reached_ever.assign(n, 0);
+  }
+
+  std::vector<SoftMap> previous;  // P_j^(k-1); P_b^(0) = I
+  std::vector<SoftMap> sum;       // A_i of eq 2 so far
+  std::vector<SoftMap> walks;     // W_i^(k)
+  std::vector<SoftMap> current;   // P_i^(k)
+  std::vector<absl::Status> errors;
+  std::vector<double> norms;   // alpha_k ||S(C_bi^(k))||_1 / M_b
+  std::vector<double> masses;  // entry sums of W_i^(k)
+  std::vector<char> reached_ever;
+  double alpha = 1.0;  // alpha_k
+  int sharpen_calls = 0;
+};
+
+// W_i^(k) for every shape (eq 1) into state.walks, their masses into state.masses.
+void ComputeWalks(const Diffusion& d, WalkState& state) {
+  // Entries the products will touch: tiny steps run serially, where a thread team's
+  // barriers would cost more than the work (notably on a loaded machine).
+  int64_t work = 0;
+  for (int i = 0; i < d.num_shapes(); ++i) {
+    if (!d.reachable[i]) continue;
+    for (const int index : d.graph.in_maps(i)) {
+      work += state.previous[d.graph.maps()[index].source].nonZeros();
+    }
+  }
+  const bool parallel_step = d.threads > 1 && work > kSerialWork;
+#pragma omp parallel for schedule(dynamic) num_threads(d.threads) if (parallel_step)
+  for (int i = 0; i < d.num_shapes(); ++i) {
+    const int mi = d.shapes[i].num_samples();
+    state.masses[i] = 0.0;
+    if (!d.reachable[i]) {
+      state.walks[i].resize(d.base_samples, mi);
+      continue;
+    }
+    state.walks[i] = WalkStep(state.previous, d.graph, i, d.base_samples, mi, d.options);
+    state.masses[i] = Mass(state.walks[i]);
+  }
+}
+
+// Whether every shape reachable from the base has been reached by now.
+bool AllReached(const Diffusion& d, const WalkState& state) {
+  for (int i = 0; i < d.num_shapes(); ++i) {
+    if (i != d.base && d.reachable[i] && !state.reached_ever[i] &&
+        !(state.masses[i] > 0.0)) {
+      return false;
+    }
+  }
+  return true;
+}
+
+// P_i^(k) = w S(W_i^(k) / w) (or W_i^(k) when !sharpen_now) into state.current, its
+// norm into state.norms, and alpha_k P_i^(k) added to A_i. Fails on a sharpening error
+// or an overflowed walk mass.
+absl::Status SharpenWalks(const Diffusion& d, int k, bool sharpen_now, WalkState& state) {
+  int sharpen_calls = 0;
+#pragma omp parallel for schedule(dynamic) num_threads(d.threads) \
+    reduction(+ : sharpen_calls) if (d.threads > 1 && sharpen_now)
+  for (int i = 0; i < d.num_shapes(); ++i) {
+    state.norms[i] = 0.0;
+    if (!(state.masses[i] > 0.0)) {
+      state.current[i] = state.walks[i];
+      continue;
+    }
+    if (sharpen_now) {
+      absl::StatusOr<SoftMap> sharpened = ScaledSharpen(
+          state.walks[i], d.base_samples, *d.contexts[i], d.options.sharpening);
+      ++sharpen_calls;
+      if (!sharpened.ok()) {
+        state.errors[i] = sharpened.status();
+        continue;
+      }
+      state.current[i] = *std::move(sharpened);
+    } else {
+      state.current[i] = state.walks[i];
+    }
+    // alpha_k ||S(C^(k))||_1 / M_b with C^(k) = W^(k) / w^(k), w^(k) = mass / M_b.
+    state.norms[i] = state.alpha * Mass(state.current[i]) / state.masses[i];
+    if (i != d.base) state.sum[i] += state.alpha * state.current[i];
+  }
+  state.sharpen_calls += sharpen_calls;
+  for (int i = 0; i < d.num_shapes(); ++i) {
+    if (!state.errors[i].ok()) {
+      return absl::Status(state.errors[i].code(),
+                          absl::StrCat("step ", k, ", sharpening ", d.base, " -> ", i,
+                                       ": ", state.errors[i].message()));
+    }
+    if (!std::isfinite(state.masses[i])) {
+      return absl::OutOfRangeError(
+          absl::StrCat("step ", k, ": the walk mass to shape ", i,
+                       " overflowed; the initial weights are too large"));
+    }
+  }
+  return absl::OkStatus();
+}
+
+// The statistics of step k, marking the shapes it reached; nullopt when no walk of
+// length k exists (hence none longer).
+std::optional<DiffusionStepStats> StepStats(const Diffusion& d, int k, WalkState& state) {
+  DiffusionStepStats stats;
+  stats.k = k;
+  stats.alpha = state.alpha;
+  int64_t rows = 0, entries = 0, sharp_rows = 0, sharp_entries = 0;
+  bool any_walk = false;
+  for (int i = 0; i < d.num_shapes(); ++i) {
+    if (!(state.masses[i] > 0.0)) continue;
+    any_walk = true;
+    stats.max_norm = std::max(stats.max_norm, state.norms[i]);
+    state.reached_ever[i] = 1;
+    if (i == d.base) continue;
+    ++stats.reached_shapes;
+    CountRows(state.walks[i], &rows, &entries);
+    CountRows(state.current[i], &sharp_rows, &sharp_entries);
+  }
+  if (!any_walk) return std::nullopt;
+  stats.mean_row_nonzeros = Ratio(entries, rows);
+  stats.mean_row_nonzeros_sharpened = Ratio(sharp_entries, sharp_rows);
+  return stats;
+}
+
+// Steps k = 1..k_max of eq 1, summing eq 2's A_i into state.sum.
+absl::Status RunSteps(const Diffusion& d, WalkState& state, DiffusionResult& result) {
+  for (int k = 1; k <= d.options.max_steps; ++k) {
+    const Clock::time_point step_start = Clock::now();
+    state.alpha *= result.t / k;
+    ComputeWalks(d, state);
+    // S preserves row masses, so alpha_k ||S(C^(k))||_1 / M_b = alpha_k for every
+    // reached shape and whether this step is k_max is known before sharpening. The
+    // last term then enters eq 2 unsharpened: its share of the sum is below the k_max
+    // threshold, no later step builds on it, and the outer S sharpens it with the rest
+    // (saving one of the k_max rounds of sharpening calls).
+    const bool all_reached = AllReached(d, state);
+    const bool last_step = all_reached && state.alpha < d.options.kmax_threshold;
+    CMAPS_RETURN_IF_ERROR(
+        SharpenWalks(d, k, d.options.sharpen_during && !last_step, state));
+    std::optional<DiffusionStepStats> stats = StepStats(d, k, state);
+    if (!stats.has_value()) break;  // no walk of length k, hence none longer
+    stats->seconds = std::chrono::duration<double>(Clock::now() - step_start).count();
+    result.step_stats.push_back(*stats);
+    result.steps = k;
+    std::swap(state.previous, state.current);
+
+    if (all_reached && stats->max_norm < d.options.kmax_threshold) break;
+    if (k == d.options.max_steps) result.hit_max_steps = true;
+  }
+  return absl::OkStatus();
+}
+
+// Eq 2: the outer S of every A_i, the weights w_bi and the row-normalised soft maps.
+absl::Status FinishSoftMaps(const Diffusion& d, WalkState& state,
+                            DiffusionResult& result) {
+  const int n = d.num_shapes();
+  result.soft_maps.assign(n, SoftMap());
+  result.weights.assign(n, 0.0);
+  int64_t final_work = 0;
+  for (int i = 0; i < n; ++i) final_work += state.sum[i].nonZeros();
+  const bool parallel_final =
+      d.threads > 1 && (d.options.sharpen_after || final_work > kSerialWork);
+  int sharpen_calls = 0;
+#pragma omp parallel for schedule(dynamic) num_threads(d.threads) \
+    reduction(+ : sharpen_calls) if (parallel_final)
+  for (int i = 0; i < n; ++i) {
+    if (i == d.base) continue;
+    SoftMap output = PruneRows(state.sum[i], d.options);
+    if (d.options.sharpen_after && d.reachable[i] && Mass(output) > 0.0) {
+      absl::StatusOr<SoftMap> sharpened =
+          ScaledSharpen(output, d.base_samples, *d.contexts[i], d.options.sharpening);
+      ++sharpen_calls;
+      if (!sharpened.ok()) {
+        state.errors[i] = sharpened.status();
+        continue;
+      }
+      output = *std::move(sharpened);
+    }
+    result.weights[i] = Mass(output) / d.base_samples;
+    result.soft_maps[i] = NormalizeRows(std::move(output));
+  }
+  state.sharpen_calls += sharpen_calls;
+  result.sharpen_calls = state.sharpen_calls;
+  for (int i = 0; i < n; ++i) {
+    if (!state.errors[i].ok()) {
+      return absl::Status(state.errors[i].code(),
+                          absl::StrCat("final sharpening ", d.base, " -> ", i, ": ",
+                                       state.errors[i].message()));
+    }
+  }
+  return absl::OkStatus();
+}
+
+// Unreached shapes, empty rows and the mean row size of the output soft maps.
+void SummarizeOutput(int base_samples, DiffusionResult& result) {
+  int64_t rows = 0, entries = 0;
+  for (int i = 0; i < static_cast<int>(result.soft_maps.size()); ++i) {
+    if (i == result.base) continue;
+    if (result.soft_maps[i].nonZeros() == 0) ++result.unreached_shapes;
+    int64_t shape_rows = 0;
+    CountRows(result.soft_maps[i], &shape_rows, &entries);
+    rows += shape_rows;
+    result.empty_rows += base_samples - shape_rows;
+  }
+  result.mean_row_nonzeros = Ratio(entries, rows);
+}
+
 }  // namespace
 
 absl::Status DiffusionOptions::Validate() const {
@@ -232,254 +564,25 @@ std::string DiffusionResult::FullReport() const {
 absl::StatusOr<DiffusionResult> DiffuseFromBase(const ModelGraph& graph,
                                                 std::span<const Shape> shapes, int base,
                                                 const DiffusionOptions& options) {
-  using Clock = std::chrono::steady_clock;
   const Clock::time_point start = Clock::now();
-  CMAPS_RETURN_IF_ERROR(options.Validate());
-  const int n = graph.num_shapes();
-  if (static_cast<int>(shapes.size()) != n) {
-    return absl::InvalidArgumentError(
-        absl::StrCat(shapes.size(), " shapes given for a model graph of ", n, " shapes"));
-  }
-  if (base < 0 || base >= n) {
-    return absl::InvalidArgumentError(
-        absl::StrCat("base ", base, " outside [0, ", n, ")"));
-  }
-  for (const InitialMap& map : graph.maps()) {
-    const int ms = shapes[map.source].num_samples();
-    const int mt = shapes[map.target].num_samples();
-    bool fits = static_cast<int>(map.map.size()) == ms;
-    for (size_t s = 0; fits && s < map.map.size(); ++s) {
-      fits = map.map[s] == kUnmapped || (map.map[s] >= 0 && map.map[s] < mt);
-    }
-    if (!fits) {
-      return absl::InvalidArgumentError(absl::StrCat(
-          "initial map ", map.source, " -> ", map.target,
-          " does not fit the sample counts of the shapes (", ms, " -> ", mt, ")"));
-    }
-  }
-  const double valence = graph.AverageValence();
-  if (!(valence > 0.0)) {
-    return absl::InvalidArgumentError("the model graph has no maps (G = 0)");
-  }
-  const int mb = shapes[base].num_samples();
-  if (mb < 1) return absl::InvalidArgumentError("the base shape has no samples");
-
+  CMAPS_RETURN_IF_ERROR(ValidateDiffusionInput(graph, shapes, base, options));
   DiffusionResult result;
   result.base = base;
-  result.average_valence = valence;
-  result.t = options.t_scale / valence;
-
-  // Shapes reachable from the base along directed maps: the only ones walks can reach.
-  std::vector<char> reachable(n, 0);
-  {
-    std::vector<int> stack = {base};
-    std::vector<char> seen(n, 0);
-    seen[base] = 1;
-    while (!stack.empty()) {
-      const int i = stack.back();
-      stack.pop_back();
-      for (const int index : graph.out_maps(i)) {
-        const int j = graph.maps()[index].target;
-        reachable[j] = 1;  // the base only when a walk comes back to it
-        if (!seen[j]) {
-          seen[j] = 1;
-          stack.push_back(j);
-        }
-      }
-    }
-  }
-
-  const int threads =
+  result.average_valence = graph.AverageValence();
+  result.t = options.t_scale / result.average_valence;
+  result.num_threads =
       options.num_threads > 0 ? options.num_threads : omp_get_max_threads();
-  result.num_threads = threads;
-  const bool sharpening = options.sharpen_during || options.sharpen_after;
-  std::vector<std::optional<SharpeningContext>> contexts(n);
-  if (sharpening) {
-    const double sigma = options.sigma > 0.0 ? options.sigma : CollectionSigma(shapes);
-    std::vector<absl::Status> errors(n);
-#pragma omp parallel for schedule(dynamic) num_threads(threads)
-    for (int i = 0; i < n; ++i) {
-      if (!reachable[i]) continue;
-      absl::StatusOr<SharpeningContext> context =
-          MakeSharpeningContext(shapes[base], shapes[i], sigma, options.sharpening);
-      if (context.ok()) {
-        contexts[i] = *std::move(context);
-      } else {
-        errors[i] = context.status();
-      }
-    }
-    for (int i = 0; i < n; ++i) {
-      if (!errors[i].ok()) {
-        return absl::Status(errors[i].code(),
-                            absl::StrCat("sharpening context ", base, " -> ", i, ": ",
-                                         errors[i].message()));
-      }
-    }
-  }
 
-  // previous[j] = P_j^(k-1); P_b^(0) = I.
-  std::vector<SoftMap> previous(n);
-  for (int i = 0; i < n; ++i) previous[i].resize(mb, shapes[i].num_samples());
-  {
-    RowBuilder identity;
-    for (int s = 0; s < mb; ++s) {
-      identity.inner.push_back(s);
-      identity.values.push_back(1.0);
-      identity.outer.push_back(s + 1);
-    }
-    previous[base] = identity.Finish(mb, mb);
-  }
-  std::vector<SoftMap> sum = previous;  // A_i of eq 2
-  sum[base].resize(mb, mb);
-  std::vector<SoftMap> walks(n), current(n);
-  std::vector<absl::Status> errors(n);
-  std::vector<double> norms(n), masses(n);
-  std::vector<char> reached_ever(n, 0);
-  int sharpen_calls = 0;
-  double alpha = 1.0;
-
-  for (int k = 1; k <= options.max_steps; ++k) {
-    const Clock::time_point step_start = Clock::now();
-    alpha *= result.t / k;
-    // Entries the products will touch: tiny steps run serially, where a thread team's
-    // barriers would cost more than the work (notably on a loaded machine).
-    int64_t work = 0;
-    for (int i = 0; i < n; ++i) {
-      if (!reachable[i]) continue;
-      for (const int index : graph.in_maps(i)) {
-        work += previous[graph.maps()[index].source].nonZeros();
-      }
-    }
-    const bool parallel_step = threads > 1 && work > kSerialWork;
-#pragma omp parallel for schedule(dynamic) num_threads(threads) if (parallel_step)
-    for (int i = 0; i < n; ++i) {
-      const int mi = shapes[i].num_samples();
-      masses[i] = 0.0;
-      if (!reachable[i]) {
-        walks[i].resize(mb, mi);
-        continue;
-      }
-      walks[i] = WalkStep(previous, graph, i, mb, mi, options);
-      masses[i] = Mass(walks[i]);
-    }
-    // S preserves row masses, so alpha_k ||S(C^(k))||_1 / M_b = alpha_k for every
-    // reached shape and whether this step is k_max is known before sharpening. The
-    // last term then enters eq 2 unsharpened: its share of the sum is below the k_max
-    // threshold, no later step builds on it, and the outer S sharpens it with the rest
-    // (saving one of the k_max rounds of sharpening calls).
-    bool all_reached = true;
-    for (int i = 0; i < n; ++i) {
-      if (i != base && reachable[i] && !reached_ever[i] && !(masses[i] > 0.0)) {
-        all_reached = false;
-      }
-    }
-    const bool last_step = all_reached && alpha < options.kmax_threshold;
-    const bool sharpen_now = options.sharpen_during && !last_step;
-#pragma omp parallel for schedule(dynamic) num_threads(threads) \
-    reduction(+ : sharpen_calls) if (threads > 1 && sharpen_now)
-    for (int i = 0; i < n; ++i) {
-      norms[i] = 0.0;
-      if (!(masses[i] > 0.0)) {
-        current[i] = walks[i];
-        continue;
-      }
-      if (sharpen_now) {
-        absl::StatusOr<SoftMap> sharpened =
-            ScaledSharpen(walks[i], mb, *contexts[i], options.sharpening);
-        ++sharpen_calls;
-        if (!sharpened.ok()) {
-          errors[i] = sharpened.status();
-          continue;
-        }
-        current[i] = *std::move(sharpened);
-      } else {
-        current[i] = walks[i];
-      }
-      // alpha_k ||S(C^(k))||_1 / M_b with C^(k) = W^(k) / w^(k), w^(k) = mass / M_b.
-      norms[i] = alpha * Mass(current[i]) / masses[i];
-      if (i != base) sum[i] += alpha * current[i];
-    }
-    for (int i = 0; i < n; ++i) {
-      if (!errors[i].ok()) {
-        return absl::Status(errors[i].code(),
-                            absl::StrCat("step ", k, ", sharpening ", base, " -> ", i,
-                                         ": ", errors[i].message()));
-      }
-      if (!std::isfinite(masses[i])) {
-        return absl::OutOfRangeError(
-            absl::StrCat("step ", k, ": the walk mass to shape ", i,
-                         " overflowed; the initial weights are too large"));
-      }
-    }
-
-    DiffusionStepStats stats;
-    stats.k = k;
-    stats.alpha = alpha;
-    int64_t rows = 0, entries = 0, sharp_rows = 0, sharp_entries = 0;
-    bool any_walk = false;
-    for (int i = 0; i < n; ++i) {
-      if (!(masses[i] > 0.0)) continue;
-      any_walk = true;
-      stats.max_norm = std::max(stats.max_norm, norms[i]);
-      reached_ever[i] = 1;
-      if (i == base) continue;
-      ++stats.reached_shapes;
-      CountRows(walks[i], &rows, &entries);
-      CountRows(current[i], &sharp_rows, &sharp_entries);
-    }
-    if (!any_walk) break;  // no walk of length k, hence none longer
-    stats.mean_row_nonzeros = Ratio(entries, rows);
-    stats.mean_row_nonzeros_sharpened = Ratio(sharp_entries, sharp_rows);
-    stats.seconds = std::chrono::duration<double>(Clock::now() - step_start).count();
-    result.step_stats.push_back(stats);
-    result.steps = k;
-    std::swap(previous, current);
-
-    if (all_reached && stats.max_norm < options.kmax_threshold) break;
-    if (k == options.max_steps) result.hit_max_steps = true;
-  }
-
-  // Eq 2: the outer S, weights and row-normalised soft maps.
-  result.soft_maps.assign(n, SoftMap());
-  result.weights.assign(n, 0.0);
-  int64_t final_work = 0;
-  for (int i = 0; i < n; ++i) final_work += sum[i].nonZeros();
-  const bool parallel_final =
-      threads > 1 && (options.sharpen_after || final_work > kSerialWork);
-#pragma omp parallel for schedule(dynamic) num_threads(threads) \
-    reduction(+ : sharpen_calls) if (parallel_final)
-  for (int i = 0; i < n; ++i) {
-    if (i == base) continue;
-    SoftMap output = PruneRows(sum[i], options);
-    if (options.sharpen_after && reachable[i] && Mass(output) > 0.0) {
-      absl::StatusOr<SoftMap> sharpened =
-          ScaledSharpen(output, mb, *contexts[i], options.sharpening);
-      ++sharpen_calls;
-      if (!sharpened.ok()) {
-        errors[i] = sharpened.status();
-        continue;
-      }
-      output = *std::move(sharpened);
-    }
-    result.weights[i] = Mass(output) / mb;
-    result.soft_maps[i] = NormalizeRows(std::move(output));
-  }
-  int64_t rows = 0, entries = 0;
-  for (int i = 0; i < n; ++i) {
-    if (!errors[i].ok()) {
-      return absl::Status(
-          errors[i].code(),
-          absl::StrCat("final sharpening ", base, " -> ", i, ": ", errors[i].message()));
-    }
-    if (i == base) continue;
-    if (result.soft_maps[i].nonZeros() == 0) ++result.unreached_shapes;
-    int64_t shape_rows = 0;
-    CountRows(result.soft_maps[i], &shape_rows, &entries);
-    rows += shape_rows;
-    result.empty_rows += mb - shape_rows;
-  }
-  result.mean_row_nonzeros = Ratio(entries, rows);
-  result.sharpen_calls = sharpen_calls;
+  const std::vector<char> reachable = ReachableFrom(graph, base);
+  CMAPS_ASSIGN_OR_RETURN(
+      const std::vector<std::optional<SharpeningContext>> contexts,
+      MakeContexts(shapes, base, reachable, options, result.num_threads));
+  WalkState state(shapes, base);
+  Diffusion diffusion{graph,     shapes,   base,    shapes[base].num_samples(),
+                      reachable, contexts, options, result.num_threads};
+  CMAPS_RETURN_IF_ERROR(RunSteps(diffusion, state, result));
+  CMAPS_RETURN_IF_ERROR(FinishSoftMaps(diffusion, state, result));
+  SummarizeOutput(diffusion.base_samples, result);
   result.seconds = std::chrono::duration<double>(Clock::now() - start).count();
   return result;
 }
