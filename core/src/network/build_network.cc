@@ -95,34 +95,8 @@ int Find(std::vector<int>& parent, int x) {
   return x;
 }
 
-}  // namespace
-
-absl::StatusOr<Network> BuildNetwork(std::span<const Shape> shapes,
-                                     const std::vector<BaseMaps>& bases, double sigma,
-                                     const NetworkOptions& options,
-                                     NetworkSummary* summary) {
-  const Clock::time_point start = Clock::now();
-  const std::clock_t cpu_start = std::clock();
-  CMAPS_RETURN_IF_ERROR(options.Validate());
-  CMAPS_RETURN_IF_ERROR(CheckInputs(shapes, bases, sigma));
-  const int n = static_cast<int>(shapes.size());
-  NetworkSummary local;
-  NetworkSummary& sum = summary != nullptr ? *summary : local;
-  sum = NetworkSummary();
-  sum.num_shapes = n;
-  sum.num_bases = static_cast<int>(bases.size());
-
-  std::vector<int> counts(n), base_ids;
-  for (int i = 0; i < n; ++i) counts[i] = shapes[i].num_samples();
-  for (const BaseMaps& b : bases) base_ids.push_back(b.base);
-  CMAPS_ASSIGN_OR_RETURN(const VertexLayout layout,
-                         VertexLayout::Create(counts, base_ids));
-
-  // Eq 14 weights and align_2 of every pair (b, j) of M_B.
-  std::vector<KnnGraph> knn(n);
-#pragma omp parallel for schedule(dynamic, 1)
-  for (int i = 0; i < n; ++i)
-    knn[i] = KnnGraph(shapes[i].distances, options.edge_neighbors);
+// Every pair (b, j) of M_B, j != b, in base order then shape order, without weights.
+std::vector<SeedPair> MakePairs(const std::vector<BaseMaps>& bases, int n) {
   std::vector<SeedPair> pairs;
   for (const BaseMaps& b : bases) {
     for (int j = 0; j < n; ++j) {
@@ -135,7 +109,18 @@ absl::StatusOr<Network> BuildNetwork(std::span<const Shape> shapes,
       pairs.push_back(std::move(p));
     }
   }
-  sum.num_pairs = static_cast<int>(pairs.size());
+  return pairs;
+}
+
+// Eq 14 weights of the edges of every pair and its 1 / align_2 weight (Sec. 5.1), in
+// parallel over pairs. Fails naming the first pair whose weights cannot be computed.
+absl::Status WeighPairs(std::span<const Shape> shapes, double sigma,
+                        const NetworkOptions& options, std::vector<SeedPair>& pairs) {
+  const int n = static_cast<int>(shapes.size());
+  std::vector<KnnGraph> knn(n);
+#pragma omp parallel for schedule(dynamic, 1)
+  for (int i = 0; i < n; ++i)
+    knn[i] = KnnGraph(shapes[i].distances, options.edge_neighbors);
   std::vector<absl::Status> status(pairs.size());
   const double radius = options.alignment_radius_sigmas * sigma;
 #pragma omp parallel for schedule(dynamic, 1)
@@ -162,9 +147,12 @@ absl::StatusOr<Network> BuildNetwork(std::span<const Shape> shapes,
           "pair (", pairs[k].base, ", ", pairs[k].shape, "): ", status[k].message()));
     }
   }
-  sum.weights_seconds = Since(start);
+  return absl::OkStatus();
+}
 
-  // Sec. 5.1: minimum spanning tree of M_B (Kruskal); pairs in increasing weight.
+// The pairs in increasing weight, ties by (base, shape): the order of Kruskal's tree
+// and of the greedy's candidates.
+std::vector<int> WeightOrder(const std::vector<SeedPair>& pairs) {
   std::vector<int> order(pairs.size());
   std::iota(order.begin(), order.end(), 0);
   std::sort(order.begin(), order.end(), [&](int a, int b) {
@@ -173,70 +161,130 @@ absl::StatusOr<Network> BuildNetwork(std::span<const Shape> shapes,
     if (x.align_weight != y.align_weight) return x.align_weight < y.align_weight;
     return std::tie(x.base, x.shape) < std::tie(y.base, y.shape);
   });
+  return order;
+}
+
+struct SpanningTree {
+  std::vector<GraphEdge> edges;  // of the tree pairs, in weight order
+  std::vector<int> candidates;   // the other pairs, in weight order
+};
+
+// Sec. 5.1: minimum spanning tree of M_B (Kruskal over `order`); marks its pairs
+// in_tree.
+SpanningTree BuildSpanningTree(const VertexLayout& layout, const std::vector<int>& order,
+                               int n, std::vector<SeedPair>& pairs) {
   std::vector<int> parent(n);
   std::iota(parent.begin(), parent.end(), 0);
-  std::vector<int> candidates;
-  std::vector<GraphEdge> tree_edges;
+  SpanningTree tree;
   for (int k : order) {
     const int a = Find(parent, pairs[k].base), b = Find(parent, pairs[k].shape);
     if (a != b) {
       parent[a] = b;
       pairs[k].in_tree = true;
       const std::vector<GraphEdge> e = PairEdges(layout, pairs[k]);
-      tree_edges.insert(tree_edges.end(), e.begin(), e.end());
-      ++sum.tree_pairs;
+      tree.edges.insert(tree.edges.end(), e.begin(), e.end());
     } else {
-      candidates.push_back(k);
+      tree.candidates.push_back(k);
     }
   }
+  return tree;
+}
 
-  // Sec. 5.3: greedy augmentation.
-  const Clock::time_point greedy_start = Clock::now();
+// Sec. 5.3: tries the candidates in order on top of the tree; returns, per pair, 1 when
+// the greedy accepted it. Fills the greedy fields of `sum`.
+std::vector<char> Augment(std::span<const Shape> shapes, const VertexLayout& layout,
+                          double sigma, const NetworkOptions& options,
+                          const std::vector<SeedPair>& pairs, const SpanningTree& tree,
+                          NetworkSummary& sum) {
   std::vector<char> accepted(pairs.size(), 0);
-  if (options.augment && !candidates.empty()) {
-    network_internal::SeedSearch search(shapes, layout, sigma, options);
-    search.Start(tree_edges);
-    sum.cycle_before = search.criteria().cycle;
-    sum.neighbor_before = search.criteria().neighbor;
-    sum.sampled_two_cycles = search.num_two_cycles();
-    sum.sampled_three_cycles = search.num_three_cycles();
-    sum.cycles_sampled = search.cycles_sampled();
-    const std::clock_t loop_start = std::clock();
-    for (int k : candidates) {
-      if (options.max_candidates >= 0 &&
-          sum.candidates_considered >= options.max_candidates) {
-        break;
-      }
-      ++sum.candidates_considered;
-      switch (search.Try(PairEdges(layout, pairs[k]))) {
-        case network_internal::SeedSearch::Outcome::kAccepted:
-          accepted[k] = 1;
-          ++sum.candidates_accepted;
-          break;
-        case network_internal::SeedSearch::Outcome::kRefusedCycle:
-          ++sum.rejected_by_cycle;
-          break;
-        case network_internal::SeedSearch::Outcome::kRefusedNeighbor:
-          ++sum.rejected_by_neighbor;
-          break;
-      }
+  if (!options.augment || tree.candidates.empty()) return accepted;
+  network_internal::SeedSearch search(shapes, layout, sigma, options);
+  search.Start(tree.edges);
+  sum.cycle_before = search.criteria().cycle;
+  sum.neighbor_before = search.criteria().neighbor;
+  sum.sampled_two_cycles = search.num_two_cycles();
+  sum.sampled_three_cycles = search.num_three_cycles();
+  sum.cycles_sampled = search.cycles_sampled();
+  const std::clock_t loop_start = std::clock();
+  for (int k : tree.candidates) {
+    if (options.max_candidates >= 0 &&
+        sum.candidates_considered >= options.max_candidates) {
+      break;
     }
-    sum.greedy_cpu_seconds =
-        static_cast<double>(std::clock() - loop_start) / CLOCKS_PER_SEC;
-    sum.cycle_after = search.criteria().cycle;
-    sum.neighbor_after = search.criteria().neighbor;
-    sum.greedy_bytes = search.MemoryBytes();
+    ++sum.candidates_considered;
+    switch (search.Try(PairEdges(layout, pairs[k]))) {
+      case network_internal::SeedSearch::Outcome::kAccepted:
+        accepted[k] = 1;
+        ++sum.candidates_accepted;
+        break;
+      case network_internal::SeedSearch::Outcome::kRefusedCycle:
+        ++sum.rejected_by_cycle;
+        break;
+      case network_internal::SeedSearch::Outcome::kRefusedNeighbor:
+        ++sum.rejected_by_neighbor;
+        break;
+    }
   }
-  sum.greedy_seconds = Since(greedy_start);
+  sum.greedy_cpu_seconds =
+      static_cast<double>(std::clock() - loop_start) / CLOCKS_PER_SEC;
+  sum.cycle_after = search.criteria().cycle;
+  sum.neighbor_after = search.criteria().neighbor;
+  sum.greedy_bytes = search.MemoryBytes();
+  return accepted;
+}
 
+// M_seed: the tree pairs and the accepted ones, in weight order.
+std::vector<SeedPair> TakeSeed(std::vector<SeedPair>& pairs,
+                               const std::vector<int>& order,
+                               const std::vector<char>& accepted) {
   std::vector<SeedPair> seed;
   for (int k : order) {
     if (pairs[k].in_tree || accepted[k]) seed.push_back(std::move(pairs[k]));
   }
+  return seed;
+}
+
+}  // namespace
+
+absl::StatusOr<Network> BuildNetwork(std::span<const Shape> shapes,
+                                     const std::vector<BaseMaps>& bases, double sigma,
+                                     const NetworkOptions& options,
+                                     NetworkSummary* summary) {
+  const Clock::time_point start = Clock::now();
+  const std::clock_t cpu_start = std::clock();
+  CMAPS_RETURN_IF_ERROR(options.Validate());
+  CMAPS_RETURN_IF_ERROR(CheckInputs(shapes, bases, sigma));
+  const int n = static_cast<int>(shapes.size());
+  NetworkSummary local;
+  NetworkSummary& sum = summary != nullptr ? *summary : local;
+  sum = NetworkSummary();
+  sum.num_shapes = n;
+  sum.num_bases = static_cast<int>(bases.size());
+
+  std::vector<int> counts(n), base_ids;
+  for (int i = 0; i < n; ++i) counts[i] = shapes[i].num_samples();
+  for (const BaseMaps& b : bases) base_ids.push_back(b.base);
+  CMAPS_ASSIGN_OR_RETURN(const VertexLayout layout,
+                         VertexLayout::Create(counts, base_ids));
+
+  std::vector<SeedPair> pairs = MakePairs(bases, n);
+  sum.num_pairs = static_cast<int>(pairs.size());
+  CMAPS_RETURN_IF_ERROR(WeighPairs(shapes, sigma, options, pairs));
+  sum.weights_seconds = Since(start);
+
+  const std::vector<int> order = WeightOrder(pairs);
+  const SpanningTree tree = BuildSpanningTree(layout, order, n, pairs);
+  sum.tree_pairs = static_cast<int>(pairs.size() - tree.candidates.size());
+
+  const Clock::time_point greedy_start = Clock::now();
+  const std::vector<char> accepted =
+      Augment(shapes, layout, sigma, options, pairs, tree, sum);
+  sum.greedy_seconds = Since(greedy_start);
+
   const Clock::time_point index_start = Clock::now();
-  CMAPS_ASSIGN_OR_RETURN(
-      Network network,
-      Network::Create(std::move(counts), std::move(base_ids), std::move(seed)));
+  CMAPS_ASSIGN_OR_RETURN(Network network,
+                         Network::Create(std::move(counts), std::move(base_ids),
+                                         TakeSeed(pairs, order, accepted)));
   sum.index_seconds = Since(index_start);
   sum.network_bytes = network.MemoryBytes();
   sum.total_seconds = Since(start);
