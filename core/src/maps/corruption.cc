@@ -6,6 +6,9 @@
 #include <numeric>
 #include <optional>
 #include <random>
+#include <span>
+#include <utility>
+#include <vector>
 
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
@@ -101,6 +104,174 @@ absl::Status CheckTemplate(const std::vector<int>& vertices, size_t expected_siz
   return absl::OkStatus();
 }
 
+// Checks the sizes and ranges MakeCorruptedMaps promises to refuse; returns the template
+// size K (the rows of every map).
+absl::StatusOr<size_t> CheckInputs(std::span<const TriangleMesh> meshes,
+                                   std::span<const ShapeGroundTruth> truth,
+                                   std::span<const std::pair<int, int>> pairs) {
+  const int n = static_cast<int>(meshes.size());
+  if (truth.size() != meshes.size()) {
+    return absl::InvalidArgumentError(
+        absl::StrCat(meshes.size(), " meshes but ", truth.size(), " ground truths"));
+  }
+  if (n == 0) return absl::InvalidArgumentError("no shapes");
+  const size_t template_size = truth[0].template_to_vertex.size();
+  if (template_size == 0) return absl::InvalidArgumentError("empty ground truth");
+  for (int i = 0; i < n; ++i) {
+    CMAPS_RETURN_IF_ERROR(CheckTemplate(truth[i].template_to_vertex, template_size,
+                                        meshes[i].num_vertices(), i, "ground truth"));
+    if (truth[i].template_to_vertex_mirrored.has_value()) {
+      CMAPS_RETURN_IF_ERROR(CheckTemplate(*truth[i].template_to_vertex_mirrored,
+                                          template_size, meshes[i].num_vertices(), i,
+                                          "mirrored ground truth"));
+    }
+  }
+  for (const auto& [source, target] : pairs) {
+    if (source < 0 || source >= n || target < 0 || target >= n || source == target) {
+      return absl::InvalidArgumentError(
+          absl::StrCat("bad pair (", source, ", ", target, ") for ", n, " shapes"));
+    }
+  }
+  return template_size;
+}
+
+// Which maps are flipped: exactly round(flip_fraction * #pairs), from a generator of
+// their own so that the rows' draws do not depend on it. Fails when a flipped map's
+// target has no mirrored ground truth.
+absl::StatusOr<std::vector<char>> ChooseFlippedMaps(
+    std::span<const ShapeGroundTruth> truth, std::span<const std::pair<int, int>> pairs,
+    const CorruptionOptions& options) {
+  const int num_pairs = static_cast<int>(pairs.size());
+  std::vector<char> flipped(num_pairs, 0);
+  std::mt19937_64 rng(SplitMix64(options.seed ^ 0x666C6970ULL));  // "flip"
+  std::vector<int> order(num_pairs);
+  std::iota(order.begin(), order.end(), 0);
+  std::shuffle(order.begin(), order.end(), rng);
+  const int64_t count = RoundCount(options.flip_fraction, num_pairs);
+  for (int64_t k = 0; k < count; ++k) flipped[order[k]] = 1;
+  for (int p = 0; p < num_pairs; ++p) {
+    const int target = pairs[p].second;
+    if (flipped[p] && !truth[target].template_to_vertex_mirrored.has_value()) {
+      return absl::InvalidArgumentError(absl::StrCat(
+          "flip_fraction > 0 but shape ", target, " has no mirrored ground truth"));
+    }
+  }
+  return flipped;
+}
+
+// Closed k-rings (KRing with its center) on the collection's meshes, with each mesh's
+// adjacency built on first use.
+class MeshBalls {
+ public:
+  explicit MeshBalls(std::span<const TriangleMesh> meshes)
+      : meshes_(meshes), adjacency_(meshes.size()), stamps_(meshes.size()) {}
+
+  // Every vertex of `shape` within `rings` edge steps of `center`, `center` last.
+  void ClosedBall(int shape, int center, int rings, std::vector<int>& out) {
+    if (!adjacency_[shape].has_value()) {
+      adjacency_[shape] = BuildAdjacency(meshes_[shape]);
+      stamps_[shape].assign(meshes_[shape].num_vertices(), -1);
+    }
+    KRing(*adjacency_[shape], center, rings, stamps_[shape], ++stamp_value_, out);
+    out.push_back(center);
+  }
+
+ private:
+  std::span<const TriangleMesh> meshes_;
+  std::vector<std::optional<VertexAdjacency>> adjacency_;
+  std::vector<std::vector<int>> stamps_;
+  int stamp_value_ = 0;
+};
+
+// The rows of every source vertex (template points k with gt_S[k] = v), in the
+// compressed rows of VertexAdjacency (offsets / ids read as vertex -> rows).
+VertexAdjacency RowsOfVertex(const std::vector<int>& source_vertices, int num_vertices) {
+  VertexAdjacency index;
+  index.offsets.assign(num_vertices + 1, 0);
+  for (const int v : source_vertices) ++index.offsets[v + 1];
+  for (int v = 0; v < num_vertices; ++v) index.offsets[v + 1] += index.offsets[v];
+  index.ids.resize(source_vertices.size());
+  std::vector<int> fill(index.offsets.begin(), index.offsets.end() - 1);
+  for (size_t r = 0; r < source_vertices.size(); ++r) {
+    index.ids[fill[source_vertices[r]]++] = static_cast<int>(r);
+  }
+  return index;
+}
+
+// The per-map state of the corruption: the shuffled row order every kind draws from
+// and which rows are already wrong (jitter skips them).
+struct RowDraw {
+  std::mt19937_64& rng;
+  const std::vector<int64_t>& order;
+  std::vector<char>& is_wrong;
+};
+
+// wrong_patch_rings = 0: the first `wrong_count` rows of the order each get a target
+// drawn uniformly among the target vertices other than the correct one.
+int64_t ScatterWrongRows(int num_target_vertices, int64_t wrong_count, RowDraw draw,
+                         VertexMap& map) {
+  std::uniform_int_distribution<int> other(0, num_target_vertices - 2);
+  for (int64_t k = 0; k < wrong_count; ++k) {
+    int& t = map.target_vertices[draw.order[k]];
+    const int value = other(draw.rng);  // uniform over the vertices other than t
+    t = value >= t ? value + 1 : value;
+    draw.is_wrong[draw.order[k]] = 1;
+  }
+  return wrong_count;
+}
+
+// wrong_patch_rings = R > 0: seeds in the shuffled row order; each grows a patch of
+// radius R on the source and sends it onto the ball of radius R around one random
+// target vertex, until `wrong_count` rows are wrong (the last patch is cut). Returns
+// the wrong rows and adds the patches to `*patches`.
+int64_t PatchWrongRows(const VertexAdjacency& rows_of_vertex, int num_target_vertices,
+                       int64_t wrong_count, int rings, MeshBalls& balls, RowDraw draw,
+                       VertexMap& map, int64_t* patches) {
+  const int64_t rows = static_cast<int64_t>(map.source_vertices.size());
+  std::uniform_int_distribution<int> any_target(0, num_target_vertices - 1);
+  std::vector<int> ball, target_ball;
+  int64_t wrong = 0;
+  for (int64_t k = 0; k < rows && wrong < wrong_count; ++k) {
+    if (draw.is_wrong[draw.order[k]]) continue;
+    balls.ClosedBall(map.source, map.source_vertices[draw.order[k]], rings, ball);
+    balls.ClosedBall(map.target, any_target(draw.rng), rings, target_ball);
+    std::uniform_int_distribution<size_t> pick(0, target_ball.size() - 1);
+    ++*patches;
+    for (const int v : ball) {
+      for (int e = rows_of_vertex.offsets[v];
+           e < rows_of_vertex.offsets[v + 1] && wrong < wrong_count; ++e) {
+        const int r = rows_of_vertex.ids[e];
+        if (draw.is_wrong[r]) continue;
+        draw.is_wrong[r] = 1;
+        map.target_vertices[r] = target_ball[pick(draw.rng)];
+        ++wrong;
+      }
+    }
+  }
+  return wrong;
+}
+
+// The first `jitter_count` rows of the order that are not wrong each move to a vertex
+// within `rings` steps of their target (itself excluded); returns the rows that moved.
+int64_t JitterRows(int64_t jitter_count, int rings, MeshBalls& balls, RowDraw draw,
+                   VertexMap& map) {
+  const int64_t rows = static_cast<int64_t>(map.target_vertices.size());
+  std::vector<int> ball;
+  int64_t jittered = 0, moved = 0;
+  for (int64_t k = 0; k < rows && jittered < jitter_count; ++k) {
+    if (draw.is_wrong[draw.order[k]]) continue;
+    ++jittered;
+    int& t = map.target_vertices[draw.order[k]];
+    balls.ClosedBall(map.target, t, rings, ball);
+    ball.pop_back();  // t itself
+    if (ball.empty()) continue;
+    std::uniform_int_distribution<size_t> pick(0, ball.size() - 1);
+    t = ball[pick(draw.rng)];
+    ++moved;
+  }
+  return moved;
+}
+
 }  // namespace
 
 absl::Status CorruptionOptions::Validate() const {
@@ -143,83 +314,26 @@ absl::StatusOr<std::vector<VertexMap>> MakeCorruptedMaps(
     std::span<const std::pair<int, int>> pairs, const CorruptionOptions& options,
     CorruptionSummary* summary) {
   CMAPS_RETURN_IF_ERROR(options.Validate());
-  const int n = static_cast<int>(meshes.size());
-  if (truth.size() != meshes.size()) {
-    return absl::InvalidArgumentError(
-        absl::StrCat(meshes.size(), " meshes but ", truth.size(), " ground truths"));
-  }
-  if (n == 0) return absl::InvalidArgumentError("no shapes");
-  const size_t template_size = truth[0].template_to_vertex.size();
-  if (template_size == 0) return absl::InvalidArgumentError("empty ground truth");
-  for (int i = 0; i < n; ++i) {
-    CMAPS_RETURN_IF_ERROR(CheckTemplate(truth[i].template_to_vertex, template_size,
-                                        meshes[i].num_vertices(), i, "ground truth"));
-    if (truth[i].template_to_vertex_mirrored.has_value()) {
-      CMAPS_RETURN_IF_ERROR(CheckTemplate(*truth[i].template_to_vertex_mirrored,
-                                          template_size, meshes[i].num_vertices(), i,
-                                          "mirrored ground truth"));
-    }
-  }
-  for (const auto& [source, target] : pairs) {
-    if (source < 0 || source >= n || target < 0 || target >= n || source == target) {
-      return absl::InvalidArgumentError(
-          absl::StrCat("bad pair (", source, ", ", target, ") for ", n, " shapes"));
-    }
-  }
-
-  // Which maps are flipped: an exact count, from a generator of its own.
-  const int num_pairs = static_cast<int>(pairs.size());
-  std::vector<char> flipped(num_pairs, 0);
-  {
-    std::mt19937_64 rng(SplitMix64(options.seed ^ 0x666C6970ULL));  // "flip"
-    std::vector<int> order(num_pairs);
-    std::iota(order.begin(), order.end(), 0);
-    std::shuffle(order.begin(), order.end(), rng);
-    const int64_t count = RoundCount(options.flip_fraction, num_pairs);
-    for (int64_t k = 0; k < count; ++k) flipped[order[k]] = 1;
-  }
-  for (int p = 0; p < num_pairs; ++p) {
-    const int target = pairs[p].second;
-    if (flipped[p] && !truth[target].template_to_vertex_mirrored.has_value()) {
-      return absl::InvalidArgumentError(absl::StrCat(
-          "flip_fraction > 0 but shape ", target, " has no mirrored ground truth"));
-    }
-  }
+  CMAPS_ASSIGN_OR_RETURN(const size_t template_size, CheckInputs(meshes, truth, pairs));
+  CMAPS_ASSIGN_OR_RETURN(const std::vector<char> flipped,
+                         ChooseFlippedMaps(truth, pairs, options));
 
   const int64_t rows = static_cast<int64_t>(template_size);
   const int64_t wrong_count = RoundCount(options.wrong_fraction, rows);
   const int64_t jitter_count =
       std::min(RoundCount(options.jitter_fraction, rows), rows - wrong_count);
-  std::vector<std::optional<VertexAdjacency>> adjacency(n);
-  std::vector<std::vector<int>> stamps(n);
-  int stamp_value = 0;
-  auto ensure_adjacency = [&](int shape) {
-    if (!adjacency[shape].has_value()) {
-      adjacency[shape] = BuildAdjacency(meshes[shape]);
-      stamps[shape].assign(meshes[shape].num_vertices(), -1);
-    }
-  };
-  // The balls of KRing with their center: every vertex within `rings` steps.
-  auto closed_ball = [&](int shape, int center, int rings, std::vector<int>& out) {
-    ensure_adjacency(shape);
-    KRing(*adjacency[shape], center, rings, stamps[shape], ++stamp_value, out);
-    out.push_back(center);
-  };
-  // Rows of every source vertex (template points k with gt_S[k] = v), for patches.
-  std::vector<std::optional<VertexAdjacency>> rows_of_vertex(n);
-  std::vector<int> ball, target_ball;
+  MeshBalls balls(meshes);
+  std::vector<std::optional<VertexAdjacency>> rows_of_vertex(meshes.size());
   std::vector<int64_t> order(rows);
   std::vector<char> is_wrong(rows);
 
   CorruptionSummary local;
   std::vector<VertexMap> maps;
   maps.reserve(pairs.size());
-  for (int p = 0; p < num_pairs; ++p) {
+  for (size_t p = 0; p < pairs.size(); ++p) {
     const auto [source, target] = pairs[p];
-    const std::vector<int>& target_truth =
-        flipped[p] ? *truth[target].template_to_vertex_mirrored
-                   : truth[target].template_to_vertex;
     const int num_target_vertices = meshes[target].num_vertices();
+    // Every map has its own generator, seeded from (seed, source, target).
     std::mt19937_64 rng(
         SplitMix64(options.seed ^ SplitMix64((static_cast<uint64_t>(source) << 32) |
                                              static_cast<uint32_t>(target))));
@@ -228,72 +342,27 @@ absl::StatusOr<std::vector<VertexMap>> MakeCorruptedMaps(
     map.target = target;
     map.weight = options.weight;
     map.source_vertices = truth[source].template_to_vertex;
-    map.target_vertices = target_truth;
+    map.target_vertices = flipped[p] ? *truth[target].template_to_vertex_mirrored
+                                     : truth[target].template_to_vertex;
 
     std::iota(order.begin(), order.end(), 0);
     std::shuffle(order.begin(), order.end(), rng);
     std::fill(is_wrong.begin(), is_wrong.end(), 0);
+    const RowDraw draw{rng, order, is_wrong};
     if (num_target_vertices > 1 && options.wrong_patch_rings == 0) {
-      std::uniform_int_distribution<int> other(0, num_target_vertices - 2);
-      for (int64_t k = 0; k < wrong_count; ++k) {
-        int& t = map.target_vertices[order[k]];
-        const int draw = other(rng);  // uniform over the vertices other than t
-        t = draw >= t ? draw + 1 : draw;
-        is_wrong[order[k]] = 1;
-        ++local.wrong_rows;
-      }
+      local.wrong_rows += ScatterWrongRows(num_target_vertices, wrong_count, draw, map);
     } else if (num_target_vertices > 1 && wrong_count > 0) {
       if (!rows_of_vertex[source].has_value()) {
-        VertexAdjacency index;  // offsets / ids reused as vertex -> rows
-        const int nv = meshes[source].num_vertices();
-        index.offsets.assign(nv + 1, 0);
-        for (const int v : map.source_vertices) ++index.offsets[v + 1];
-        for (int v = 0; v < nv; ++v) index.offsets[v + 1] += index.offsets[v];
-        index.ids.resize(map.source_vertices.size());
-        std::vector<int> fill(index.offsets.begin(), index.offsets.end() - 1);
-        for (int64_t r = 0; r < rows; ++r) {
-          index.ids[fill[map.source_vertices[r]]++] = static_cast<int>(r);
-        }
-        rows_of_vertex[source] = std::move(index);
+        rows_of_vertex[source] =
+            RowsOfVertex(map.source_vertices, meshes[source].num_vertices());
       }
-      const VertexAdjacency& index = *rows_of_vertex[source];
-      std::uniform_int_distribution<int> any_target(0, num_target_vertices - 1);
-      int64_t wrong = 0;
-      // Seeds in the shuffled row order; each grows a patch on the source and sends it
-      // onto the ball around one random target vertex.
-      for (int64_t k = 0; k < rows && wrong < wrong_count; ++k) {
-        if (is_wrong[order[k]]) continue;
-        closed_ball(source, map.source_vertices[order[k]], options.wrong_patch_rings,
-                    ball);
-        closed_ball(target, any_target(rng), options.wrong_patch_rings, target_ball);
-        std::uniform_int_distribution<size_t> pick(0, target_ball.size() - 1);
-        ++local.wrong_patches;
-        for (const int v : ball) {
-          for (int e = index.offsets[v]; e < index.offsets[v + 1] && wrong < wrong_count;
-               ++e) {
-            const int r = index.ids[e];
-            if (is_wrong[r]) continue;
-            is_wrong[r] = 1;
-            map.target_vertices[r] = target_ball[pick(rng)];
-            ++wrong;
-          }
-        }
-      }
-      local.wrong_rows += wrong;
+      local.wrong_rows += PatchWrongRows(*rows_of_vertex[source], num_target_vertices,
+                                         wrong_count, options.wrong_patch_rings, balls,
+                                         draw, map, &local.wrong_patches);
     }
     if (jitter_count > 0) {
-      int64_t jittered = 0;
-      for (int64_t k = 0; k < rows && jittered < jitter_count; ++k) {
-        if (is_wrong[order[k]]) continue;
-        ++jittered;
-        int& t = map.target_vertices[order[k]];
-        closed_ball(target, t, options.jitter_rings, ball);
-        ball.pop_back();  // t itself
-        if (ball.empty()) continue;
-        std::uniform_int_distribution<size_t> pick(0, ball.size() - 1);
-        t = ball[pick(rng)];
-        ++local.jittered_rows;
-      }
+      local.jittered_rows +=
+          JitterRows(jitter_count, options.jitter_rings, balls, draw, map);
     }
     local.rows += rows;
     ++local.maps;
