@@ -1,7 +1,9 @@
-# Benchmarks: Google Benchmark kernels and end-to-end drivers that print figures.
+# Benchmarks: Google Benchmark kernels and end-to-end drivers that print figures. The
+# drivers read their flags with the CLI's parser (cmaps::command_line, bench_flags.h).
 
 # Experiment tool: initial maps from ground truth with seeded corruption, as CSV.
-cmaps_cc_bench(NAME cmaps-make-initial-maps SRCS make_initial_maps.cc DEPS cmaps::maps)
+cmaps_cc_bench(NAME cmaps-make-initial-maps SRCS make_initial_maps.cc
+  DEPS cmaps::maps cmaps::command_line)
 cmaps_cc_bench(NAME sharpening_bench SRCS sharpening_bench.cc DEPS cmaps::sync cmaps::shape cmaps::mesh benchmark::benchmark)
 # Shape preprocessing (geodesic FPS + 512 x 512 matrix) on a 5k-vertex shape, 1 and 2
 # threads; also one fast-marching solve and the sequential sampling alone.
@@ -12,7 +14,8 @@ cmaps_cc_bench(NAME joint_optimization_bench SRCS joint_optimization_bench.cc DE
 # Soft maps by diffusion (Sec. 3) on faust5k with corrupted ground-truth initial maps:
 # argmax error, entries per row and time for the three strategies of Fig. 5.
 cmaps_cc_bench(NAME diffusion_bench SRCS diffusion_bench.cc
-  DEPS cmaps::sync cmaps::maps cmaps::eval cmaps::shape cmaps::mesh OpenMP::OpenMP_CXX)
+  DEPS cmaps::sync cmaps::maps cmaps::eval cmaps::shape cmaps::mesh cmaps::command_line
+       OpenMP::OpenMP_CXX)
 # Initial maps from meshes alone on faust5k / tosca5k subsets (a driver printing figures).
 cmaps_cc_bench(NAME initial_maps_bench SRCS initial_maps_bench.cc
   DEPS cmaps::initial cmaps::eval cmaps::shape cmaps::mesh)
@@ -21,11 +24,12 @@ cmaps_cc_bench(NAME network_bench SRCS network_bench.cc DEPS cmaps::network benc
 # The whole build pipeline on a benchmark collection (FAUST-20 by default, from
 # corrupted ground-truth maps or the built-in matcher): stage times, memory, accuracy.
 cmaps_cc_bench(NAME collection_bench SRCS collection_bench.cc
-  DEPS cmaps::pipeline cmaps::maps cmaps::eval)
+  DEPS cmaps::pipeline cmaps::maps cmaps::eval cmaps::command_line)
 # The service on the default collection, server in-process on loopback: build over RPC,
 # dense GetMap latency (first and cached), sample-map throughput, RSS.
-cmaps_cc_bench(NAME service_bench SRCS service_bench.cc DEPS cmaps::server cmaps::collection)
+cmaps_cc_bench(NAME service_bench SRCS service_bench.cc DEPS cmaps::server cmaps::collection
+  cmaps::command_line)
 # Dense vertex maps from the snapshot's per-shape data: first request of a loaded
 # snapshot, per-pair time at 5k vertices (1 and 2 threads), optionally the method before.
 cmaps_cc_bench(NAME dense_maps_bench SRCS dense_maps_bench.cc
-  DEPS cmaps::pipeline cmaps::collection)
+  DEPS cmaps::pipeline cmaps::collection cmaps::command_line)

@@ -29,13 +29,15 @@
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
+#include <limits>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "absl/strings/ascii.h"
 #include "absl/strings/match.h"
-#include "absl/strings/numbers.h"
 #include "absl/strings/string_view.h"
+#include "bench_flags.h"
 #include "cmaps/base/progress.h"
 #include "cmaps/eval/ground_truth.h"
 #include "cmaps/maps/initial_map_csv.h"
@@ -98,44 +100,52 @@ int main(int argc, char** argv) {
   synthetic.pairs.degree = 6;
   synthetic.corruption.wrong_fraction = 0.2;
   synthetic.corruption.wrong_patch_rings = 4;
-  for (int a = 1; a + 1 < argc; a += 2) {
-    const absl::string_view flag = argv[a], value = argv[a + 1];
-    bool ok = true;
-    if (const std::optional<bool> parsed =
-            cmaps::bench::ParseSyntheticMapsFlag(flag, value, synthetic)) {
-      ok = *parsed;
-    } else if (flag == "--collection") {
-      collection = std::string(value);
-    } else if (flag == "--shapes") {
-      ok = absl::SimpleAtoi(value, &num_shapes) && num_shapes >= 2;
-    } else if (flag == "--class") {
-      class_prefix = std::string(value);
-    } else if (flag == "--samples") {
-      ok = absl::SimpleAtoi(value, &options.preprocess.num_samples);
-    } else if (flag == "--initial") {
-      ok = value == "matcher";
-      matcher = true;
-    } else if (flag == "--dense") {
-      ok = value == "0" || value == "1";
-      evaluation.dense_vertex_maps = value == "1";
-    } else if (flag == "--max-bases") {
-      ok = absl::SimpleAtoi(value, &options.maps.max_bases);
-    } else if (flag == "--iterations") {
-      ok = absl::SimpleAtoi(value, &options.maps.diffusion.sharpening.max_iterations);
-    } else if (flag == "--joint-iterations") {
-      ok = absl::SimpleAtoi(value, &options.maps.joint.max_iterations);
-    } else if (flag == "--exponent") {
-      ok = absl::SimpleAtod(value, &options.maps.diffusion.sharpening.climb_exponent);
-    } else if (flag == "--row-cap") {
-      ok = absl::SimpleAtoi(value, &options.maps.diffusion.max_row_nonzeros);
-    } else {
-      ok = false;
-    }
-    if (!ok) {
-      std::fprintf(stderr, "collection_bench: bad flag %s %s\n", argv[a], argv[a + 1]);
+  constexpr char kProgram[] = "collection_bench";
+  constexpr int kMaxInt = std::numeric_limits<int>::max();
+  const std::optional<cmaps::cli::ParsedFlags> flags = cmaps::bench::ParseBenchFlags(
+      kProgram, argc, argv,
+      cmaps::bench::WithFlags({{"collection", true},
+                               {"shapes", true},
+                               {"class", true},
+                               {"samples", true},
+                               {"initial", true},
+                               {"dense", true},
+                               {"max-bases", true},
+                               {"iterations", true},
+                               {"joint-iterations", true},
+                               {"exponent", true},
+                               {"row-cap", true}},
+                              cmaps::bench::SyntheticMapsFlagSpecs()));
+  if (!flags) return 2;
+  if (flags->Has("collection")) collection = *flags->Get("collection");
+  class_prefix = flags->Get("class").value_or("");
+  if (const std::optional<std::string> initial = flags->Get("initial")) {
+    if (*initial != "matcher") {
+      std::fprintf(stderr, "%s: --initial takes only 'matcher', got '%s'\n", kProgram,
+                   initial->c_str());
       return 2;
     }
+    matcher = true;
   }
+  int dense = 0;
+  const bool ok =
+      cmaps::bench::ReadSyntheticMapsFlags(kProgram, *flags, synthetic) &&
+      cmaps::bench::ReadInt(kProgram, *flags, "shapes", 2, kMaxInt, &num_shapes) &&
+      cmaps::bench::ReadInt(kProgram, *flags, "samples", 1, kMaxInt,
+                            &options.preprocess.num_samples) &&
+      cmaps::bench::ReadInt(kProgram, *flags, "dense", 0, 1, &dense) &&
+      cmaps::bench::ReadInt(kProgram, *flags, "max-bases", 0, kMaxInt,
+                            &options.maps.max_bases) &&
+      cmaps::bench::ReadInt(kProgram, *flags, "iterations", 0, kMaxInt,
+                            &options.maps.diffusion.sharpening.max_iterations) &&
+      cmaps::bench::ReadInt(kProgram, *flags, "joint-iterations", 0, kMaxInt,
+                            &options.maps.joint.max_iterations) &&
+      cmaps::bench::ReadDouble(kProgram, *flags, "exponent", 0.0, 1e6,
+                               &options.maps.diffusion.sharpening.climb_exponent) &&
+      cmaps::bench::ReadInt(kProgram, *flags, "row-cap", 0, kMaxInt,
+                            &options.maps.diffusion.max_row_nonzeros);
+  if (!ok) return 2;
+  evaluation.dense_vertex_maps = dense == 1;
   std::error_code error;
   if (!std::filesystem::is_directory(collection, error)) {
     std::printf("collection_bench: %s is absent, nothing to measure\n",

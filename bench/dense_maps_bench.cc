@@ -21,11 +21,12 @@
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
+#include <limits>
+#include <optional>
 #include <string>
 #include <vector>
 
-#include "absl/strings/numbers.h"
-#include "absl/strings/string_view.h"
+#include "bench_flags.h"
 #include "cmaps/collection/default_collection.h"
 #include "cmaps/initial/functional_map.h"
 #include "cmaps/mesh/off_writer.h"
@@ -117,30 +118,27 @@ int main(int argc, char** argv) {
   int num_shapes = 4, threads = 2, points = 0;
   bool reference = false;
   cmaps::DenseMapOptions dense;
-  for (int a = 1; a + 1 < argc; a += 2) {
-    const absl::string_view flag = argv[a], value = argv[a + 1];
-    bool ok = true;
-    if (flag == "--collection") {
-      collection_dir = std::string(value);
-    } else if (flag == "--shapes") {
-      ok = absl::SimpleAtoi(value, &num_shapes) && num_shapes >= 2;
-    } else if (flag == "--threads") {
-      ok = absl::SimpleAtoi(value, &threads) && threads >= 1;
-    } else if (flag == "--reference") {
-      ok = value == "0" || value == "1";
-      reference = value == "1";
-    } else if (flag == "--step") {
-      ok = absl::SimpleAtoi(value, &dense.zoomout.step) && dense.zoomout.step >= 1;
-    } else if (flag == "--points") {
-      ok = absl::SimpleAtoi(value, &points) && points >= 1;
-    } else {
-      ok = false;
-    }
-    if (!ok) {
-      std::fprintf(stderr, "dense_maps_bench: bad flag %s %s\n", argv[a], argv[a + 1]);
-      return 2;
-    }
-  }
+  constexpr char kProgram[] = "dense_maps_bench";
+  constexpr int kMaxInt = std::numeric_limits<int>::max();
+  const std::optional<cmaps::cli::ParsedFlags> flags =
+      cmaps::bench::ParseBenchFlags(kProgram, argc, argv,
+                                    {{"collection", true},
+                                     {"shapes", true},
+                                     {"threads", true},
+                                     {"reference", true},
+                                     {"step", true},
+                                     {"points", true}});
+  if (!flags) return 2;
+  if (flags->Has("collection")) collection_dir = *flags->Get("collection");
+  int reference_flag = 0;
+  const bool ok =
+      cmaps::bench::ReadInt(kProgram, *flags, "shapes", 2, kMaxInt, &num_shapes) &&
+      cmaps::bench::ReadInt(kProgram, *flags, "threads", 1, kMaxInt, &threads) &&
+      cmaps::bench::ReadInt(kProgram, *flags, "reference", 0, 1, &reference_flag) &&
+      cmaps::bench::ReadInt(kProgram, *flags, "step", 1, kMaxInt, &dense.zoomout.step) &&
+      cmaps::bench::ReadInt(kProgram, *flags, "points", 1, kMaxInt, &points);
+  if (!ok) return 2;
+  reference = reference_flag == 1;
   std::error_code error;
   const std::filesystem::path work = std::filesystem::temp_directory_path() /
                                      ("dense_maps_bench." + std::to_string(getpid()));

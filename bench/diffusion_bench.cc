@@ -21,13 +21,12 @@
 #include <cstdio>
 #include <filesystem>
 #include <limits>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <vector>
 
-#include "absl/strings/numbers.h"
 #include "absl/strings/str_split.h"
-#include "absl/strings/string_view.h"
 #include "cmaps/eval/ground_truth.h"
 #include "cmaps/eval/map_evaluation.h"
 #include "cmaps/maps/initial_map_csv.h"
@@ -90,38 +89,36 @@ int main(int argc, char** argv) {
   synthetic.corruption.wrong_fraction = 0.3;
   synthetic.corruption.wrong_patch_rings = 4;
   std::vector<std::string> variants = {"none", "after", "throughout"};
-  for (int a = 1; a + 1 < argc; a += 2) {
-    const absl::string_view flag = argv[a], value = argv[a + 1];
-    bool ok = true;
-    if (const std::optional<bool> parsed =
-            cmaps::bench::ParseSyntheticMapsFlag(flag, value, synthetic)) {
-      ok = *parsed;
-    } else if (flag == "--collection") {
-      collection = std::string(value);
-    } else if (flag == "--shapes") {
-      ok = absl::SimpleAtoi(value, &num_shapes) && num_shapes >= 2;
-    } else if (flag == "--samples") {
-      ok = absl::SimpleAtoi(value, &samples);
-    } else if (flag == "--base") {
-      ok = absl::SimpleAtoi(value, &base);
-    } else if (flag == "--iterations") {
-      ok = absl::SimpleAtoi(value, &iterations);
-    } else if (flag == "--row-cap") {
-      ok = absl::SimpleAtoi(value, &row_cap);
-    } else if (flag == "--exponent") {
-      ok = absl::SimpleAtod(value, &exponent);
-    } else if (flag == "--active") {
-      ok = absl::SimpleAtod(value, &active_threshold);
-    } else if (flag == "--variants") {
-      variants = absl::StrSplit(value, ',');
-    } else {
-      ok = false;
-    }
-    if (!ok) {
-      std::fprintf(stderr, "diffusion_bench: bad flag %s %s\n", argv[a], argv[a + 1]);
-      return 2;
-    }
+  constexpr char kProgram[] = "diffusion_bench";
+  constexpr int kMaxInt = std::numeric_limits<int>::max();
+  const std::optional<cmaps::cli::ParsedFlags> flags = cmaps::bench::ParseBenchFlags(
+      kProgram, argc, argv,
+      cmaps::bench::WithFlags({{"collection", true},
+                               {"shapes", true},
+                               {"samples", true},
+                               {"base", true},
+                               {"iterations", true},
+                               {"row-cap", true},
+                               {"exponent", true},
+                               {"active", true},
+                               {"variants", true}},
+                              cmaps::bench::SyntheticMapsFlagSpecs()));
+  if (!flags) return 2;
+  if (flags->Has("collection")) collection = *flags->Get("collection");
+  if (const std::optional<std::string> list = flags->Get("variants")) {
+    variants = absl::StrSplit(*list, ',');
   }
+  // -1 (the defaults of the four overrides) keeps the library's option.
+  const bool ok =
+      cmaps::bench::ReadSyntheticMapsFlags(kProgram, *flags, synthetic) &&
+      cmaps::bench::ReadInt(kProgram, *flags, "shapes", 2, kMaxInt, &num_shapes) &&
+      cmaps::bench::ReadInt(kProgram, *flags, "samples", 1, kMaxInt, &samples) &&
+      cmaps::bench::ReadInt(kProgram, *flags, "base", 0, kMaxInt, &base) &&
+      cmaps::bench::ReadInt(kProgram, *flags, "iterations", -1, kMaxInt, &iterations) &&
+      cmaps::bench::ReadInt(kProgram, *flags, "row-cap", -1, kMaxInt, &row_cap) &&
+      cmaps::bench::ReadDouble(kProgram, *flags, "exponent", -1.0, 1e6, &exponent) &&
+      cmaps::bench::ReadDouble(kProgram, *flags, "active", -1.0, 1e6, &active_threshold);
+  if (!ok) return 2;
   std::error_code error;
   if (!std::filesystem::is_directory(collection, error)) {
     std::printf("diffusion_bench: %s is absent, nothing to measure\n",

@@ -19,6 +19,7 @@
 #include <string>
 #include <vector>
 
+#include "absl/strings/numbers.h"
 #include "absl/strings/str_format.h"
 #include "cmaps/eval/error_summary.h"
 #include "cmaps/eval/ground_truth.h"
@@ -200,15 +201,18 @@ int Run(const std::string& dataset, int count, int stride, int num_samples) {
 }  // namespace cmaps
 
 int main(int argc, char** argv) {
+  // Positional arguments (no flags): [dataset] [count] [stride] [samples].
   const std::string dataset = argc > 1 ? argv[1] : "faust5k";
-  const int count = argc > 2 ? std::atoi(argv[2]) : 20;
-  const int stride = argc > 3 ? std::atoi(argv[3]) : 5;
-  const int samples = argc > 4 ? std::atoi(argv[4]) : 512;
-  if (dataset != "faust5k" && dataset != "tosca5k" &&
-      !std::filesystem::is_directory(dataset)) {
+  int numbers[3] = {20, 5, 512};  // count, stride, samples
+  bool ok = argc <= 5;
+  for (int a = 2; ok && a < argc; ++a) {
+    ok = absl::SimpleAtoi(argv[a], &numbers[a - 2]) && numbers[a - 2] >= 1;
+  }
+  if (!ok || (dataset != "faust5k" && dataset != "tosca5k" &&
+              !std::filesystem::is_directory(dataset))) {
     std::printf(
         "usage: initial_maps_bench [faust5k|tosca5k|DIR] [count] [stride] [samples]\n");
     return 2;
   }
-  return cmaps::Run(dataset, count, stride, samples);
+  return cmaps::Run(dataset, numbers[0], numbers[1], numbers[2]);
 }

@@ -4,15 +4,22 @@
 //
 //   cmaps-make-initial-maps --collection ../shared/data/faust5k --shapes all
 //       --pairs knn:4 --wrong 0.3 --jitter 0.1 --flip 0.2 --seed 1 --out maps.csv
+#include <cstdint>
 #include <cstdio>
+#include <optional>
 #include <string>
+#include <type_traits>
 #include <vector>
 
+#include "absl/status/status.h"
+#include "absl/status/statusor.h"
 #include "absl/strings/numbers.h"
 #include "absl/strings/str_split.h"
 #include "absl/strings/string_view.h"
+#include "cmaps/base/status_macros.h"
 #include "cmaps/maps/initial_map_csv.h"
 #include "cmaps/maps/synthetic_initial_maps.h"
+#include "command_line.h"
 
 namespace {
 
@@ -39,77 +46,120 @@ int Usage(const std::string& message) {
   return 2;
 }
 
+absl::Status Bad(const std::string& flag, const std::string& value) {
+  return absl::InvalidArgumentError("bad value '" + value + "' for --" + flag);
+}
+
+absl::Status ReadShapes(const cmaps::cli::ParsedFlags& flags,
+                        cmaps::SyntheticMapsOptions& options) {
+  const std::optional<std::string> value = flags.Get("shapes");
+  if (!value) return absl::OkStatus();
+  options.shapes.clear();
+  if (*value == "all") return absl::OkStatus();
+  for (absl::string_view name : absl::StrSplit(*value, ',', absl::SkipEmpty())) {
+    options.shapes.emplace_back(name);
+  }
+  return options.shapes.empty() ? Bad("shapes", *value) : absl::OkStatus();
+}
+
+absl::Status ReadPairs(const cmaps::cli::ParsedFlags& flags,
+                       cmaps::SyntheticMapsOptions& options) {
+  const std::optional<std::string> value = flags.Get("pairs");
+  if (!value) return absl::OkStatus();
+  if (*value == "all") {
+    options.pairs.degree = 0;
+    return absl::OkStatus();
+  }
+  if (value->size() > 4 && value->substr(0, 4) == "knn:" &&
+      absl::SimpleAtoi(value->substr(4), &options.pairs.degree) &&
+      options.pairs.degree >= 1) {
+    return absl::OkStatus();
+  }
+  return Bad("pairs", *value);
+}
+
+// A number flag parsed with absl::SimpleAtod / SimpleAtoi into `*out` when given.
+template <typename T>
+absl::Status ReadNumber(const cmaps::cli::ParsedFlags& flags, const std::string& flag,
+                        T* out) {
+  const std::optional<std::string> value = flags.Get(flag);
+  if (!value) return absl::OkStatus();
+  bool ok;
+  if constexpr (std::is_floating_point_v<T>) {
+    ok = absl::SimpleAtod(*value, out);
+  } else {
+    ok = absl::SimpleAtoi(*value, out);
+  }
+  return ok ? absl::OkStatus() : Bad(flag, *value);
+}
+
+absl::Status ReadGroundTruth(const cmaps::cli::ParsedFlags& flags,
+                             cmaps::SyntheticMapsOptions& options) {
+  const std::optional<std::string> value = flags.Get("gt");
+  if (!value) return absl::OkStatus();
+  if (*value == "auto") {
+    options.ground_truth = cmaps::GroundTruthSource::kAuto;
+  } else if (*value == "template") {
+    options.ground_truth = cmaps::GroundTruthSource::kTemplate;
+  } else if (*value == "identity") {
+    options.ground_truth = cmaps::GroundTruthSource::kIdentity;
+  } else {
+    return Bad("gt", *value);
+  }
+  return absl::OkStatus();
+}
+
+absl::Status ReadOptions(const cmaps::cli::ParsedFlags& flags,
+                         cmaps::SyntheticMapsOptions& options) {
+  cmaps::CorruptionOptions& corruption = options.corruption;
+  CMAPS_RETURN_IF_ERROR(ReadShapes(flags, options));
+  CMAPS_RETURN_IF_ERROR(ReadPairs(flags, options));
+  CMAPS_RETURN_IF_ERROR(ReadNumber(flags, "wrong", &corruption.wrong_fraction));
+  CMAPS_RETURN_IF_ERROR(
+      ReadNumber(flags, "wrong-patch-rings", &corruption.wrong_patch_rings));
+  CMAPS_RETURN_IF_ERROR(ReadNumber(flags, "jitter", &corruption.jitter_fraction));
+  CMAPS_RETURN_IF_ERROR(ReadNumber(flags, "jitter-rings", &corruption.jitter_rings));
+  CMAPS_RETURN_IF_ERROR(ReadNumber(flags, "flip", &corruption.flip_fraction));
+  CMAPS_RETURN_IF_ERROR(ReadNumber(flags, "weight", &corruption.weight));
+  uint64_t seed = options.pairs.seed;
+  CMAPS_RETURN_IF_ERROR(ReadNumber(flags, "seed", &seed));
+  if (flags.Has("seed")) options.pairs.seed = corruption.seed = seed;
+  return ReadGroundTruth(flags, options);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   std::string collection, out;
   cmaps::SyntheticMapsOptions options;
-  for (int a = 1; a < argc; ++a) {
-    const absl::string_view flag = argv[a];
-    if (flag == "--help" || flag == "-h") {
-      std::fputs(kUsage, stdout);
-      return 0;
-    }
-    if (a + 1 >= argc) return Usage(std::string("missing value for ") + argv[a]);
-    const absl::string_view value = argv[++a];
-    const std::string bad =
-        "bad value '" + std::string(value) + "' for " + std::string(flag);
-    if (flag == "--collection") {
-      collection = std::string(value);
-    } else if (flag == "--out") {
-      out = std::string(value);
-    } else if (flag == "--shapes") {
-      options.shapes.clear();
-      if (value != "all") {
-        for (absl::string_view name : absl::StrSplit(value, ',', absl::SkipEmpty())) {
-          options.shapes.emplace_back(name);
-        }
-        if (options.shapes.empty()) return Usage(bad);
-      }
-    } else if (flag == "--pairs") {
-      if (value == "all") {
-        options.pairs.degree = 0;
-      } else if (value.size() > 4 && value.substr(0, 4) == "knn:") {
-        if (!absl::SimpleAtoi(value.substr(4), &options.pairs.degree) ||
-            options.pairs.degree < 1) {
-          return Usage(bad);
-        }
-      } else {
-        return Usage(bad);
-      }
-    } else if (flag == "--wrong") {
-      if (!absl::SimpleAtod(value, &options.corruption.wrong_fraction)) return Usage(bad);
-    } else if (flag == "--wrong-patch-rings") {
-      if (!absl::SimpleAtoi(value, &options.corruption.wrong_patch_rings)) {
-        return Usage(bad);
-      }
-    } else if (flag == "--jitter") {
-      if (!absl::SimpleAtod(value, &options.corruption.jitter_fraction))
-        return Usage(bad);
-    } else if (flag == "--jitter-rings") {
-      if (!absl::SimpleAtoi(value, &options.corruption.jitter_rings)) return Usage(bad);
-    } else if (flag == "--flip") {
-      if (!absl::SimpleAtod(value, &options.corruption.flip_fraction)) return Usage(bad);
-    } else if (flag == "--weight") {
-      if (!absl::SimpleAtod(value, &options.corruption.weight)) return Usage(bad);
-    } else if (flag == "--seed") {
-      uint64_t seed = 0;
-      if (!absl::SimpleAtoi(value, &seed)) return Usage(bad);
-      options.pairs.seed = seed;
-      options.corruption.seed = seed;
-    } else if (flag == "--gt") {
-      if (value == "auto") {
-        options.ground_truth = cmaps::GroundTruthSource::kAuto;
-      } else if (value == "template") {
-        options.ground_truth = cmaps::GroundTruthSource::kTemplate;
-      } else if (value == "identity") {
-        options.ground_truth = cmaps::GroundTruthSource::kIdentity;
-      } else {
-        return Usage(bad);
-      }
-    } else {
-      return Usage("unknown flag " + std::string(flag));
-    }
+  if (argc == 2 && std::string(argv[1]) == "-h") {
+    std::fputs(kUsage, stdout);
+    return 0;
+  }
+  absl::StatusOr<cmaps::cli::ParsedFlags> parsed = cmaps::cli::ParseFlags(
+      std::vector<std::string>(argv + 1, argv + argc), {{"help", false},
+                                                        {"collection", true},
+                                                        {"out", true},
+                                                        {"shapes", true},
+                                                        {"pairs", true},
+                                                        {"wrong", true},
+                                                        {"wrong-patch-rings", true},
+                                                        {"jitter", true},
+                                                        {"jitter-rings", true},
+                                                        {"flip", true},
+                                                        {"weight", true},
+                                                        {"seed", true},
+                                                        {"gt", true}});
+  if (!parsed.ok()) return Usage(std::string(parsed.status().message()));
+  const cmaps::cli::ParsedFlags& flags = *parsed;
+  if (flags.Has("help")) {
+    std::fputs(kUsage, stdout);
+    return 0;
+  }
+  collection = flags.Get("collection").value_or("");
+  out = flags.Get("out").value_or("");
+  if (absl::Status status = ReadOptions(flags, options); !status.ok()) {
+    return Usage(std::string(status.message()));
   }
   if (collection.empty()) return Usage("--collection is required");
   if (out.empty()) return Usage("--out is required");

@@ -7,12 +7,13 @@
 
 #include <chrono>
 #include <cstdio>
-#include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 #include <sstream>
 #include <string>
 
+#include "bench_flags.h"
 #include "cmaps/collection/default_collection.h"
 #include "cmaps/v1/collections.grpc.pb.h"
 #include "cmaps/v1/maps.grpc.pb.h"
@@ -101,8 +102,13 @@ double ReadMap(cmaps::v1::Maps::Stub& stub, const std::string& source,
 }  // namespace
 
 int main(int argc, char** argv) {
+  constexpr char kProgram[] = "service_bench";
+  const std::optional<cmaps::cli::ParsedFlags> flags =
+      cmaps::bench::ParseBenchFlags(kProgram, argc, argv, {{"shapes", true}});
   int shapes = 12;
-  if (argc == 3 && std::strcmp(argv[1], "--shapes") == 0) shapes = std::atoi(argv[2]);
+  if (!flags || !cmaps::bench::ReadInt(kProgram, *flags, "shapes", 2, 1000, &shapes)) {
+    return 2;
+  }
   const fs::path root =
       fs::temp_directory_path() / ("service_bench_" + std::to_string(getpid()));
   fs::remove_all(root);

@@ -5,37 +5,52 @@
 #define CMAPS_BENCH_SYNTHETIC_MAPS_FLAGS_H_
 
 #include <cstdint>
+#include <limits>
 #include <optional>
+#include <string>
+#include <vector>
 
 #include "absl/strings/match.h"
 #include "absl/strings/numbers.h"
-#include "absl/strings/string_view.h"
+#include "bench_flags.h"
 #include "cmaps/maps/synthetic_initial_maps.h"
+#include "command_line.h"
 
 namespace cmaps::bench {
 
-// nullopt when `flag` is not one of the flags above; otherwise whether `value` parsed
-// (then stored in `options`).
-inline std::optional<bool> ParseSyntheticMapsFlag(absl::string_view flag,
-                                                  absl::string_view value,
-                                                  SyntheticMapsOptions& options) {
+inline std::vector<cli::FlagSpec> SyntheticMapsFlagSpecs() {
+  return {{"pairs", true},  {"wrong", true}, {"patch", true},
+          {"jitter", true}, {"flip", true},  {"seed", true}};
+}
+
+// Stores the flags above that are given in `options`; false (after printing why to
+// stderr) when one does not parse.
+inline bool ReadSyntheticMapsFlags(const char* program, const cli::ParsedFlags& flags,
+                                   SyntheticMapsOptions& options) {
   CorruptionOptions& corruption = options.corruption;
-  if (flag == "--pairs") {
+  if (const std::optional<std::string> pairs = flags.Get("pairs")) {
     options.pairs.degree = 0;  // all ordered pairs
-    return value == "all" || (absl::StartsWith(value, "knn:") &&
-                              absl::SimpleAtoi(value.substr(4), &options.pairs.degree));
+    if (*pairs != "all" && !(absl::StartsWith(*pairs, "knn:") &&
+                             absl::SimpleAtoi(pairs->substr(4), &options.pairs.degree))) {
+      std::fprintf(stderr, "%s: --pairs must be all or knn:K, got '%s'\n", program,
+                   pairs->c_str());
+      return false;
+    }
   }
-  if (flag == "--wrong") return absl::SimpleAtod(value, &corruption.wrong_fraction);
-  if (flag == "--patch") return absl::SimpleAtoi(value, &corruption.wrong_patch_rings);
-  if (flag == "--jitter") return absl::SimpleAtod(value, &corruption.jitter_fraction);
-  if (flag == "--flip") return absl::SimpleAtod(value, &corruption.flip_fraction);
-  if (flag == "--seed") {
-    uint64_t seed = 0;
-    const bool ok = absl::SimpleAtoi(value, &seed);
-    options.pairs.seed = corruption.seed = seed;
-    return ok;
+  if (const std::optional<std::string> seed = flags.Get("seed")) {
+    uint64_t value = 0;
+    if (!absl::SimpleAtoi(*seed, &value)) {
+      std::fprintf(stderr, "%s: --seed must be an unsigned integer, got '%s'\n", program,
+                   seed->c_str());
+      return false;
+    }
+    options.pairs.seed = corruption.seed = value;
   }
-  return std::nullopt;
+  constexpr int kMaxInt = std::numeric_limits<int>::max();
+  return ReadDouble(program, flags, "wrong", 0.0, 1.0, &corruption.wrong_fraction) &&
+         ReadInt(program, flags, "patch", 0, kMaxInt, &corruption.wrong_patch_rings) &&
+         ReadDouble(program, flags, "jitter", 0.0, 1.0, &corruption.jitter_fraction) &&
+         ReadDouble(program, flags, "flip", 0.0, 1.0, &corruption.flip_fraction);
 }
 
 }  // namespace cmaps::bench
