@@ -1,5 +1,7 @@
 # cmaps::proto: C++ code generated from proto/cmaps/v1/*.proto (messages and gRPC
 # stubs), in a library of its own so that nothing else sees protoc's output rules.
+# Declared with cmaps_cc_library's GENERATED mode: system include directory (the build
+# tree's generated/), no project warnings on protoc's output.
 # The Python stubs are generated from the same files by clients/python (grpc_tools).
 set(CMAPS_PROTO_FILES
   ${CMAKE_CURRENT_SOURCE_DIR}/cmaps/v1/common.proto
@@ -32,16 +34,19 @@ function(cmaps_generate_protos out_variable)
 endfunction()
 
 cmaps_generate_protos(generated_sources ${CMAPS_PROTO_FILES})
-add_library(cmaps_proto STATIC ${generated_sources})
-add_library(cmaps::proto ALIAS cmaps_proto)
-target_include_directories(cmaps_proto SYSTEM PUBLIC ${generated_dir})
-target_link_libraries(cmaps_proto PUBLIC protobuf::libprotobuf gRPC::grpc++)
-set_target_properties(cmaps_proto PROPERTIES POSITION_INDEPENDENT_CODE ON)
+cmaps_cc_library(
+  NAME proto
+  GENERATED
+  INCLUDE_DIR ${generated_dir}
+  SRCS ${generated_sources}
+  DEPS protobuf::libprotobuf gRPC::grpc++)
 
 # cmaps::health_proto: client stubs of grpc.health.v1 (Debian ships none), for tests,
 # the load generator and other clients; the server uses gRPC's built-in service.
 cmaps_generate_protos(health_sources ${CMAKE_CURRENT_SOURCE_DIR}/grpc/health/v1/health.proto)
-add_library(cmaps_health_proto STATIC ${health_sources})
-add_library(cmaps::health_proto ALIAS cmaps_health_proto)
-target_include_directories(cmaps_health_proto SYSTEM PUBLIC ${generated_dir})
-target_link_libraries(cmaps_health_proto PUBLIC protobuf::libprotobuf gRPC::grpc++)
+cmaps_cc_library(
+  NAME health_proto
+  GENERATED
+  INCLUDE_DIR ${generated_dir}
+  SRCS ${health_sources}
+  DEPS protobuf::libprotobuf gRPC::grpc++)
