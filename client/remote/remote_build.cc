@@ -8,6 +8,8 @@
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_join.h"
 #include "cmaps/base/atomic_file.h"
+#include "cmaps/base/file_error.h"
+#include "cmaps/base/status_macros.h"
 #include "cmaps/pipeline/shape_files.h"
 #include "remote/remote_command.h"
 #include "stderr_progress.h"
@@ -65,7 +67,7 @@ absl::Status Declare(const std::filesystem::path& path, v1::FileKind kind,
                      v1::BuildHeader* header) {
   std::error_code error;
   const uintmax_t size = std::filesystem::file_size(path, error);
-  if (error) return absl::NotFoundError(absl::StrCat("cannot read ", path.string()));
+  if (error) return FileError("read", path.string(), error);
   v1::UploadFile* file = header->add_files();
   file->set_name(path.filename().string());
   file->set_kind(kind);
@@ -107,11 +109,10 @@ absl::Status Build(RemoteClient& client, const ParsedFlags& flags,
   header.set_collection(*flags.Get("collection"));
   *header.mutable_options() = options;
   for (const std::filesystem::path& file : *files) {
-    if (absl::Status s = Declare(file, v1::FILE_KIND_MESH, &header); !s.ok()) return s;
+    CMAPS_RETURN_IF_ERROR(Declare(file, v1::FILE_KIND_MESH, &header));
   }
   if (const std::optional<std::string> csv = flags.Get("initial-maps")) {
-    if (absl::Status s = Declare(*csv, v1::FILE_KIND_INITIAL_MAPS, &header); !s.ok())
-      return s;
+    CMAPS_RETURN_IF_ERROR(Declare(*csv, v1::FILE_KIND_INITIAL_MAPS, &header));
     files->push_back(*csv);
   }
   absl::StatusOr<v1::BuildJob> job = client.UploadBuild(header, *files);
@@ -138,8 +139,7 @@ absl::Status Build(RemoteClient& client, const ParsedFlags& flags,
   }
   for (const std::string& line : skipped) std::printf("%s\n", line.c_str());
   if (const std::optional<std::string> path = flags.Get("summary")) {
-    if (absl::Status s = WriteFileAtomically(*path, final_event->summary_json()); !s.ok())
-      return s;
+    CMAPS_RETURN_IF_ERROR(WriteFileAtomically(*path, final_event->summary_json()));
   }
   v1::CollectionRef ref;
   ref.set_collection(header.collection());

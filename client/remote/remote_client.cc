@@ -4,6 +4,7 @@
 #include <fstream>
 
 #include "absl/strings/str_cat.h"
+#include "cmaps/base/file_error.h"
 #include "remote/attribute_proto.h"
 #include "remote/grpc_errors.h"
 
@@ -55,7 +56,7 @@ absl::StatusOr<v1::BuildJob> RemoteClient::UploadBuild(
     if (!in) {
       context->TryCancel();
       writer->Finish();
-      return absl::NotFoundError(absl::StrCat("cannot open ", files[f].string()));
+      return OpenError(files[f]);
     }
     uint64_t offset = 0;
     while (writing && in) {

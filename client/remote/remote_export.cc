@@ -10,6 +10,7 @@
 #include "absl/strings/str_split.h"
 #include "absl/strings/strip.h"
 #include "cmaps/base/atomic_file.h"
+#include "cmaps/base/file_error.h"
 #include "remote/remote_command.h"
 #include "stderr_progress.h"
 
@@ -35,7 +36,7 @@ using Pair = std::pair<std::string, std::string>;
 absl::StatusOr<std::vector<Pair>> ReadPairs(const std::string& path,
                                             const v1::CollectionInfo& info) {
   std::ifstream in(path);
-  if (!in) return absl::NotFoundError(absl::StrCat("cannot open ", path));
+  if (!in) return OpenError(path);
   std::set<std::string> names;
   for (const v1::ShapeInfo& shape : info.shapes()) names.insert(shape.name());
   std::vector<Pair> pairs;

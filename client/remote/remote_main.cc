@@ -6,6 +6,7 @@
 
 #include "absl/strings/ascii.h"
 #include "absl/strings/str_cat.h"
+#include "cmaps/base/file_error.h"
 #include "remote/remote_command.h"
 
 namespace cmaps::cli::remote {
@@ -91,7 +92,7 @@ bool ParseGlobalFlags(const std::vector<std::string>& args, GlobalFlags* flags) 
 absl::StatusOr<std::string> ReadToken(const std::string& path) {
   if (path.empty()) return std::string();
   std::ifstream in(path);
-  if (!in) return absl::NotFoundError(absl::StrCat("cannot open --token-file ", path));
+  if (!in) return OpenError(path, absl::StrCat("--token-file ", path));
   std::stringstream text;
   text << in.rdbuf();
   const std::string token(absl::StripAsciiWhitespace(text.str()));

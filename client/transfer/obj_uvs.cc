@@ -9,6 +9,7 @@
 #include "absl/strings/numbers.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_split.h"
+#include "cmaps/base/status_macros.h"
 #include "transfer/attribute_readers.h"
 
 namespace cmaps::cli {
@@ -83,7 +84,7 @@ absl::StatusOr<ObjUvData> Scan(absl::string_view bytes, const std::string& file)
       data.uvs.push_back(u);
       data.uvs.push_back(v);
     } else if (words[0] == "f") {
-      if (absl::Status s = TakeFace(words, where, data); !s.ok()) return s;
+      CMAPS_RETURN_IF_ERROR(TakeFace(words, where, data));
     }
   }
   data.vertex_uv.resize(data.vertices, -1);

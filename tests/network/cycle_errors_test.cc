@@ -2,11 +2,12 @@
 // known: one base, one exact pair and one pair that maps nothing.
 #include "cmaps/network/cycle_errors.h"
 
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <limits>
 #include <numeric>
 
-#include "gtest/gtest.h"
 #include "testing/network_collections.h"
 
 namespace cmaps {

@@ -2,10 +2,11 @@
 // malformed bytes: truncations, shapes out of range, maps ModelGraph::AddMap refuses.
 #include "cmaps/store/model_graph_codec.h"
 
+#include <gtest/gtest.h>
+
 #include <limits>
 
 #include "cmaps/store/byte_io.h"
-#include "gtest/gtest.h"
 
 namespace cmaps {
 namespace {

@@ -3,11 +3,11 @@
 // the rest of cmaps assumes (symmetric distances with a zero diagonal, finite vertices).
 #include "cmaps/store/shape_codec.h"
 
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <limits>
-
-#include "gmock/gmock.h"
-#include "gtest/gtest.h"
 
 namespace cmaps {
 namespace {
