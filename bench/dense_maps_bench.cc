@@ -4,11 +4,13 @@
 // `--threads` (the nearest-neighbour searches split), and the snapshot's size.
 //
 //   dense_maps_bench [--collection DIR] [--shapes N] [--threads T] [--reference 0|1]
-//                    [--step S] [--points P]
+//                    [--step S] [--points P] [--vertices V]
 //
 // Shapes: the first N meshes (name order) of DIR (default ../shared/data/faust5k,
-// N = 4); without DIR, N figures of the generated default collection at 5000 vertices.
-// The collection is built with the default options (the matcher makes M_init).
+// N = 4); with `--collection none` (any path that is no folder), N figures of the
+// generated default collection at V vertices (default 5000; 12500 for the issue's
+// SCAPE-sized figure). The collection is built with the default options (the matcher
+// makes M_init).
 // `--reference 1` also runs the method as it was before the per-shape data (double
 // precision spectra, functional_map.h's ZoomOut and nearest neighbours; the spectra
 // computed once beforehand) and prints its time and how many images agree.
@@ -26,6 +28,7 @@
 #include <string>
 #include <vector>
 
+#include "absl/strings/str_cat.h"
 #include "bench_flags.h"
 #include "cmaps/collection/default_collection.h"
 #include "cmaps/initial/functional_map.h"
@@ -127,16 +130,19 @@ int main(int argc, char** argv) {
                                      {"threads", true},
                                      {"reference", true},
                                      {"step", true},
-                                     {"points", true}});
+                                     {"points", true},
+                                     {"vertices", true}});
   if (!flags) return 2;
   if (flags->Has("collection")) collection_dir = *flags->Get("collection");
-  int reference_flag = 0;
+  int reference_flag = 0, generated_vertices = 5000;
   const bool ok =
       cmaps::bench::ReadInt(kProgram, *flags, "shapes", 2, kMaxInt, &num_shapes) &&
       cmaps::bench::ReadInt(kProgram, *flags, "threads", 1, kMaxInt, &threads) &&
       cmaps::bench::ReadInt(kProgram, *flags, "reference", 0, 1, &reference_flag) &&
       cmaps::bench::ReadInt(kProgram, *flags, "step", 1, kMaxInt, &dense.zoomout.step) &&
-      cmaps::bench::ReadInt(kProgram, *flags, "points", 1, kMaxInt, &points);
+      cmaps::bench::ReadInt(kProgram, *flags, "points", 1, kMaxInt, &points) &&
+      cmaps::bench::ReadInt(kProgram, *flags, "vertices", 500, 200000,
+                            &generated_vertices);
   if (!ok) return 2;
   reference = reference_flag == 1;
   std::error_code error;
@@ -156,7 +162,7 @@ int main(int argc, char** argv) {
     generated = true;
     cmaps::DefaultCollectionOptions options;
     options.num_shapes = std::max(8, num_shapes);
-    options.min_vertices = options.max_vertices = 5000;
+    options.min_vertices = options.max_vertices = generated_vertices;
     const absl::StatusOr<cmaps::GeneratedCollection> g =
         cmaps::GenerateDefaultCollection(options);
     if (!g.ok()) return Fail(g.status());
@@ -167,7 +173,9 @@ int main(int argc, char** argv) {
     }
   }
   std::printf("collection: %s, %zu shapes\n",
-              generated ? "generated (default collection, 5000 vertices)"
+              generated ? absl::StrCat("generated (default collection, ",
+                                       generated_vertices, " vertices)")
+                              .c_str()
                         : collection_dir.string().c_str(),
               files.size());
 

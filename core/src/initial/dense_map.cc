@@ -109,7 +109,8 @@ absl::StatusOr<VertexMap> DenseMapFromSampleMap(const Shape& source,
     const Eigen::MatrixXd gram = xd.transpose() * xd;
     std::vector<int> image_vertices(source_data.points.size());
     while (k < final_size) {
-      const std::vector<int> images = Nearest(x.leftCols(k), t.leftCols(k), p, 1);
+      const std::vector<int> images =
+          Nearest(x.leftCols(k), t.leftCols(k), p, options.num_threads);
       for (size_t r = 0; r < images.size(); ++r) {
         image_vertices[r] = target_data.points[images[r]];
       }
