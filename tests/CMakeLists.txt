@@ -21,3 +21,4 @@ cmaps_cc_test(NAME options_test SRCS options_test.cc DEPS cmaps::pipeline cmaps:
 target_compile_definitions(options_test PRIVATE CMAPS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_subdirectory(python)
 add_subdirectory(load)
+add_subdirectory(deploy)

@@ -1,0 +1,32 @@
+// Renders every kustomization under deploy/k8s and validates every rendered object
+// against the Kubernetes API schema, offline (lib/schema.mjs). Run by .ci/deploy-checks;
+// by hand: node tests/deploy/validate-manifests.mjs. Exit status 1 on any error.
+import { kustomizations, render } from "./lib/render.mjs";
+import { validateObjects } from "./lib/schema.mjs";
+
+const objects = [];
+const origins = [];
+let unrendered = 0;
+for (const kustomization of kustomizations) {
+  try {
+    const rendered = render(kustomization);
+    const kinds = [...new Set(rendered.map((o) => o.kind))].sort().join(", ");
+    console.log(`${kustomization}: renders ${rendered.length} objects (${kinds})`);
+    for (const object of rendered) {
+      objects.push(object);
+      origins.push(kustomization);
+    }
+  } catch (e) {
+    console.log(`${kustomization}: does not render: ${e.message}`);
+    unrendered++;
+  }
+}
+const errors = await validateObjects(objects, origins);
+for (const e of errors) console.log(`  ${e}`);
+// Messages start with the kustomization of their object (lib/schema.mjs).
+const failedKustomizations = new Set(errors.map((e) => e.split(": ")[0]));
+const failed = unrendered + kustomizations.filter((k) => failedKustomizations.has(k)).length;
+const unattributed = errors.some((e) => !kustomizations.includes(e.split(": ")[0]));
+console.log(`deploy-manifests: ${objects.length} objects checked against the Kubernetes API schema`);
+console.log(`deploy-manifests: ${kustomizations.length - failed} passed, ${failed} failed`);
+process.exit(failed || unattributed ? 1 : 0);
