@@ -312,6 +312,12 @@ describe("the sharded build Jobs", () => {
       const jobStages = jobs.map((j) => `${stageOf(j)} ${shardable(j) ? "shardable" : "whole"}`).join("\n") + "\n";
       if (realStages !== null) assert.equal(jobStages, realStages, "the Jobs are not the CLI's stages");
       assert.equal(stageOf(jobs.at(-1)), "assemble", "the last Job assembles");
+      // deploy/k8s/run-build.sh runs the Jobs in the order of their names.
+      const all = rendered.get(overlay).filter((o) => o.kind === "Job");
+      const byOrder = all.sort((a, b) => Number(a.metadata.labels["cmaps/stage-order"]) - Number(b.metadata.labels["cmaps/stage-order"]));
+      const names = byOrder.map((j) => j.metadata.name);
+      assert.deepEqual([...names].sort(), names, "Job names sort in stage order");
+      assert.equal(byOrder.at(-1).metadata.labels["cmaps/stage"], "publish", "publish runs last");
       const sharded = jobs.filter(shardable);
       assert.ok(sharded.length > 0);
       const shards = sharded[0].spec.completions;
@@ -363,13 +369,18 @@ describe("the sharded build Jobs", () => {
       const mount = spec.containers.concat(spec.initContainers ?? []).flatMap((c) => c.volumeMounts).find((m) => m.mountPath === mountPath);
       return spec.volumes.find((v) => v.name === mount.name).persistentVolumeClaim;
     };
-    const publish = findObject(objects, "Job", "cmaps-build-publish").spec.template.spec;
+    const stageJob = (stage) => {
+      const found = objects.filter((o) => o.kind === "Job" && o.metadata.labels["cmaps/stage"] === stage);
+      assert.equal(found.length, 1, `one Job of stage ${stage}`);
+      return found[0];
+    };
+    const publish = stageJob("publish").spec.template.spec;
     assert.equal(claimOf(publish, "/work").claimName, claimOf(pod, "/work").claimName);
     assert.equal(claimOf(pod, "/work").readOnly, true, "replicas mount the work volume read-only");
     findObject(objects, "PersistentVolumeClaim", claimOf(pod, "/work").claimName);
     const fetch = pod.initContainers.find((c) => c.name === "fetch-versions").command;
     assert.equal(publish.containers[0].command[3], fetch[2], "publish and fetch agree on the folder");
-    const assemble = findObject(objects, "Job", "cmaps-build-assemble").spec.template.spec.containers[0].command;
+    const assemble = stageJob("assemble").spec.template.spec.containers[0].command;
     assert.equal(publish.containers[0].command[2], assemble[assemble.indexOf("--out") + 1], "publish takes assemble's --out");
   });
 });

@@ -129,6 +129,60 @@ exit 0
   });
 });
 
+describe("run-build.sh, against a stand-in kubectl", () => {
+  // The stand-in logs every call and answers what the script asks: the Jobs (listed
+  // out of order), and each Job's conditions: running on the first look, then
+  // Complete, or Failed for $FAIL_JOB.
+  function fakeKubectl(dir) {
+    const fake = join(dir, "kubectl");
+    writeFileSync(
+      fake,
+      `#!/usr/bin/env bash
+echo "$*" >> '${join(dir, "log")}'
+if [[ "$*" == "-n cmaps get jobs -l app.kubernetes.io/component=build -o name" ]]; then
+  printf 'job.batch/cmaps-build-03-c\njob.batch/cmaps-build-01-a\njob.batch/cmaps-build-02-b\n'
+elif [[ $3 == get && $4 == job.batch/* ]]; then
+  seen='${dir}'/seen-\${4#job.batch/}
+  if [[ -f $seen ]]; then
+    [[ \${4#job.batch/} == "\${FAIL_JOB:-}" ]] && printf 'FailureTarget\nFailed\n' || printf 'SuccessCriteriaMet\nComplete\n'
+  fi
+  touch "$seen"
+fi
+`,
+    );
+    chmodSync(fake, 0o755);
+    return { PATH: `${dir}:${process.env.PATH}`, CMAPS_RUN_BUILD_POLL_SECONDS: "0" };
+  }
+  const runBuild = join(repoRoot, "deploy/k8s/run-build.sh");
+
+  test("applies the overlay, runs the Jobs one by one in name order, then rolls the replicas", () => {
+    const dir = folder();
+    const run = spawnSync("bash", [runBuild, "deploy/k8s/overlays/large"], { encoding: "utf8", env: { ...process.env, ...fakeKubectl(dir) } });
+    assert.equal(run.status, 0, run.stderr);
+    const calls = readFileSync(join(dir, "log"), "utf8").trim().split("\n");
+    const patch = (job) => `-n cmaps patch job.batch/${job} --type=merge -p {"spec":{"suspend":false}}`;
+    const get = (job) => `-n cmaps get job.batch/${job} -o jsonpath={range .status.conditions[?(@.status=="True")]}{.type}{"\\n"}{end}`;
+    assert.deepEqual(calls, [
+      "-n cmaps delete jobs -l app.kubernetes.io/component=build --ignore-not-found --wait",
+      "apply -k deploy/k8s/overlays/large",
+      "-n cmaps get jobs -l app.kubernetes.io/component=build -o name",
+      ...["cmaps-build-01-a", "cmaps-build-02-b", "cmaps-build-03-c"].flatMap((j) => [patch(j), get(j), get(j)]),
+      "-n cmaps rollout restart deployment/cmaps-server",
+      "-n cmaps rollout status deployment/cmaps-server --timeout=21600s",
+    ]);
+  });
+
+  test("a failed Job stops the run: no later Job starts, the replicas are not rolled", () => {
+    const dir = folder();
+    const env = { ...process.env, ...fakeKubectl(dir), FAIL_JOB: "cmaps-build-02-b" };
+    const run = spawnSync("bash", [runBuild, "overlay"], { encoding: "utf8", env });
+    assert.equal(run.status, 1);
+    assert.match(run.stderr, /cmaps-build-02-b failed/);
+    const log = readFileSync(join(dir, "log"), "utf8");
+    assert.doesNotMatch(log, /cmaps-build-03-c|rollout/);
+  });
+});
+
 describe("a version's way through the cluster, on this machine", () => {
   test("cmaps build -> publish -> fetch -> the replica serves it", async (t) => {
     if (!existsSync(makeCollection)) return t.skip(`no ${makeCollection}`);
@@ -168,7 +222,7 @@ describe("a version's way through the cluster, on this machine", () => {
       }
       const gone = stats(1);
       assert.equal(gone.status, 1);
-      assert.match(gone.stderr, /FAILED_PRECONDITION|NOT_FOUND/);
+      assert.match(gone.stderr, /FAILED_PRECONDITION.*version 1 .*is gone \(current: 3\)/);
     } finally {
       const exited = new Promise((resolve) => server.child.on("exit", resolve));
       server.child.kill("SIGTERM");

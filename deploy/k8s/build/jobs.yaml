@@ -2,16 +2,17 @@
 # "Building a collection"), one Job per stage of `cmaps build --list-stages`, in that
 # order: an Indexed Job for each stage that shards (pod K runs shard K of
 # $(CMAPS_SHARDS), K from JOB_COMPLETION_INDEX), a plain Job for each whole stage, then
-# cmaps-build-publish. Each runs exactly the command that deploy/sharded-build.sh runs
-# for that stage (tests/deploy checks it). All are created suspended;
-# deploy/k8s/run-build.sh resumes them one after the other. Edit the build flags
+# the publish Job. Each runs exactly the command that deploy/sharded-build.sh runs for
+# that stage (tests/deploy checks it). All are created suspended;
+# deploy/k8s/run-build.sh resumes them one after the other, in the order of their names
+# (cmaps-build-NN-<stage>, NN the cmaps/stage-order label). Edit the build flags
 # (before --work-dir) alike in every Job; a stage that finished is not computed again
 # when its Job is re-run (the stage records in /work/build/stages).
 ---
 apiVersion: batch/v1
 kind: Job
 metadata:
-  name: cmaps-build-preprocess
+  name: cmaps-build-01-preprocess
   labels:
     app.kubernetes.io/name: cmaps
     app.kubernetes.io/component: build
@@ -81,7 +82,7 @@ spec:
 apiVersion: batch/v1
 kind: Job
 metadata:
-  name: cmaps-build-spectra
+  name: cmaps-build-02-spectra
   labels:
     app.kubernetes.io/name: cmaps
     app.kubernetes.io/component: build
@@ -151,7 +152,7 @@ spec:
 apiVersion: batch/v1
 kind: Job
 metadata:
-  name: cmaps-build-initial-maps
+  name: cmaps-build-03-initial-maps
   labels:
     app.kubernetes.io/name: cmaps
     app.kubernetes.io/component: build
@@ -221,7 +222,7 @@ spec:
 apiVersion: batch/v1
 kind: Job
 metadata:
-  name: cmaps-build-maps
+  name: cmaps-build-04-maps
   labels:
     app.kubernetes.io/name: cmaps
     app.kubernetes.io/component: build
@@ -285,7 +286,7 @@ spec:
 apiVersion: batch/v1
 kind: Job
 metadata:
-  name: cmaps-build-assemble
+  name: cmaps-build-05-assemble
   labels:
     app.kubernetes.io/name: cmaps
     app.kubernetes.io/component: build
@@ -353,7 +354,7 @@ spec:
 apiVersion: batch/v1
 kind: Job
 metadata:
-  name: cmaps-build-publish
+  name: cmaps-build-06-publish
   labels:
     app.kubernetes.io/name: cmaps
     app.kubernetes.io/component: build
