@@ -1,7 +1,6 @@
-# One cmaps-server on one machine: docker compose -f deploy/compose.yaml up -d
+# One cmaps-server on one machine: docker compose -p cmaps -f deploy/compose.yaml up -d
 # (docs/DEPLOY.md). Tokens are files under deploy/tokens/ (never committed; readable by
 # uid 10001, the image's user); the collections live in the named volume cmaps-data.
-name: cmaps
 services:
   cmaps-server:
     image: cmaps:0.1.0

@@ -1,7 +1,11 @@
 // Renders every kustomization under deploy/k8s and validates every rendered object
-// against the Kubernetes API schema, offline (lib/schema.mjs). Run by .ci/deploy-checks;
-// by hand: node tests/deploy/validate-manifests.mjs. Exit status 1 on any error.
+// against the Kubernetes API schema, offline (lib/schema.mjs); then checks
+// deploy/compose.yaml against the Compose spec and lints deploy/Dockerfile
+// (lib/files.mjs). Run by .ci/deploy-checks; by hand:
+// node tests/deploy/validate-manifests.mjs. Exit status 1 on any error.
+import { composeErrors, dockerfileErrors } from "./lib/files.mjs";
 import { kustomizations, render } from "./lib/render.mjs";
+import { readRepoFile } from "./lib/sources.mjs";
 import { validateObjects } from "./lib/schema.mjs";
 
 const objects = [];
@@ -25,8 +29,16 @@ const errors = await validateObjects(objects, origins);
 for (const e of errors) console.log(`  ${e}`);
 // Messages start with the kustomization of their object (lib/schema.mjs).
 const failedKustomizations = new Set(errors.map((e) => e.split(": ")[0]));
-const failed = unrendered + kustomizations.filter((k) => failedKustomizations.has(k)).length;
+let failed = unrendered + kustomizations.filter((k) => failedKustomizations.has(k)).length;
 const unattributed = errors.some((e) => !kustomizations.includes(e.split(": ")[0]));
 console.log(`deploy-manifests: ${objects.length} objects checked against the Kubernetes API schema`);
-console.log(`deploy-manifests: ${kustomizations.length - failed} passed, ${failed} failed`);
+
+for (const [file, check] of [["deploy/compose.yaml", composeErrors], ["deploy/Dockerfile", dockerfileErrors]]) {
+  const found = check(readRepoFile(file));
+  console.log(`${file}: ${found.length ? `${found.length} error(s)` : "valid"}`);
+  for (const e of found) console.log(`  ${e}`);
+  if (found.length) failed++;
+}
+const checked = kustomizations.length + 2;
+console.log(`deploy-manifests: ${checked - failed} passed, ${failed} failed`);
 process.exit(failed || unattributed ? 1 : 0);
