@@ -5,7 +5,7 @@
 // need; the build Jobs run the commands of the local sharded driver. Run by ctest
 // (deploy_cross_file_test) or: node --test tests/deploy/
 import assert from "node:assert/strict";
-import { execFileSync } from "node:child_process";
+import { execFileSync, spawnSync } from "node:child_process";
 import { chmodSync, mkdtempSync, readFileSync, realpathSync, rmSync, writeFileSync } from "node:fs";
 import { tmpdir } from "node:os";
 import { join } from "node:path";
@@ -236,6 +236,31 @@ describe("one machine and single host", () => {
     assert.ok(Number(unit.get("Service.TimeoutStopSec")) > systemdDrain);
     assert.equal(unit.get("Service.KillSignal"), "SIGTERM");
     assert.match(unit.get("Service.ExecStart"), /--flagfile=\/etc\/cmaps\/server.flags$/);
+  });
+});
+
+describe("the systemd unit", () => {
+  // systemd-analyze verify reads the unit as systemd would: unknown keys and bad
+  // values are warnings on stderr, so any output is a failure. ExecStart must name an
+  // executable that exists, hence a copy that points at the binary built here.
+  function verify(unitText) {
+    const dir = mkdtempSync(join(tmpdir(), "cmaps-unit-"));
+    try {
+      const file = join(dir, "cmaps-server.service");
+      writeFileSync(file, unitText.replace("/usr/local/bin/cmaps-server", serverBinary));
+      const run = spawnSync("systemd-analyze", ["verify", file], { encoding: "utf8" });
+      return { status: run.status, output: `${run.stdout}${run.stderr}`.trim(), missing: run.error };
+    } finally {
+      rmSync(dir, { recursive: true, force: true });
+    }
+  }
+
+  test("systemd-analyze verify finds nothing to say about it, and does about a misspelt key", (t) => {
+    const unit = readRepoFile("deploy/systemd/cmaps-server.service");
+    const real = verify(unit);
+    if (real.missing) return t.skip("no systemd-analyze");
+    assert.deepEqual([real.status, real.output], [0, ""]);
+    assert.match(verify(unit.replace("KillMode=", "KilMode=")).output, /Unknown key 'KilMode'/);
   });
 });
 
