@@ -4,7 +4,7 @@
 // (lib/files.mjs). Run by .ci/deploy-checks; by hand:
 // node tests/deploy/validate-manifests.mjs. Exit status 1 on any error.
 import { composeErrors, dockerfileErrors } from "./lib/files.mjs";
-import { kustomizations, render } from "./lib/render.mjs";
+import { kustomizations, parseObjects, plainManifests, render } from "./lib/render.mjs";
 import { readRepoFile } from "./lib/sources.mjs";
 import { validateObjects } from "./lib/schema.mjs";
 
@@ -25,12 +25,22 @@ for (const kustomization of kustomizations) {
     unrendered++;
   }
 }
+// Manifests applied by hand, outside any kustomization.
+for (const file of plainManifests) {
+  const parsed = parseObjects(readRepoFile(file), file);
+  console.log(`${file}: ${parsed.length} object(s)`);
+  for (const object of parsed) {
+    objects.push(object);
+    origins.push(file);
+  }
+}
 const errors = await validateObjects(objects, origins);
 for (const e of errors) console.log(`  ${e}`);
 // Messages start with the kustomization of their object (lib/schema.mjs).
-const failedKustomizations = new Set(errors.map((e) => e.split(": ")[0]));
-let failed = unrendered + kustomizations.filter((k) => failedKustomizations.has(k)).length;
-const unattributed = errors.some((e) => !kustomizations.includes(e.split(": ")[0]));
+const sources = [...kustomizations, ...plainManifests];
+const failedSources = new Set(errors.map((e) => e.split(": ")[0]));
+let failed = unrendered + sources.filter((k) => failedSources.has(k)).length;
+const unattributed = errors.some((e) => !sources.includes(e.split(": ")[0]));
 console.log(`deploy-manifests: ${objects.length} objects checked against the Kubernetes API schema`);
 
 for (const [file, check] of [["deploy/compose.yaml", composeErrors], ["deploy/Dockerfile", dockerfileErrors]]) {
@@ -39,6 +49,6 @@ for (const [file, check] of [["deploy/compose.yaml", composeErrors], ["deploy/Do
   for (const e of found) console.log(`  ${e}`);
   if (found.length) failed++;
 }
-const checked = kustomizations.length + 2;
+const checked = sources.length + 2;
 console.log(`deploy-manifests: ${checked - failed} passed, ${failed} failed`);
 process.exit(failed || unattributed ? 1 : 0);

@@ -16,6 +16,9 @@ export const kustomizations = [
   "deploy/k8s/overlays/large",
 ];
 
+// Manifests applied by hand (kubectl apply -f), validated as they are.
+export const plainManifests = ["deploy/k8s/loader-pod.yaml"];
+
 // kubectl from PATH, else the one .ci/deploy-checks unpacked when PATH had none.
 export function kubectlPath() {
   const local = join(repoRoot, "tests", "deploy", ".tools", "kubectl");
