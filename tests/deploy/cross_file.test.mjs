@@ -166,6 +166,37 @@ for (const overlay of overlays) {
   });
 }
 
+for (const overlay of overlays) {
+  test(`${overlay}: every ConfigMap, key and claim a pod names exists; the only Secret is cmaps-tokens`, () => {
+    const objects = rendered.get(overlay);
+    const configMaps = new Map(objects.filter((o) => o.kind === "ConfigMap").map((o) => [o.metadata.name, o]));
+    const claims = new Set(objects.filter((o) => o.kind === "PersistentVolumeClaim").map((o) => o.metadata.name));
+    const pods = objects.flatMap((o) => (o.spec?.template?.spec ? [[`${o.kind} ${o.metadata.name}`, o.spec.template.spec]] : []));
+    assert.ok(pods.length >= 7);
+    for (const [owner, pod] of pods) {
+      for (const volume of pod.volumes ?? []) {
+        if (volume.configMap) assert.ok(configMaps.has(volume.configMap.name), `${owner}: ConfigMap ${volume.configMap.name}`);
+        if (volume.persistentVolumeClaim) assert.ok(claims.has(volume.persistentVolumeClaim.claimName), `${owner}: claim`);
+        if (volume.secret) assert.equal(volume.secret.secretName, "cmaps-tokens", `${owner}: Secret`);
+      }
+      for (const container of [...(pod.initContainers ?? []), ...pod.containers]) {
+        for (const env of container.env ?? []) {
+          const ref = env.valueFrom?.configMapKeyRef;
+          if (ref) assert.ok(configMaps.get(ref.name)?.data?.[ref.key] !== undefined, `${owner}: ${ref.name}/${ref.key}`);
+        }
+        // A script run from a mounted ConfigMap is a key of that ConfigMap.
+        if (container.command?.[0] === "sh") {
+          const script = container.command[1];
+          const mount = container.volumeMounts.find((m) => script.startsWith(`${m.mountPath}/`));
+          const volume = pod.volumes.find((v) => v.name === mount?.name);
+          const key = script.slice(mount.mountPath.length + 1);
+          assert.ok(configMaps.get(volume?.configMap?.name)?.data?.[key], `${owner}: ${script} is in no mounted ConfigMap`);
+        }
+      }
+    }
+  });
+}
+
 describe("the container image", () => {
   const dockerfile = readRepoFile("deploy/Dockerfile");
 
