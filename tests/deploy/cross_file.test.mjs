@@ -318,6 +318,18 @@ describe("the running server", () => {
       try {
         for (const probe of probes(container)) await waitForHealth(address, probe.service, "SERVING");
         await assert.rejects(healthCheck(address, "cmaps.v1.NoSuchService"), /NOT_FOUND/);
+        // The clients' service config (docs/DEPLOY.md) parses, and round_robin over a
+        // dns:/// target reaches the server.
+        const config = readRepoFile("deploy/client-service-config.json");
+        assert.equal(
+          await healthCheck(`dns:///${address}`, "", { "grpc.service_config": config }),
+          "SERVING",
+        );
+        // (A malformed retry policy is refused when the channel is made: the check bites.)
+        assert.throws(
+          () => healthCheck(address, "", { "grpc.service_config": config.replace('"0.1s"', '"0.1"') }),
+          /initialBackoff/,
+        );
       } finally {
         const exited = new Promise((resolve) => server.child.on("exit", (code) => resolve(code)));
         server.child.kill("SIGTERM");

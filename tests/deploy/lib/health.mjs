@@ -22,8 +22,9 @@ function decodeResponse(bytes) {
 
 // Resolves to "SERVING", "NOT_SERVING", ... or rejects with the gRPC error (NOT_FOUND
 // for a service name that the server does not know).
-export function healthCheck(address, service) {
-  const client = new grpc.Client(address, grpc.credentials.createInsecure());
+// `options`: channel arguments, e.g. {"grpc.service_config": JSON text}.
+export function healthCheck(address, service, options = {}) {
+  const client = new grpc.Client(address, grpc.credentials.createInsecure(), options);
   return new Promise((resolve, reject) => {
     client.makeUnaryRequest(
       "/grpc.health.v1.Health/Check",
