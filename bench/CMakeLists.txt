@@ -29,3 +29,22 @@ cmaps_cc_bench(NAME service_bench SRCS service_bench.cc DEPS cmaps::server cmaps
 # snapshot, per-pair time at 5k vertices (1 and 2 threads), optionally the method before.
 cmaps_cc_bench(NAME dense_maps_bench SRCS dense_maps_bench.cc
   DEPS cmaps::pipeline cmaps::collection)
+
+# Issue 13: sparse keypoint initial maps from ground truth, and two classic
+# permutation-synchronisation methods as references (bench only, not the product).
+cmaps_cc_library(NAME bench_sparse
+  INCLUDE_DIR ${PROJECT_SOURCE_DIR}/bench
+  HDRS sparse/keypoint_maps.h sparse/permutation_sync.h
+  SRCS sparse/keypoint_maps.cc sparse/permutation_sync.cc
+  DEPS cmaps::eval cmaps::maps cmaps::shape OpenMP::OpenMP_CXX)
+# Writes the keypoint maps as the initial-maps CSV that `cmaps build --initial-maps`
+# reads.
+cmaps_cc_bench(NAME cmaps-make-sparse-maps SRCS make_sparse_maps.cc
+  DEPS cmaps::bench_sparse cmaps::maps cmaps::mesh)
+# The issue's table: input, the two references and cmaps on FAUST-20 and TOSCA classes.
+cmaps_cc_bench(NAME sparse_maps_bench SRCS sparse_maps_bench.cc
+  DEPS cmaps::bench_sparse cmaps::pipeline OpenMP::OpenMP_CXX)
+if(CMAPS_BUILD_TESTS)
+  cmaps_cc_test(NAME bench_sparse_test SRCS ${PROJECT_SOURCE_DIR}/tests/bench/sparse_test.cc
+    DEPS cmaps::bench_sparse)
+endif()

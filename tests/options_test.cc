@@ -40,6 +40,7 @@
 #include "cmaps/sync/diffusion.h"
 #include "cmaps/sync/joint_optimization.h"
 #include "cmaps/sync/sharpening.h"
+#include "cmaps/sync/sparse_initial_maps.h"
 
 namespace cmaps {
 namespace {
@@ -56,6 +57,7 @@ struct Defaults {
 
 std::vector<Defaults> AllDefaults() {
   return {
+      CMAPS_DEFAULTS(AnchorExtensionOptions),
       CMAPS_DEFAULTS(BuildOptions),
       CMAPS_DEFAULTS(CollectionEvaluationOptions),
       CMAPS_DEFAULTS(ConsistentMapsOptions),
@@ -77,9 +79,11 @@ std::vector<Defaults> AllDefaults() {
       CMAPS_DEFAULTS(MeshLoadOptions),
       CMAPS_DEFAULTS(NetworkOptions),
       CMAPS_DEFAULTS(PairSelectionOptions),
+      CMAPS_DEFAULTS(PermutationSyncOptions),
       CMAPS_DEFAULTS(PreprocessOptions),
       CMAPS_DEFAULTS(QualityOptions),
       CMAPS_DEFAULTS(SharpeningOptions),
+      CMAPS_DEFAULTS(SparseMapsOptions),
       CMAPS_DEFAULTS(SpectrumOptions),
       CMAPS_DEFAULTS(SyntheticMapsOptions),
       CMAPS_DEFAULTS(WksOptions),
@@ -144,6 +148,15 @@ TEST(OptionsTest, ConsistentMapsOptionsCheckTheirParts) {
   EXPECT_FALSE(options.Validate().ok());
   options = {};
   options.quality.neighbors = 0;
+  EXPECT_FALSE(options.Validate().ok());
+  options = {};
+  options.sparse.sparse_coverage = 0.0;
+  EXPECT_FALSE(options.Validate().ok());
+  options = {};
+  options.sparse.sync.min_cosine = 2.0;
+  EXPECT_FALSE(options.Validate().ok());
+  options = {};
+  options.sparse.extension.anchors = 0;
   EXPECT_FALSE(options.Validate().ok());
 }
 

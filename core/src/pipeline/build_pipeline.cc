@@ -271,6 +271,8 @@ absl::Status BuildMaps(BuiltCollection& collection, ModelGraph initial,
       ComputeConsistentMaps(initial, collection.shapes, collection.sigma, options,
                             progress, &summary->maps));
   const ConsistentMapsSummary& m = summary->maps;
+  if (m.sparse.applied)
+    summary->stage_seconds.emplace_back("sparse_maps", m.sparse_seconds);
   summary->stage_seconds.emplace_back("soft_maps", m.soft_maps_seconds);
   summary->stage_seconds.emplace_back("joint_maps", m.joint_maps_seconds);
   summary->stage_seconds.emplace_back("network", m.network_seconds);

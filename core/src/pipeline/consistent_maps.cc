@@ -29,6 +29,7 @@ double Score(const QualityReport& quality) {
 }  // namespace
 
 absl::Status ConsistentMapsOptions::Validate() const {
+  CMAPS_RETURN_IF_ERROR(sparse.Validate());
   CMAPS_RETURN_IF_ERROR(diffusion.Validate());
   CMAPS_RETURN_IF_ERROR(joint.Validate());
   CMAPS_RETURN_IF_ERROR(network.Validate());
@@ -46,6 +47,7 @@ std::string ConsistentMapsSummary::BriefReport() const {
       "network %.2fs, index %.2fs",
       kept_iterations, iterations.size(), stop_reason, soft_maps_seconds,
       joint_maps_seconds, network_seconds, index_seconds);
+  if (sparse.applied) absl::StrAppend(&report, "; ", sparse.BriefReport());
   return report;
 }
 
@@ -114,26 +116,33 @@ absl::StatusOr<ConsistentMaps> ComputeConsistentMaps(const ModelGraph& initial,
         "initial maps to every other");
   }
 
+  // Sparse user maps: cleaned and spread to every sample first (a copy otherwise).
+  auto start = std::chrono::steady_clock::now();
+  CMAPS_ASSIGN_OR_RETURN(
+      const ModelGraph prepared,
+      PrepareSparseInitialMaps(initial, shapes, sigma, options.sparse, &summary->sparse));
+  summary->sparse_seconds = SecondsSince(start);
+
   const int max_bases = std::min(options.max_bases, n);
   ConsistentMaps best;
   std::vector<BaseMaps> base_maps;
   std::vector<int> bases;
   std::vector<std::vector<double>> weights;
   progress.BeginStage("base shapes", max_bases);
-  int base = FirstBaseShape(initial);
+  int base = FirstBaseShape(prepared);
   while (base >= 0) {
     if (progress.Cancelled()) return absl::CancelledError("build cancelled");
     BaseIteration iteration;
     iteration.base = base;
 
-    auto start = std::chrono::steady_clock::now();
+    start = std::chrono::steady_clock::now();
     CMAPS_ASSIGN_OR_RETURN(DiffusionResult diffusion,
-                           DiffuseFromBase(initial, shapes, base, options.diffusion));
+                           DiffuseFromBase(prepared, shapes, base, options.diffusion));
     summary->soft_maps_seconds += SecondsSince(start);
 
     start = std::chrono::steady_clock::now();
     CMAPS_ASSIGN_OR_RETURN(BaseMaps maps,
-                           OptimizeJointMaps(initial, shapes, base, diffusion.soft_maps,
+                           OptimizeJointMaps(prepared, shapes, base, diffusion.soft_maps,
                                              sigma, options.joint, &iteration.joint));
     summary->joint_maps_seconds += SecondsSince(start);
 

@@ -6,6 +6,10 @@ cmaps_cc_library(
     cmaps/sync/diffusion.h
     cmaps/sync/joint_optimization.h
     cmaps/sync/sharpening.h
+    cmaps/sync/correspondence_consistency.h
+    cmaps/sync/permutation_synchronization.h
+    cmaps/sync/anchor_extension.h
+    cmaps/sync/sparse_initial_maps.h
   SRCS
     sharpening.cc
     diffusion.cc
@@ -14,6 +18,10 @@ cmaps_cc_library(
     internal/joint_candidates.cc
     internal/joint_problem.cc
     internal/joint_solver.cc
+    correspondence_consistency.cc
+    permutation_synchronization.cc
+    anchor_extension.cc
+    sparse_initial_maps.cc
   DEPS
     cmaps::maps
     cmaps::shape

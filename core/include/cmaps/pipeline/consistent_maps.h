@@ -33,10 +33,14 @@
 #include "cmaps/shape/shape.h"
 #include "cmaps/sync/diffusion.h"
 #include "cmaps/sync/joint_optimization.h"
+#include "cmaps/sync/sparse_initial_maps.h"
 
 namespace cmaps {
 
 struct ConsistentMapsOptions {
+  // Sparse initial maps (a few keypoints per pair) are cleaned and spread to every
+  // sample before the soft maps; dense ones pass unchanged (sync/sparse_initial_maps.h).
+  SparseMapsOptions sparse;
   DiffusionOptions diffusion;
   JointOptimizationOptions joint;
   NetworkOptions network;
@@ -64,6 +68,8 @@ struct BaseIteration {
 };
 
 struct ConsistentMapsSummary {
+  SparseMapsSummary sparse;         // the sparse-initial-maps step (applied or not)
+  double sparse_seconds = 0.0;      // that step
   double soft_maps_seconds = 0.0;   // diffusion-and-sharpening, all bases
   double joint_maps_seconds = 0.0;  // joint optimisation, all bases
   double network_seconds = 0.0;     // M_seed, G (eq 14), greedy augmentation
