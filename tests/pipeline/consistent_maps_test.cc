@@ -167,6 +167,44 @@ TEST(ConsistentMapsTest, AddsBasesInTheOrderOfSec23AndReturnsTheKeptNetwork) {
   EXPECT_GT(Accuracy(c, result->network), 0.95);
 }
 
+// Sparse keypoint maps (issue 13): every ordered pair maps only the samples of the same
+// 12 cloud points (of 40), a third of them to random keypoints, and map 1 -> 2 is wrong
+// as a whole. The sparse step (on by default) gives consistent maps right almost
+// everywhere; without it most samples are never reached.
+TEST(ConsistentMapsTest, SparseNoisyKeypointMapsAreCleanedAndSpread) {
+  const Collection c = MakeCollection(6, 40, 0.002, 13);
+  std::mt19937_64 rng(13);
+  ModelGraph initial(6);
+  for (int i = 0; i < 6; ++i) {
+    for (int j = 0; j < 6; ++j) {
+      if (i == j) continue;
+      InitialMap map{i, j, 1.0, PointMap(40, kUnmapped)};
+      for (int p = 0; p < 12; ++p) {
+        const bool wrong = (i == 1 && j == 2) || rng() % 3 == 0;
+        map.map[c.inverse[i][p]] = c.inverse[j][wrong ? rng() % 12 : p];
+      }
+      ASSERT_TRUE(initial.AddMap(map, Counts(c)).ok());
+    }
+  }
+  NullProgress progress;
+  ConsistentMapsSummary summary;
+  const double sigma = CollectionSigma(c.shapes);
+  absl::StatusOr<ConsistentMaps> result =
+      ComputeConsistentMaps(initial, c.shapes, sigma, SmallOptions(), progress, &summary);
+  ASSERT_TRUE(result.ok()) << result.status();
+  EXPECT_TRUE(summary.sparse.applied);
+  EXPECT_THAT(summary.BriefReport(), HasSubstr("sparse initial maps"));
+  const double with_step = Accuracy(c, result->network);
+  EXPECT_GT(with_step, 0.9);
+
+  ConsistentMapsOptions off = SmallOptions();
+  off.sparse.mode = SparseMapsMode::kOff;
+  result = ComputeConsistentMaps(initial, c.shapes, sigma, off, progress, &summary);
+  ASSERT_TRUE(result.ok()) << result.status();
+  EXPECT_FALSE(summary.sparse.applied);
+  EXPECT_LT(Accuracy(c, result->network), with_step - 0.3);
+}
+
 TEST(ConsistentMapsTest, StopsAtMaxBasesOrWhenTheQualityIsStable) {
   const Collection c = MakeCollection(5, 30, 0.01, 9);
   const ModelGraph initial = InitialMaps(c, 0.1, 2, 10);
