@@ -29,3 +29,7 @@ cmaps_cc_bench(NAME service_bench SRCS service_bench.cc DEPS cmaps::server cmaps
 # snapshot, per-pair time at 5k vertices (1 and 2 threads), optionally the method before.
 cmaps_cc_bench(NAME dense_maps_bench SRCS dense_maps_bench.cc
   DEPS cmaps::pipeline cmaps::collection)
+# Issue 16: one SHREC'07 class (different bodies), randomly moved, from meshes alone:
+# initial / consistent feature-point errors (plain and flip-tolerant), Table 1 stats.
+cmaps_cc_bench(NAME shrec_bench SRCS shrec_bench.cc
+  DEPS cmaps::pipeline cmaps::eval cmaps::mesh)

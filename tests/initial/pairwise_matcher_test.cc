@@ -142,6 +142,43 @@ TEST(PairwiseMatcherTest, MirroredCopyIsMatchedByMirrorPartners) {
   EXPECT_GT(to_itself, 0.1);
 }
 
+// Multi-start: the kept map is the least distorted of the candidates, each of which
+// is computed here on its own (a single start in that basis), on a pair that is not
+// isometric (the target stretched by 1.6 along one axis).
+TEST(PairwiseMatcherTest, MultiStartKeepsTheLeastDistortedCandidate) {
+  Fixture f;
+  TriangleMesh stretched = f.mesh;
+  stretched.vertices.col(0) *= 1.6;
+  const Shape source = MakeShape(f.mesh, 100);
+  const Shape target = MakeShape(stretched, 100, 11);
+  auto ss = ComputeShapeSpectrum(source, SmallSpectrum());
+  auto ts = ComputeShapeSpectrum(target, SmallSpectrum());
+  ASSERT_TRUE(ss.ok() && ts.ok());
+  std::vector<double> single;
+  for (const int size : {30, 12, 6}) {
+    MatcherOptions options = SmallMatcher();
+    options.functional_map.basis_size = size;
+    auto match = MatchShapes(source, *ss, target, *ts, options);
+    ASSERT_TRUE(match.ok()) << match.status();
+    EXPECT_NEAR(match->distortion, SampleMapDistortion(source, target, match->map),
+                1e-12);
+    single.push_back(match->distortion);
+  }
+  MatcherOptions multi = SmallMatcher();
+  multi.extra_basis_sizes = {12, 6, 30, 45};  // 30 and 45: not below 30, skipped
+  auto match = MatchShapes(source, *ss, target, *ts, multi);
+  ASSERT_TRUE(match.ok()) << match.status();
+  std::printf("single starts %.4f %.4f %.4f, multi-start %.4f\n", single[0], single[1],
+              single[2], match->distortion);
+  EXPECT_DOUBLE_EQ(match->distortion, *std::min_element(single.begin(), single.end()));
+
+  MatcherOptions bad = SmallMatcher();
+  bad.extra_basis_sizes = {1};
+  EXPECT_FALSE(bad.Validate().ok());
+  bad.extra_basis_sizes = {201};
+  EXPECT_FALSE(bad.Validate().ok());
+}
+
 TEST(PairwiseMatcherTest, RejectsSpectraOfOtherShapes) {
   Fixture f;
   const Shape a = MakeShape(f.mesh, 50);

@@ -20,9 +20,11 @@ struct Candidate {
 
 absl::StatusOr<Candidate> RunCandidate(const Shape& source, const ShapeSpectrum& ss,
                                        const Shape& target, const ShapeSpectrum& ts,
-                                       const MatcherOptions& options, bool reversed) {
+                                       const MatcherOptions& options, bool reversed,
+                                       int basis_size) {
   FunctionalMapOptions fmap = options.functional_map;
   fmap.orientation_reversing = reversed;
+  fmap.basis_size = basis_size;
   CMAPS_ASSIGN_OR_RETURN(const Eigen::MatrixXd initial, FitFunctionalMap(ss, ts, fmap));
   Candidate out;
   CMAPS_ASSIGN_OR_RETURN(out.p, ZoomOut(ss, ts, initial, options.zoomout));
@@ -65,6 +67,11 @@ absl::Status MatcherOptions::Validate() const {
   if (!(min_weight > 0.0 && min_weight <= 1.0)) {
     return absl::InvalidArgumentError("min_weight must be in (0, 1]");
   }
+  for (const int size : extra_basis_sizes) {
+    if (size < 2 || size > 200) {
+      return absl::InvalidArgumentError("extra_basis_sizes must be in [2, 200]");
+    }
+  }
   return absl::OkStatus();
 }
 
@@ -104,12 +111,22 @@ absl::StatusOr<PairwiseMatch> MatchShapes(const Shape& source,
     return absl::InvalidArgumentError(
         absl::StrCat("spectra do not belong to shapes ", source.name, ", ", target.name));
   }
-  CMAPS_ASSIGN_OR_RETURN(Candidate best, RunCandidate(source, source_spectrum, target,
-                                                      target_spectrum, options, false));
+  const int basis_size = options.functional_map.basis_size;
+  CMAPS_ASSIGN_OR_RETURN(Candidate best,
+                         RunCandidate(source, source_spectrum, target, target_spectrum,
+                                      options, false, basis_size));
+  for (const int size : options.extra_basis_sizes) {
+    if (size >= basis_size) continue;
+    CMAPS_ASSIGN_OR_RETURN(Candidate other,
+                           RunCandidate(source, source_spectrum, target, target_spectrum,
+                                        options, false, size));
+    if (other.distortion < best.distortion) best = std::move(other);
+  }
   bool reversed = false;
   if (options.try_reversed_orientation) {
-    CMAPS_ASSIGN_OR_RETURN(Candidate other, RunCandidate(source, source_spectrum, target,
-                                                         target_spectrum, options, true));
+    CMAPS_ASSIGN_OR_RETURN(Candidate other,
+                           RunCandidate(source, source_spectrum, target, target_spectrum,
+                                        options, true, basis_size));
     // Only a clearly better reversed map wins: for a symmetric body both candidates
     // are isometric and the orientation-preserving one must be kept.
     if (other.distortion < 0.7 * best.distortion) {

@@ -17,6 +17,7 @@
 
 #include <Eigen/Core>
 #include <string>
+#include <vector>
 
 #include "absl/status/status.h"
 #include "absl/status/statusor.h"
@@ -34,6 +35,14 @@ struct MatcherOptions {
   // clearly more isometric (a safety net for meshes whose normals could not be
   // oriented, e.g. non-orientable soups). Costs a second ZoomOut.
   bool try_reversed_orientation = false;
+  // Multi-start: also fit the initial functional map in these smaller bases (each
+  // refined by the same ZoomOut) and keep the candidate whose sample map is the least
+  // distorted (SampleMapDistortion; Kim et al. 2011 choose among candidate maps the
+  // same way). A small basis holds only the coarse functions that still correspond
+  // across different bodies, where the full basis may lock onto a wrong match of
+  // finer ones; on near-isometric pairs the candidates agree. Costs one ZoomOut per
+  // entry. Entries must be in [2, 200]; sizes >= functional_map.basis_size are skipped.
+  std::vector<int> extra_basis_sizes;
   double weight_scale = 0.05;  // distortion giving weight 1/e
   double min_weight = 1e-3;    // weights are clamped to [min_weight, 1]
   absl::Status Validate() const;
