@@ -8,7 +8,7 @@
 //   shrec_bench [--data DIR] [--first N] [--shapes K] [--samples M] [--seed S]
 //       [--dense 0|1] [--max-bases B] [--zoomout-final K] [--basis K]
 //       [--orientation-weight W] [--reversed 0|1] [--weight-scale W]
-//       [--extra-basis K1,K2,...]
+//       [--extra-basis K1,K2,...] [--selection K]
 //
 // Class: the 20 meshes N .. N+19 (ant is 81, hand 181; the data's README lists all).
 // --shapes K takes K of them, evenly spaced (for quick iterations; the table
@@ -127,6 +127,7 @@ bool ParseFlag(absl::string_view flag, absl::string_view value, cmaps::BuildOpti
   if (flag == "--orientation-weight") {
     return absl::SimpleAtod(value, &m.functional_map.orientation_weight);
   }
+  if (flag == "--selection") return absl::SimpleAtoi(value, &m.selection_size);
   if (flag == "--weight-scale") return absl::SimpleAtod(value, &m.weight_scale);
   if (flag == "--extra-basis") {  // comma-separated sizes
     m.extra_basis_sizes.clear();

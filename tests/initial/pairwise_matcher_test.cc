@@ -166,6 +166,7 @@ TEST(PairwiseMatcherTest, MultiStartKeepsTheLeastDistortedCandidate) {
   }
   MatcherOptions multi = SmallMatcher();
   multi.extra_basis_sizes = {12, 6, 30, 45};  // 30 and 45: not below 30, skipped
+  multi.selection_size = 60;                  // compared at the final size
   auto match = MatchShapes(source, *ss, target, *ts, multi);
   ASSERT_TRUE(match.ok()) << match.status();
   std::printf("single starts %.4f %.4f %.4f, multi-start %.4f\n", single[0], single[1],
@@ -176,6 +177,9 @@ TEST(PairwiseMatcherTest, MultiStartKeepsTheLeastDistortedCandidate) {
   bad.extra_basis_sizes = {1};
   EXPECT_FALSE(bad.Validate().ok());
   bad.extra_basis_sizes = {201};
+  EXPECT_FALSE(bad.Validate().ok());
+  bad.extra_basis_sizes = {10};
+  bad.selection_size = 1;
   EXPECT_FALSE(bad.Validate().ok());
 }
 

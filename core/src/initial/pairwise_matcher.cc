@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <vector>
 
 #include "absl/strings/str_cat.h"
@@ -18,17 +19,10 @@ struct Candidate {
   double distortion = 0.0;
 };
 
-absl::StatusOr<Candidate> RunCandidate(const Shape& source, const ShapeSpectrum& ss,
-                                       const Shape& target, const ShapeSpectrum& ts,
-                                       const MatcherOptions& options, bool reversed,
-                                       int basis_size) {
-  FunctionalMapOptions fmap = options.functional_map;
-  fmap.orientation_reversing = reversed;
-  fmap.basis_size = basis_size;
-  CMAPS_ASSIGN_OR_RETURN(const Eigen::MatrixXd initial, FitFunctionalMap(ss, ts, fmap));
-  Candidate out;
-  CMAPS_ASSIGN_OR_RETURN(out.p, ZoomOut(ss, ts, initial, options.zoomout));
-  // Read off at the samples, among all target vertices, then snap to target samples.
+// Reads P off at the source samples, among all target vertices, then snaps the images
+// to the target's samples and measures the distortion.
+void ReadOffSamples(const Shape& source, const ShapeSpectrum& ss, const Shape& target,
+                    const ShapeSpectrum& ts, Candidate& out) {
   std::vector<int> queries, rows;
   for (int i = 0; i < source.num_samples(); ++i) {
     const int c = i < static_cast<int>(ss.sample_local.size()) ? ss.sample_local[i] : -1;
@@ -53,7 +47,50 @@ absl::StatusOr<Candidate> RunCandidate(const Shape& source, const ShapeSpectrum&
     }
   }
   out.distortion = SampleMapDistortion(source, target, out.map);
+}
+
+// The initial map in a basis of `basis_size`, refined by ZoomOut up to `zoom_to`.
+absl::StatusOr<Candidate> RunCandidate(const Shape& source, const ShapeSpectrum& ss,
+                                       const Shape& target, const ShapeSpectrum& ts,
+                                       const MatcherOptions& options, bool reversed,
+                                       int basis_size, int zoom_to) {
+  FunctionalMapOptions fmap = options.functional_map;
+  fmap.orientation_reversing = reversed;
+  fmap.basis_size = basis_size;
+  CMAPS_ASSIGN_OR_RETURN(const Eigen::MatrixXd initial, FitFunctionalMap(ss, ts, fmap));
+  ZoomOutOptions zoomout = options.zoomout;
+  zoomout.final_size = zoom_to;
+  Candidate out;
+  CMAPS_ASSIGN_OR_RETURN(out.p, ZoomOut(ss, ts, initial, zoomout));
+  ReadOffSamples(source, ss, target, ts, out);
   return out;
+}
+
+// Multi-start (see the header): every start refined to the selection size, the least
+// distorted one refined on to the final size. ZoomOut from a P of size k continues
+// exactly as the single run would, so one start gives the single-start map.
+absl::StatusOr<Candidate> RunMultiStart(const Shape& source, const ShapeSpectrum& ss,
+                                        const Shape& target, const ShapeSpectrum& ts,
+                                        const MatcherOptions& options) {
+  const int basis_size = options.functional_map.basis_size;
+  const int selection =
+      std::max(basis_size, std::min(options.selection_size, options.zoomout.final_size));
+  std::optional<Candidate> best;
+  std::vector<int> sizes = {basis_size};
+  for (const int size : options.extra_basis_sizes) {
+    if (size < basis_size) sizes.push_back(size);
+  }
+  for (const int size : sizes) {
+    CMAPS_ASSIGN_OR_RETURN(
+        Candidate candidate,
+        RunCandidate(source, ss, target, ts, options, false, size, selection));
+    if (!best || candidate.distortion < best->distortion) best = std::move(candidate);
+  }
+  if (selection < options.zoomout.final_size) {
+    CMAPS_ASSIGN_OR_RETURN(best->p, ZoomOut(ss, ts, best->p, options.zoomout));
+    ReadOffSamples(source, ss, target, ts, *best);
+  }
+  return *std::move(best);
 }
 
 }  // namespace
@@ -67,6 +104,8 @@ absl::Status MatcherOptions::Validate() const {
   if (!(min_weight > 0.0 && min_weight <= 1.0)) {
     return absl::InvalidArgumentError("min_weight must be in (0, 1]");
   }
+  if (selection_size < 2)
+    return absl::InvalidArgumentError("selection_size must be >= 2");
   for (const int size : extra_basis_sizes) {
     if (size < 2 || size > 200) {
       return absl::InvalidArgumentError("extra_basis_sizes must be in [2, 200]");
@@ -111,22 +150,14 @@ absl::StatusOr<PairwiseMatch> MatchShapes(const Shape& source,
     return absl::InvalidArgumentError(
         absl::StrCat("spectra do not belong to shapes ", source.name, ", ", target.name));
   }
-  const int basis_size = options.functional_map.basis_size;
-  CMAPS_ASSIGN_OR_RETURN(Candidate best,
-                         RunCandidate(source, source_spectrum, target, target_spectrum,
-                                      options, false, basis_size));
-  for (const int size : options.extra_basis_sizes) {
-    if (size >= basis_size) continue;
-    CMAPS_ASSIGN_OR_RETURN(Candidate other,
-                           RunCandidate(source, source_spectrum, target, target_spectrum,
-                                        options, false, size));
-    if (other.distortion < best.distortion) best = std::move(other);
-  }
+  CMAPS_ASSIGN_OR_RETURN(Candidate best, RunMultiStart(source, source_spectrum, target,
+                                                       target_spectrum, options));
   bool reversed = false;
   if (options.try_reversed_orientation) {
-    CMAPS_ASSIGN_OR_RETURN(Candidate other,
-                           RunCandidate(source, source_spectrum, target, target_spectrum,
-                                        options, true, basis_size));
+    CMAPS_ASSIGN_OR_RETURN(
+        Candidate other,
+        RunCandidate(source, source_spectrum, target, target_spectrum, options, true,
+                     options.functional_map.basis_size, options.zoomout.final_size));
     // Only a clearly better reversed map wins: for a symmetric body both candidates
     // are isometric and the orientation-preserving one must be kept.
     if (other.distortion < 0.7 * best.distortion) {

@@ -40,9 +40,12 @@ struct MatcherOptions {
   // distorted (SampleMapDistortion; Kim et al. 2011 choose among candidate maps the
   // same way). A small basis holds only the coarse functions that still correspond
   // across different bodies, where the full basis may lock onto a wrong match of
-  // finer ones; on near-isometric pairs the candidates agree. Costs one ZoomOut per
-  // entry. Entries must be in [2, 200]; sizes >= functional_map.basis_size are skipped.
+  // finer ones; on near-isometric pairs the candidates agree. The candidates are
+  // compared after ZoomOut to selection_size (multi-resolution: the coarse map decides,
+  // cheaply), and only the winner is refined on to zoomout.final_size. Entries must be
+  // in [2, 200]; sizes >= functional_map.basis_size are skipped.
   std::vector<int> extra_basis_sizes;
+  int selection_size = 40;
   double weight_scale = 0.05;  // distortion giving weight 1/e
   double min_weight = 1e-3;    // weights are clamped to [min_weight, 1]
   absl::Status Validate() const;
