@@ -9,6 +9,7 @@
 //       [--dense 0|1] [--max-bases B] [--zoomout-final K] [--basis K]
 //       [--orientation-weight W] [--reversed 0|1] [--weight-scale W]
 //       [--extra-basis K1,K2,...] [--selection K]
+//       [--multi-start-above D]
 //
 // Class: the 20 meshes N .. N+19 (ant is 81, hand 181; the data's README lists all).
 // --shapes K takes K of them, evenly spaced (for quick iterations; the table
@@ -127,6 +128,9 @@ bool ParseFlag(absl::string_view flag, absl::string_view value, cmaps::BuildOpti
   if (flag == "--orientation-weight") {
     return absl::SimpleAtod(value, &m.functional_map.orientation_weight);
   }
+  if (flag == "--multi-start-above") {
+    return absl::SimpleAtod(value, &m.multi_start_min_distortion);
+  }
   if (flag == "--selection") return absl::SimpleAtoi(value, &m.selection_size);
   if (flag == "--weight-scale") return absl::SimpleAtod(value, &m.weight_scale);
   if (flag == "--extra-basis") {  // comma-separated sizes
@@ -236,6 +240,7 @@ int main(int argc, char** argv) {
   std::printf("class %d..%d, %d shapes, seed %llu\n%s\n%s\n", first, first + 19,
               num_shapes, static_cast<unsigned long long>(seed),
               summary.BriefReport().c_str(), summary.maps.BriefReport().c_str());
+  std::printf("%s\n", summary.matcher.BriefReport().c_str());
   std::printf("build %.1f s (initial maps %.1f s)\n", build_seconds,
               summary.matcher.spectrum_seconds + summary.matcher.matching_seconds);
   if (built->maps) {

@@ -142,6 +142,28 @@ TEST(PairwiseMatcherTest, MirroredCopyIsMatchedByMirrorPartners) {
   EXPECT_GT(to_itself, 0.1);
 }
 
+// Without extra starts the matcher is the single start: its P is exactly
+// FitFunctionalMap followed by ZoomOut, computed here by hand.
+TEST(PairwiseMatcherTest, WithoutExtraStartsPIsTheSingleStartFunctionalMap) {
+  Fixture f;
+  TriangleMesh stretched = f.mesh;
+  stretched.vertices.col(1) *= 1.4;
+  const Shape source = MakeShape(f.mesh, 100);
+  const Shape target = MakeShape(stretched, 100, 3);
+  auto ss = ComputeShapeSpectrum(source, SmallSpectrum());
+  auto ts = ComputeShapeSpectrum(target, SmallSpectrum());
+  ASSERT_TRUE(ss.ok() && ts.ok());
+  const MatcherOptions options = SmallMatcher();
+  auto initial = FitFunctionalMap(*ss, *ts, options.functional_map);
+  ASSERT_TRUE(initial.ok());
+  auto expected = ZoomOut(*ss, *ts, *initial, options.zoomout);
+  ASSERT_TRUE(expected.ok());
+  auto match = MatchShapes(source, *ss, target, *ts, options);
+  ASSERT_TRUE(match.ok()) << match.status();
+  ASSERT_EQ(match->functional_map.rows(), expected->rows());
+  EXPECT_EQ((match->functional_map - *expected).cwiseAbs().maxCoeff(), 0.0);
+}
+
 // Multi-start: the kept map is the least distorted of the candidates, each of which
 // is computed here on its own (a single start in that basis), on a pair that is not
 // isometric (the target stretched by 1.6 along one axis).

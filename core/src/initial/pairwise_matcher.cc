@@ -73,18 +73,23 @@ absl::StatusOr<Candidate> RunMultiStart(const Shape& source, const ShapeSpectrum
                                         const Shape& target, const ShapeSpectrum& ts,
                                         const MatcherOptions& options) {
   const int basis_size = options.functional_map.basis_size;
-  const int selection =
-      std::max(basis_size, std::min(options.selection_size, options.zoomout.final_size));
-  std::optional<Candidate> best;
   std::vector<int> sizes = {basis_size};
   for (const int size : options.extra_basis_sizes) {
     if (size < basis_size) sizes.push_back(size);
   }
+  // One start: straight to the final size (no read-off at the selection size).
+  const int selection = sizes.size() == 1
+                            ? options.zoomout.final_size
+                            : std::max(basis_size, std::min(options.selection_size,
+                                                            options.zoomout.final_size));
+  std::optional<Candidate> best;
   for (const int size : sizes) {
     CMAPS_ASSIGN_OR_RETURN(
         Candidate candidate,
         RunCandidate(source, ss, target, ts, options, false, size, selection));
     if (!best || candidate.distortion < best->distortion) best = std::move(candidate);
+    // A near-isometric first start needs no other: today's single-start map.
+    if (best->distortion <= options.multi_start_min_distortion) break;
   }
   if (selection < options.zoomout.final_size) {
     CMAPS_ASSIGN_OR_RETURN(best->p, ZoomOut(ss, ts, best->p, options.zoomout));
@@ -104,8 +109,12 @@ absl::Status MatcherOptions::Validate() const {
   if (!(min_weight > 0.0 && min_weight <= 1.0)) {
     return absl::InvalidArgumentError("min_weight must be in (0, 1]");
   }
-  if (selection_size < 2)
+  if (selection_size < 2) {
     return absl::InvalidArgumentError("selection_size must be >= 2");
+  }
+  if (!(multi_start_min_distortion >= 0.0)) {
+    return absl::InvalidArgumentError("multi_start_min_distortion must be >= 0");
+  }
   for (const int size : extra_basis_sizes) {
     if (size < 2 || size > 200) {
       return absl::InvalidArgumentError("extra_basis_sizes must be in [2, 200]");

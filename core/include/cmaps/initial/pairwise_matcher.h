@@ -46,6 +46,10 @@ struct MatcherOptions {
   // in [2, 200]; sizes >= functional_map.basis_size are skipped.
   std::vector<int> extra_basis_sizes;
   int selection_size = 40;
+  // The other starts run only when the first one's distortion at selection_size is
+  // above this (units of sqrt(area)): near-isometric pairs keep the single-start map
+  // at the single-start cost.
+  double multi_start_min_distortion = 0.0;
   double weight_scale = 0.05;  // distortion giving weight 1/e
   double min_weight = 1e-3;    // weights are clamped to [min_weight, 1]
   absl::Status Validate() const;
