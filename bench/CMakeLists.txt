@@ -56,3 +56,7 @@ if(CMAPS_BUILD_TESTS)
   cmaps_cc_test(NAME bench_sparse_test SRCS ${PROJECT_SOURCE_DIR}/tests/bench/sparse_test.cc
     DEPS cmaps::bench_sparse)
 endif()
+# Issue 16: one SHREC'07 class (different bodies), randomly moved, from meshes alone:
+# initial / consistent feature-point errors (plain and flip-tolerant), Table 1 stats.
+cmaps_cc_bench(NAME shrec_bench SRCS shrec_bench.cc
+  DEPS cmaps::pipeline cmaps::eval cmaps::mesh)

@@ -142,6 +142,69 @@ TEST(PairwiseMatcherTest, MirroredCopyIsMatchedByMirrorPartners) {
   EXPECT_GT(to_itself, 0.1);
 }
 
+// Without extra starts the matcher is the single start: its P is exactly
+// FitFunctionalMap followed by ZoomOut, computed here by hand.
+TEST(PairwiseMatcherTest, WithoutExtraStartsPIsTheSingleStartFunctionalMap) {
+  Fixture f;
+  TriangleMesh stretched = f.mesh;
+  stretched.vertices.col(1) *= 1.4;
+  const Shape source = MakeShape(f.mesh, 100);
+  const Shape target = MakeShape(stretched, 100, 3);
+  auto ss = ComputeShapeSpectrum(source, SmallSpectrum());
+  auto ts = ComputeShapeSpectrum(target, SmallSpectrum());
+  ASSERT_TRUE(ss.ok() && ts.ok());
+  const MatcherOptions options = SmallMatcher();
+  auto initial = FitFunctionalMap(*ss, *ts, options.functional_map);
+  ASSERT_TRUE(initial.ok());
+  auto expected = ZoomOut(*ss, *ts, *initial, options.zoomout);
+  ASSERT_TRUE(expected.ok());
+  auto match = MatchShapes(source, *ss, target, *ts, options);
+  ASSERT_TRUE(match.ok()) << match.status();
+  ASSERT_EQ(match->functional_map.rows(), expected->rows());
+  EXPECT_EQ((match->functional_map - *expected).cwiseAbs().maxCoeff(), 0.0);
+}
+
+// Multi-start: the kept map is the least distorted of the candidates, each of which
+// is computed here on its own (a single start in that basis), on a pair that is not
+// isometric (the target stretched by 1.6 along one axis).
+TEST(PairwiseMatcherTest, MultiStartKeepsTheLeastDistortedCandidate) {
+  Fixture f;
+  TriangleMesh stretched = f.mesh;
+  stretched.vertices.col(0) *= 1.6;
+  const Shape source = MakeShape(f.mesh, 100);
+  const Shape target = MakeShape(stretched, 100, 11);
+  auto ss = ComputeShapeSpectrum(source, SmallSpectrum());
+  auto ts = ComputeShapeSpectrum(target, SmallSpectrum());
+  ASSERT_TRUE(ss.ok() && ts.ok());
+  std::vector<double> single;
+  for (const int size : {30, 12, 6}) {
+    MatcherOptions options = SmallMatcher();
+    options.functional_map.basis_size = size;
+    auto match = MatchShapes(source, *ss, target, *ts, options);
+    ASSERT_TRUE(match.ok()) << match.status();
+    EXPECT_NEAR(match->distortion, SampleMapDistortion(source, target, match->map),
+                1e-12);
+    single.push_back(match->distortion);
+  }
+  MatcherOptions multi = SmallMatcher();
+  multi.extra_basis_sizes = {12, 6, 30, 45};  // 30 and 45: not below 30, skipped
+  multi.selection_size = 60;                  // compared at the final size
+  auto match = MatchShapes(source, *ss, target, *ts, multi);
+  ASSERT_TRUE(match.ok()) << match.status();
+  std::printf("single starts %.4f %.4f %.4f, multi-start %.4f\n", single[0], single[1],
+              single[2], match->distortion);
+  EXPECT_DOUBLE_EQ(match->distortion, *std::min_element(single.begin(), single.end()));
+
+  MatcherOptions bad = SmallMatcher();
+  bad.extra_basis_sizes = {1};
+  EXPECT_FALSE(bad.Validate().ok());
+  bad.extra_basis_sizes = {201};
+  EXPECT_FALSE(bad.Validate().ok());
+  bad.extra_basis_sizes = {10};
+  bad.selection_size = 1;
+  EXPECT_FALSE(bad.Validate().ok());
+}
+
 TEST(PairwiseMatcherTest, RejectsSpectraOfOtherShapes) {
   Fixture f;
   const Shape a = MakeShape(f.mesh, 50);
