@@ -45,3 +45,12 @@ add_library(cmaps_health_proto STATIC ${health_sources})
 add_library(cmaps::health_proto ALIAS cmaps_health_proto)
 target_include_directories(cmaps_health_proto SYSTEM PUBLIC ${generated_dir})
 target_link_libraries(cmaps_health_proto PUBLIC protobuf::libprotobuf gRPC::grpc++)
+
+# cmaps::proto_convert: conversions between cmaps.v1 messages and core types that both
+# the server and the remote CLI need (one copy; core stays free of protobuf).
+cmaps_cc_library(
+  NAME proto_convert
+  INCLUDE_DIR ${CMAKE_CURRENT_SOURCE_DIR}
+  HDRS convert/attribute_kind.h
+  SRCS convert/attribute_kind.cc
+  DEPS cmaps::proto cmaps::transfer absl::status absl::statusor absl::strings)

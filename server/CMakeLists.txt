@@ -8,7 +8,7 @@ add_library(cmaps_server STATIC
 add_library(cmaps::server ALIAS cmaps_server)
 target_include_directories(cmaps_server PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(cmaps_server PUBLIC
-  cmaps::proto cmaps::pipeline cmaps::network cmaps::transfer
+  cmaps::proto cmaps::proto_convert cmaps::pipeline cmaps::network cmaps::transfer
   gRPC::grpc++ gRPC::grpc++_reflection absl::flat_hash_map absl::flat_hash_set
   absl::status absl::statusor absl::strings absl::str_format OpenMP::OpenMP_CXX)
 cmaps_target_defaults(cmaps_server)

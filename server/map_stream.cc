@@ -1,5 +1,6 @@
 #include "map_stream.h"
 
+#include "google/protobuf/io/coded_stream.h"
 #include "grpc_status.h"
 
 namespace cmaps::server {
@@ -33,6 +34,35 @@ absl::StatusOr<MapRows> ComputeMapRows(const LoadedVersion& version, int i, int 
   }
   rows.target_vertices = std::move(targets);
   return rows;
+}
+
+size_t FillMapChunk(const MapRows& rows, size_t first_row, size_t max_bytes,
+                    v1::MapChunk* out) {
+  using google::protobuf::io::CodedOutputStream;
+  const std::vector<int>& targets = *rows.target_vertices;
+  const bool with_sources = !rows.source_vertices.empty();
+  // Besides the rows' varints: each packed field's tag and length (at most 1 + 5
+  // bytes), and `last` (2 bytes), which may be set after this.
+  const size_t fixed = out->ByteSizeLong() + 2 * 6 + 2;
+  const size_t budget = max_bytes > fixed ? max_bytes - fixed : 0;
+  const size_t row_cap = std::min(targets.size(), first_row + kMapChunkRows);
+  size_t end = first_row;
+  size_t bytes = 0;
+  while (end < row_cap) {
+    size_t row_bytes = CodedOutputStream::VarintSize32SignExtended(targets[end]);
+    if (with_sources) {
+      row_bytes += CodedOutputStream::VarintSize32SignExtended(rows.source_vertices[end]);
+    }
+    if (bytes + row_bytes > budget && end > first_row) break;
+    bytes += row_bytes;
+    ++end;
+  }
+  if (with_sources) {
+    out->mutable_source_vertices()->Add(rows.source_vertices.begin() + first_row,
+                                        rows.source_vertices.begin() + end);
+  }
+  out->mutable_target_vertices()->Add(targets.begin() + first_row, targets.begin() + end);
+  return end;
 }
 
 MapStream::MapStream(grpc::CallbackServerContext* context, const ServiceContext& service,
@@ -69,7 +99,6 @@ Produced MapStream::Next(v1::MapChunk* out) {
     }
   }
   const std::vector<int>& targets = *rows_.target_vertices;
-  const size_t end = std::min(targets.size(), next_row_ + kMapChunkRows);
   out->Clear();
   out->set_version(version_->version());
   out->set_source(version_->shape(pairs_[pair_].first).name);
@@ -77,12 +106,7 @@ Produced MapStream::Next(v1::MapChunk* out) {
   out->set_level(level_);
   out->set_first_row(static_cast<uint32_t>(next_row_));
   out->set_total_rows(static_cast<uint32_t>(targets.size()));
-  if (!rows_.source_vertices.empty()) {
-    out->mutable_source_vertices()->Add(rows_.source_vertices.begin() + next_row_,
-                                        rows_.source_vertices.begin() + end);
-  }
-  out->mutable_target_vertices()->Add(targets.begin() + next_row_, targets.begin() + end);
-  next_row_ = end;
+  next_row_ = FillMapChunk(rows_, next_row_, service_.limits().max_map_chunk_bytes, out);
   if (next_row_ == targets.size()) {
     out->set_last(true);
     ++pair_;

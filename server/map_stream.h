@@ -1,6 +1,7 @@
-// GetMap and GetMaps: the rows of phi_ij for one or many pairs of one version, in
-// chunks of at most kMapChunkRows rows (under 1 MiB as packed varints: at most 10
-// bytes per row), one pair after the other.
+// GetMap and GetMaps: the rows of phi_ij for one or many pairs of one version, one
+// pair after the other, in chunks of at most kMapChunkRows rows and at most
+// ServerLimits::max_map_chunk_bytes (1 MiB) serialized: the bytes are counted, since a
+// row costs 1 to 15 bytes as packed varints (a negative int32 takes 10).
 #ifndef CMAPS_SERVER_MAP_STREAM_H_
 #define CMAPS_SERVER_MAP_STREAM_H_
 
@@ -16,6 +17,7 @@
 namespace cmaps::server {
 
 inline constexpr int kMapChunkRows = 65536;
+inline constexpr size_t kMaxMapChunkBytes = size_t{1} << 20;
 
 // The rows of one map: source_vertices empty at the vertex level (row r is vertex r).
 struct MapRows {
@@ -27,6 +29,12 @@ struct MapRows {
 // vertex level the first time: call from the pool.
 absl::StatusOr<MapRows> ComputeMapRows(const LoadedVersion& version, int i, int j,
                                        v1::MapLevel level, DenseMapCache& cache);
+
+// Appends rows [first_row, end) of `rows` to *out, whose other fields are already set,
+// and returns end: at most kMapChunkRows rows, and no more than keep
+// out->ByteSizeLong() <= max_bytes (but always at least one row).
+size_t FillMapChunk(const MapRows& rows, size_t first_row, size_t max_bytes,
+                    v1::MapChunk* out);
 
 class MapStream final : public StreamWriter<v1::MapChunk> {
  public:

@@ -26,6 +26,10 @@ absl::Status ServerLimits::Validate() const {
        }) {
     if (absl::Status status = Positive(value, name); !status.ok()) return status;
   }
+  if (max_map_chunk_bytes < 256 || max_map_chunk_bytes > (int64_t{1} << 20)) {
+    return absl::InvalidArgumentError(absl::StrCat(
+        "max_map_chunk_bytes must be in [256, 1048576], got ", max_map_chunk_bytes));
+  }
   if (max_queued_builds < max_concurrent_builds) {
     return absl::InvalidArgumentError(
         "max_queued_builds must be >= max_concurrent_builds");

@@ -21,6 +21,9 @@ struct ServerLimits {
   int max_message_bytes = 4 << 20;                 // largest request message
   int max_lookup_points = 1'000'000;               // points in one lookup request
   int64_t dense_cache_bytes = int64_t{256} << 20;  // dense maps kept for reuse
+  // Largest streamed MapChunk, in [256, 1 MiB] (the contract's bound; tests lower it
+  // to see maps span many chunks).
+  int64_t max_map_chunk_bytes = int64_t{1} << 20;
   absl::Status Validate() const;
 };
 

@@ -4,6 +4,7 @@
 
 #include "absl/strings/str_cat.h"
 #include "cmaps/transfer/attributes.h"
+#include "convert/attribute_kind.h"
 #include "grpc_status.h"
 #include "map_stream.h"
 #include "refused.h"
@@ -13,24 +14,6 @@ namespace {
 
 grpc::Status Invalid(std::string message) {
   return grpc::Status(grpc::StatusCode::INVALID_ARGUMENT, std::move(message));
-}
-
-absl::StatusOr<AttributeKind> ToKind(v1::AttributeKind kind) {
-  switch (kind) {
-    case v1::ATTRIBUTE_KIND_SCALAR:
-      return AttributeKind::kScalar;
-    case v1::ATTRIBUTE_KIND_VECTOR:
-      return AttributeKind::kVector;
-    case v1::ATTRIBUTE_KIND_COLOR:
-      return AttributeKind::kColor;
-    case v1::ATTRIBUTE_KIND_UV:
-      return AttributeKind::kUv;
-    case v1::ATTRIBUTE_KIND_LABEL:
-      return AttributeKind::kLabel;
-    default:
-      return absl::InvalidArgumentError(
-          "kind: must be SCALAR, VECTOR, COLOR, UV or LABEL");
-  }
 }
 
 // Reads the source's attributes, computes phi_ji on the pool, then streams the
@@ -87,7 +70,7 @@ class TransferStream final
     int64_t components = 0;
     for (int k = 0; k < header.channels_size(); ++k) {
       const v1::AttributeChannel& in = header.channels(k);
-      absl::StatusOr<AttributeKind> kind = ToKind(in.kind());
+      absl::StatusOr<AttributeKind> kind = convert::FromProtoKind(in.kind());
       if (!kind.ok()) {
         return Invalid(
             absl::StrCat("header.channels[", k, "].", kind.status().message()));

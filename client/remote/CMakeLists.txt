@@ -3,10 +3,10 @@
 cmaps_cc_library(
   NAME cli_remote
   INCLUDE_DIR ${CMAKE_CURRENT_SOURCE_DIR}/..
-  HDRS remote/attribute_proto.h remote/grpc_errors.h remote/remote_client.h
+  HDRS remote/grpc_errors.h remote/remote_client.h
        remote/remote_command.h remote/remote_main.h
-  SRCS attribute_proto.cc grpc_errors.cc remote_build.cc remote_client.cc
+  SRCS grpc_errors.cc remote_build.cc remote_client.cc
        remote_command.cc remote_export.cc remote_lookup.cc remote_main.cc
        remote_stats.cc remote_transfer.cc
-  DEPS cmaps::cli cmaps::cli_transfer cmaps::proto cmaps::pipeline gRPC::grpc++
+  DEPS cmaps::cli cmaps::cli_transfer cmaps::proto cmaps::proto_convert cmaps::pipeline gRPC::grpc++
        absl::status absl::statusor absl::strings absl::str_format)

@@ -4,7 +4,7 @@
 #include <fstream>
 
 #include "absl/strings/str_cat.h"
-#include "remote/attribute_proto.h"
+#include "convert/attribute_kind.h"
 #include "remote/grpc_errors.h"
 
 namespace cmaps::cli::remote {
@@ -220,7 +220,7 @@ absl::StatusOr<TransferredAttributes> RemoteClient::TransferAttributes(
   for (const AttributeChannel& channel : channels) {
     v1::AttributeChannel* declared = header->add_channels();
     declared->set_name(channel.name);
-    declared->set_kind(ToProtoKind(channel.kind));
+    declared->set_kind(convert::ToProtoKind(channel.kind));
     declared->set_components(channel.components);
     result.channels.push_back(
         {channel.name, channel.kind, channel.components, /*values=*/{}, /*labels=*/{}});

@@ -21,3 +21,7 @@ add_dependencies(server_process_test cmaps-server)
 cmaps_target_defaults(server_process_test)
 add_test(NAME server_process_test COMMAND server_process_test)
 set_tests_properties(server_process_test PROPERTIES TIMEOUT 600)
+
+cmaps_cc_test(NAME attribute_kind_test SRCS attribute_kind_test.cc
+  DEPS cmaps::proto_convert)
+cmaps_cc_test(NAME map_chunk_test SRCS map_chunk_test.cc DEPS cmaps::server)

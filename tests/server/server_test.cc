@@ -150,6 +150,30 @@ TEST_F(ServerTest, VertexMapEqualsTheLibrarysDenseMap) {
   EXPECT_EQ(second.target_vertices, first.target_vertices);
 }
 
+// A server whose chunk limit is lowered to 512 bytes serves the same collection: a dense
+// map spans many chunks, each within the limit (counted in bytes), and reassembles.
+TEST_F(ServerTest, MapsLargerThanOneChunkComeInChunksWithinTheByteLimit) {
+  const fs::path data = *root_ / "small_chunks";
+  fs::create_directories(data / "collections");
+  fs::copy(*root_ / "data/collections/demo", data / "collections/demo",
+           fs::copy_options::recursive);
+  server::ServerOptions options;
+  options.limits.max_map_chunk_bytes = 512;
+  auto server = StartServer(data, options);
+  ASSERT_NE(server, nullptr);
+  Stubs stubs("127.0.0.1:" + std::to_string(server->port()));
+  const MapResult dense = ReadMap(stubs, MapRequest(1, 2, v1::MAP_LEVEL_VERTICES));
+  ASSERT_TRUE(dense.status.ok()) << dense.status.error_message();
+  EXPECT_EQ(dense.target_vertices, DenseMap(1, 2));
+  EXPECT_GE(dense.chunks, static_cast<int>(shape(1).mesh.num_vertices() * 2 / 512));
+  EXPECT_LE(dense.largest_chunk_bytes, 512u);
+  const MapResult samples = ReadMap(stubs, MapRequest(0, 3, v1::MAP_LEVEL_SAMPLES));
+  ASSERT_TRUE(samples.status.ok()) << samples.status.error_message();
+  EXPECT_LE(samples.largest_chunk_bytes, 512u);
+  EXPECT_EQ(samples.target_vertices,
+            ReadMap(*stubs_, MapRequest(0, 3, v1::MAP_LEVEL_SAMPLES)).target_vertices);
+}
+
 TEST_F(ServerTest, DeadlinesAndCancellationEndTheCallNotTheServer) {
   // An uncached dense map takes far longer than 1 ms to compute.
   {

@@ -1,8 +1,8 @@
-#include "remote/attribute_proto.h"
+#include "convert/attribute_kind.h"
 
 #include "absl/strings/str_cat.h"
 
-namespace cmaps::cli::remote {
+namespace cmaps::convert {
 
 v1::AttributeKind ToProtoKind(AttributeKind kind) {
   switch (kind) {
@@ -34,8 +34,9 @@ absl::StatusOr<AttributeKind> FromProtoKind(v1::AttributeKind kind) {
       return AttributeKind::kLabel;
     default:
       return absl::InvalidArgumentError(
-          absl::StrCat("attribute kind ", static_cast<int>(kind), " is not known"));
+          absl::StrCat("kind: must be SCALAR, VECTOR, COLOR, UV or LABEL, got ",
+                       static_cast<int>(kind)));
   }
 }
 
-}  // namespace cmaps::cli::remote
+}  // namespace cmaps::convert
