@@ -9,6 +9,7 @@
 #include "absl/strings/str_join.h"
 #include "cmaps/base/atomic_file.h"
 #include "cmaps/pipeline/shape_files.h"
+#include "remote/cancel_on_interrupt.h"
 #include "remote/remote_command.h"
 #include "stderr_progress.h"
 
@@ -34,8 +35,16 @@ is complete. Progress on stderr, as `cmaps build` shows it.
                          --summary` writes)
   --quiet                no progress display on stderr
 
-Exit status: 0 success, 1 bad input or failed job, 2 usage error.
+Ctrl-C while the job runs cancels it on the server (Collections.CancelBuild) before
+the command exits with 130; the current version keeps serving.
+
+Exit status: 0 success, 1 bad input or failed job, 2 usage error, 130 interrupted.
 )";
+
+constexpr int kInterruptedExit = 130;  // 128 + SIGINT, what a shell reports for Ctrl-C
+// After CancelBuild, the job's last event normally comes within seconds; past this,
+// the command stops waiting for it.
+constexpr int kCancelWaitSeconds = 15;
 
 // The BuildOptions of the flags; an error is a usage error.
 absl::StatusOr<v1::BuildOptions> ReadOptions(const ParsedFlags& flags) {
@@ -98,8 +107,45 @@ class EventDisplay {
   std::vector<std::string> skipped_;
 };
 
+// Follows the job to its final event; Ctrl-C meanwhile cancels it on the server.
+absl::StatusOr<v1::BuildEvent> WatchCancellingOnInterrupt(
+    RemoteClient& client, const std::string& job_id, bool quiet,
+    std::vector<std::string>* skipped, bool* interrupted) {
+  absl::Status cancel_status;
+  absl::StatusOr<v1::BuildEvent> final_event;
+  {
+    CancelOnInterrupt cancel(
+        [&] {
+          std::fprintf(stderr, "\ncmaps build: interrupted: cancelling job %s\n",
+                       job_id.c_str());
+          cancel_status = client.CancelBuild(job_id).status();
+          if (!cancel_status.ok()) client.StopWatching();
+        },
+        [&] { client.StopWatching(); }, kCancelWaitSeconds);
+    EventDisplay display(quiet);
+    final_event = client.WatchBuild(
+        job_id, [&](const v1::BuildEvent& event) { display.Show(event); });
+    *skipped = display.skipped();
+    *interrupted = cancel.interrupted();
+  }  // the display's last line is finished before the results are printed
+  if (!*interrupted) return final_event;
+  if (!cancel_status.ok()) {
+    return absl::Status(cancel_status.code(),
+                        absl::StrCat("interrupted; cancelling job ", job_id,
+                                     " failed: ", cancel_status.message()));
+  }
+  const bool stopped = final_event.ok() &&
+                       final_event->state() != v1::JOB_STATE_RUNNING &&
+                       final_event->state() != v1::JOB_STATE_QUEUED;
+  return absl::CancelledError(absl::StrCat(
+      "interrupted; cancelled job ", job_id, " on the server",
+      stopped ? absl::StrCat(" (", v1::JobState_Name(final_event->state()), ")")
+              : " (it had not stopped yet when the command stopped waiting)"));
+}
+
+// *interrupted: whether Ctrl-C cancelled the job.
 absl::Status Build(RemoteClient& client, const ParsedFlags& flags,
-                   const v1::BuildOptions& options) {
+                   const v1::BuildOptions& options, bool* interrupted) {
   absl::StatusOr<std::vector<std::filesystem::path>> files =
       ExpandShapePaths(flags.GetAll("shapes"));
   if (!files.ok()) return files.status();
@@ -117,14 +163,9 @@ absl::Status Build(RemoteClient& client, const ParsedFlags& flags,
   absl::StatusOr<v1::BuildJob> job = client.UploadBuild(header, *files);
   if (!job.ok()) return job.status();
 
-  absl::StatusOr<v1::BuildEvent> final_event;
   std::vector<std::string> skipped;
-  {
-    EventDisplay display(flags.Has("quiet"));
-    final_event = client.WatchBuild(
-        job->job_id(), [&](const v1::BuildEvent& event) { display.Show(event); });
-    skipped = display.skipped();
-  }  // the display's last line is finished before the results are printed
+  const absl::StatusOr<v1::BuildEvent> final_event = WatchCancellingOnInterrupt(
+      client, job->job_id(), flags.Has("quiet"), &skipped, interrupted);
   if (!final_event.ok()) return final_event.status();
   if (final_event->state() != v1::JOB_STATE_SUCCEEDED) {
     const auto code = static_cast<absl::StatusCode>(final_event->error().code());
@@ -161,8 +202,11 @@ absl::Status Build(RemoteClient& client, const ParsedFlags& flags,
 int Run(const RemoteCommand& command, RemoteClient& client, const ParsedFlags& flags) {
   const absl::StatusOr<v1::BuildOptions> options = ReadOptions(flags);
   if (!options.ok()) return RemoteUsageError(command, options.status().message());
-  const absl::Status status = Build(client, flags, *options);
-  return status.ok() ? 0 : RemoteFailure(command, status);
+  bool interrupted = false;
+  const absl::Status status = Build(client, flags, *options, &interrupted);
+  if (status.ok()) return 0;
+  const int failed = RemoteFailure(command, status);
+  return interrupted ? kInterruptedExit : failed;
 }
 
 }  // namespace

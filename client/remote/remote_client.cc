@@ -83,6 +83,10 @@ absl::StatusOr<v1::BuildEvent> RemoteClient::WatchBuild(
   const auto context = NewContext(/*with_deadline=*/false);
   v1::WatchBuildRequest request;
   request.set_job_id(job_id);
+  {
+    const std::lock_guard<std::mutex> lock(watch_mutex_);
+    watch_context_ = context.get();
+  }
   auto reader = collections_->WatchBuild(context.get(), request);
   v1::BuildEvent event, last;
   bool any = false;
@@ -92,13 +96,24 @@ absl::StatusOr<v1::BuildEvent> RemoteClient::WatchBuild(
     any = true;
   }
   const grpc::Status status = reader->Finish();
+  {
+    const std::lock_guard<std::mutex> lock(watch_mutex_);
+    watch_context_ = nullptr;
+  }
   if (!status.ok()) return Error(status, "Collections.WatchBuild");
   if (!any) return absl::UnavailableError("WatchBuild ended without any event");
   return last;
 }
 
+void RemoteClient::StopWatching() {
+  const std::lock_guard<std::mutex> lock(watch_mutex_);
+  if (watch_context_ != nullptr) watch_context_->TryCancel();
+}
+
 absl::StatusOr<v1::BuildJob> RemoteClient::CancelBuild(const std::string& job_id) {
   const auto context = NewContext();
+  // Called on Ctrl-C: the user is waiting, and the server answers at once.
+  context->set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(10));
   v1::CancelBuildRequest request;
   request.set_job_id(job_id);
   v1::BuildJob job;

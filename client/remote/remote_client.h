@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <functional>
 #include <memory>
+#include <mutex>
 #include <span>
 #include <string>
 #include <vector>
@@ -52,6 +53,9 @@ class RemoteClient {
   absl::StatusOr<v1::BuildEvent> WatchBuild(
       const std::string& job_id,
       const std::function<void(const v1::BuildEvent&)>& on_event);
+  // Ends a WatchBuild running on another thread (it returns CANCELLED); a no-op
+  // when none runs.
+  void StopWatching();
   absl::StatusOr<v1::BuildJob> CancelBuild(const std::string& job_id);
 
   absl::StatusOr<v1::CollectionInfo> GetCollection(const v1::CollectionRef& ref);
@@ -82,6 +86,8 @@ class RemoteClient {
   std::unique_ptr<v1::Collections::Stub> collections_;
   std::unique_ptr<v1::Maps::Stub> maps_;
   std::unique_ptr<v1::Transfer::Stub> transfer_;
+  std::mutex watch_mutex_;
+  grpc::ClientContext* watch_context_ = nullptr;  // of the running WatchBuild
 };
 
 }  // namespace cmaps::cli::remote

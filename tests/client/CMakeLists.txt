@@ -7,7 +7,7 @@ add_dependencies(client_cli_test cmaps)
 # The remote CLI against a real cmaps-server started by the test (loopback only).
 cmaps_cc_test(NAME client_remote_cli_test
   SRCS remote_cli_test.cc server_process.cc tiny_collection.cc
-  DEPS cmaps::mesh cmaps::collection cmaps::maps)
+  DEPS cmaps::mesh cmaps::collection cmaps::maps cmaps::proto gRPC::grpc++)
 target_compile_definitions(client_remote_cli_test PRIVATE
   CMAPS_BINARY="$<TARGET_FILE:cmaps>" CMAPS_SERVER_BINARY="$<TARGET_FILE:cmaps-server>")
 add_dependencies(client_remote_cli_test cmaps cmaps-server)

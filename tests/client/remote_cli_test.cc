@@ -2,19 +2,29 @@
 // by the test on loopback: the remote commands give the files and output of the
 // in-process commands run on the snapshot the server wrote (byte for byte), and the
 // exit status and messages of failures and usage errors.
+#include <fcntl.h>
 #include <gmock/gmock.h>
+#include <grpcpp/grpcpp.h>
 #include <gtest/gtest.h>
+#include <poll.h>
+#include <signal.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
+#include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <memory>
+#include <regex>
 #include <sstream>
 #include <string>
+#include <thread>
+#include <vector>
 
 #include "client/server_process.h"
 #include "client/tiny_collection.h"
+#include "cmaps/v1/collections.grpc.pb.h"
 
 namespace cmaps {
 namespace {
@@ -40,6 +50,72 @@ CommandResult RunCmaps(const std::string& args) {
   const int status = pipe == nullptr ? -1 : pclose(pipe);
   return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, output};
 }
+
+// The cmaps binary as a child process (stdout and stderr into one pipe), for tests
+// that signal it; bounded waits only.
+class CmapsProcess {
+ public:
+  explicit CmapsProcess(const std::vector<std::string>& args) {
+    int out[2];
+    if (pipe(out) != 0) return;
+    pid_ = fork();
+    if (pid_ == 0) {
+      dup2(out[1], STDOUT_FILENO);
+      dup2(out[1], STDERR_FILENO);
+      close(out[0]);
+      close(out[1]);
+      std::vector<char*> argv = {const_cast<char*>(CMAPS_BINARY)};
+      for (const std::string& arg : args) argv.push_back(const_cast<char*>(arg.c_str()));
+      argv.push_back(nullptr);
+      execv(CMAPS_BINARY, argv.data());
+      _exit(127);
+    }
+    close(out[1]);
+    fd_ = out[0];
+  }
+  ~CmapsProcess() {
+    if (pid_ > 0) {
+      kill(pid_, SIGKILL);
+      waitpid(pid_, nullptr, 0);
+    }
+    if (fd_ >= 0) close(fd_);
+  }
+  // Reads output until it contains `text` or the stream ends or `seconds` pass.
+  bool ReadUntil(const std::string& text, double seconds) {
+    const auto end = std::chrono::steady_clock::now() +
+                     std::chrono::milliseconds(static_cast<int>(seconds * 1000));
+    while (output_.find(text) == std::string::npos) {
+      const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(
+          end - std::chrono::steady_clock::now());
+      if (left.count() <= 0) return false;
+      pollfd wait = {fd_, POLLIN, 0};
+      if (poll(&wait, 1, static_cast<int>(left.count())) <= 0) continue;
+      char buffer[4096];
+      const ssize_t got = read(fd_, buffer, sizeof buffer);
+      if (got <= 0) return false;
+      output_.append(buffer, static_cast<size_t>(got));
+    }
+    return true;
+  }
+  void Signal(int number) const { kill(pid_, number); }
+  // The exit status once the output has ended (at most `seconds`): -1 when killed by
+  // a signal or still running.
+  int Wait(double seconds) {
+    ReadUntil(std::string(1, '\0'), seconds);  // to the end of the output
+    int status = 0;
+    for (int k = 0; k < 100 && waitpid(pid_, &status, WNOHANG) == 0; ++k)
+      std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    if (!WIFEXITED(status)) return -1;
+    pid_ = -1;
+    return WEXITSTATUS(status);
+  }
+  const std::string& output() const { return output_; }
+
+ private:
+  pid_t pid_ = -1;
+  int fd_ = -1;
+  std::string output_;
+};
 
 std::string ReadFile(const fs::path& path) {
   std::ifstream in(path, std::ios::binary);
@@ -292,6 +368,40 @@ TEST_F(RemoteCliTest, UsageErrorsExitWithTwo) {
             2);  // a mesh output needs --target-mesh
   EXPECT_EQ(RunCmaps(s + "help").exit_status, 0);
   EXPECT_EQ(RunCmaps(s + "export --help").exit_status, 0);
+}
+
+// Ctrl-C during a remote build cancels the job on the server before the command exits.
+// The build is from the meshes alone (the built-in matcher), so it runs for a while.
+TEST_F(RemoteCliTest, CtrlCDuringABuildCancelsTheJobOnTheServer) {
+  CmapsProcess build({"--server", server_->address(), "build", "--samples", "48",
+                      "--collection", "interrupted", "--shapes", shapes().string()});
+  ASSERT_TRUE(build.ReadUntil("[initial maps] started", 120)) << build.output();
+  build.Signal(SIGINT);
+  EXPECT_EQ(build.Wait(60), 130) << build.output();
+  std::smatch job;
+  const std::string output = build.output();
+  ASSERT_TRUE(std::regex_search(output, job,
+                                std::regex("cancelled job ([0-9a-f]{16}) on the server")))
+      << output;
+  EXPECT_THAT(output, HasSubstr("(JOB_STATE_CANCELLED)"));
+  // The server says so too, and no version of the collection was made.
+  auto channel =
+      grpc::CreateChannel(server_->address(), grpc::InsecureChannelCredentials());
+  auto collections = v1::Collections::NewStub(channel);
+  grpc::ClientContext watch_context;
+  watch_context.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(30));
+  v1::WatchBuildRequest watch;
+  watch.set_job_id(job[1]);
+  auto reader = collections->WatchBuild(&watch_context, watch);
+  v1::BuildEvent event;
+  ASSERT_TRUE(reader->Read(&event));
+  EXPECT_EQ(event.state(), v1::JOB_STATE_CANCELLED);
+  grpc::ClientContext get_context;
+  v1::GetCollectionRequest get;
+  get.mutable_ref()->set_collection("interrupted");
+  v1::CollectionInfo info;
+  EXPECT_EQ(collections->GetCollection(&get_context, get, &info).error_code(),
+            grpc::StatusCode::NOT_FOUND);
 }
 
 TEST(RemoteCliTokenTest, ATokenIsSentFromTheTokenFile) {
