@@ -37,7 +37,7 @@ ABSL_FLAG(int, max_concurrent_builds, 1, "builds running at once");
 ABSL_FLAG(int, max_queued_builds, 8, "builds queued or running");
 ABSL_FLAG(int, max_concurrent_streams, 256, "concurrent RPCs per connection");
 ABSL_FLAG(int, max_message_bytes, 4 << 20, "largest request message");
-ABSL_FLAG(int, max_lookup_points, 1'000'000, "points in one lookup request");
+ABSL_FLAG(int, max_lookup_points, 100'000, "points in one lookup request");
 ABSL_FLAG(int64_t, dense_cache_mb, 256, "megabytes of dense maps kept for reuse");
 
 namespace {

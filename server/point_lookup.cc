@@ -90,6 +90,8 @@ void LookupStream::OnReadDone(bool ok) {
   if (!ok) {
     reads_done_ = true;
   } else {
+    pending_sizes_.push_back(answer->ByteSizeLong());
+    pending_bytes_ += pending_sizes_.back();
     pending_.push_back(*std::move(answer));
   }
   Continue(lock);
@@ -98,6 +100,8 @@ void LookupStream::OnReadDone(bool ok) {
 void LookupStream::OnWriteDone(bool ok) {
   std::unique_lock lock(mutex_);
   writing_ = false;
+  pending_bytes_ -= pending_sizes_.front();
+  pending_sizes_.pop_front();
   pending_.pop_front();
   if (!ok) failed_ = true;
   Continue(lock);
@@ -116,7 +120,8 @@ void LookupStream::Continue(std::unique_lock<std::mutex>& lock) {
     writing_ = true;
     StartWrite(&pending_.front());
   }
-  if (!reading_ && !reads_done_ && pending_.size() < kMaxPending) {
+  if (!reading_ && !reads_done_ && pending_.size() < kMaxPending &&
+      pending_bytes_ < kMaxPendingBytes) {
     reading_ = true;
     StartRead(&request_);
   }

@@ -19,8 +19,10 @@ grpc::Status LookupPoints(const LoadedVersion& version,
                           v1::LookupPointsResponse* response);
 
 // StreamLookup: reads a request, answers it, reads the next. Up to kMaxPending answers
-// wait for their write while the next requests are read, so a client that pipelines
-// its requests is not held to one round trip each, and memory stays bounded.
+// wait for their write while the next requests are read (while they are under
+// kMaxPendingBytes serialized), so a client that pipelines small requests is not held
+// to one round trip each, and a slow reader holds the server to one big answer at a
+// time: 100k points are 2.2 MB on the wire and about 7 MB in memory.
 class LookupStream final
     : public grpc::ServerBidiReactor<v1::LookupPointsRequest, v1::StreamLookupResponse> {
  public:
@@ -28,6 +30,7 @@ class LookupStream final
 
  private:
   static constexpr size_t kMaxPending = 8;
+  static constexpr size_t kMaxPendingBytes = size_t{1} << 20;
 
   void OnReadDone(bool ok) override;
   void OnWriteDone(bool ok) override;
@@ -45,6 +48,8 @@ class LookupStream final
   std::mutex mutex_;
   v1::LookupPointsRequest request_;
   std::deque<v1::StreamLookupResponse> pending_;  // front: being written when writing_
+  std::deque<size_t> pending_sizes_;              // their serialized sizes
+  size_t pending_bytes_ = 0;                      // and their sum
   bool reading_ = false;
   bool writing_ = false;
   bool reads_done_ = false;

@@ -19,7 +19,9 @@ struct ServerLimits {
   int max_queued_builds = 8;                       // builds waiting (and running)
   int max_concurrent_streams = 256;                // per connection (HTTP/2 streams)
   int max_message_bytes = 4 << 20;                 // largest request message
-  int max_lookup_points = 1'000'000;               // points in one lookup request
+  // Points in one lookup request: 100k images are 2.2 MB, under a stock client's
+  // 4 MiB receive limit (and about 7 MB in the server's memory).
+  int max_lookup_points = 100'000;
   int64_t dense_cache_bytes = int64_t{256} << 20;  // dense maps kept for reuse
   // Largest streamed MapChunk, in [256, 1 MiB] (the contract's bound; tests lower it
   // to see maps span many chunks).

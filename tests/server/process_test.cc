@@ -6,7 +6,10 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <atomic>
 #include <cstdio>
+#include <fstream>
+#include <random>
 #include <thread>
 
 #include "grpc/health/v1/health.grpc.pb.h"
@@ -50,6 +53,7 @@ class ServerProcess {
     }
   }
   int port() const { return port_; }
+  pid_t pid() const { return pid_; }
   std::string address() const { return "127.0.0.1:" + std::to_string(port_); }
   void Signal(int number) const {
     if (pid_ > 0) kill(pid_, number);
@@ -80,6 +84,16 @@ bool WaitServing(Stubs& stubs) {
     std::this_thread::sleep_for(std::chrono::milliseconds(50));
   }
   return false;
+}
+
+// The resident set of process `pid` in bytes (VmRSS of /proc/PID/status), 0 if unknown.
+int64_t ResidentBytes(pid_t pid) {
+  std::ifstream status("/proc/" + std::to_string(pid) + "/status");
+  std::string line;
+  while (std::getline(status, line)) {
+    if (line.rfind("VmRSS:", 0) == 0) return std::stoll(line.substr(6)) * 1024;
+  }
+  return 0;
 }
 
 std::vector<std::string> FilesUnder(const fs::path& dir) {
@@ -122,6 +136,92 @@ TEST_F(ServerProcessTest, SigtermLetsARunningStreamFinishThenExitsZero) {
   while (reader->Read(&chunk)) ++chunks;
   EXPECT_TRUE(reader->Finish().ok());
   EXPECT_EQ(chunks, 12);  // 4 x 3 pairs
+  EXPECT_EQ(server.Wait(), 0);
+}
+
+// Slow readers (one message a second) of every streaming kind the server writes big
+// answers on: whole-map streams of dense maps, and StreamLookup fed requests of 100k
+// points as fast as the transport takes them. One write in flight per stream, a
+// bounded answer queue and HTTP/2 flow control keep the server's resident set within
+// 64 MiB of where it started, whatever the client has not read yet.
+TEST_F(ServerProcessTest, SlowReadersDoNotGrowTheServersMemory) {
+  ServerProcess server(root_ / "data", 1.0);
+  Stubs stubs(server.address());
+  ASSERT_TRUE(WaitServing(stubs));
+  ASSERT_EQ(BuildOverRpc(stubs, "c", collection_.files).final.state(),
+            v1::JOB_STATE_SUCCEEDED);
+  grpc::ChannelArguments arguments;
+  arguments.SetMaxReceiveMessageSize(-1);  // the lookup answers are over 4 MiB
+  auto channel = grpc::CreateCustomChannel(server.address(),
+                                           grpc::InsecureChannelCredentials(), arguments);
+  auto maps = v1::Maps::NewStub(channel);
+  v1::GetMapsRequest all_dense;
+  *all_dense.mutable_ref() = Ref("c");
+  all_dense.set_level(v1::MAP_LEVEL_VERTICES);
+  v1::LookupPointsRequest lookup;
+  *lookup.mutable_ref() = Ref("c");
+  lookup.set_source("figure_00");
+  lookup.set_target("figure_01");
+  std::mt19937 random(3);
+  for (int k = 0; k < 100'000; ++k) lookup.add_vertices(static_cast<int>(random() % 400));
+  {  // warm up: the dense maps cached, one lookup answered, then the baseline
+    auto context = Context();
+    auto reader = maps->GetMaps(context.get(), all_dense);
+    v1::MapChunk chunk;
+    while (reader->Read(&chunk)) {
+    }
+    ASSERT_TRUE(reader->Finish().ok());
+    v1::LookupPointsResponse response;
+    ASSERT_TRUE(maps->LookupPoints(Context().get(), lookup, &response).ok());
+  }
+  const int64_t baseline = ResidentBytes(server.pid());
+  ASSERT_GT(baseline, 0);
+
+  constexpr int kMapStreams = 8;
+  std::vector<std::unique_ptr<grpc::ClientContext>> map_contexts;
+  std::vector<std::unique_ptr<grpc::ClientReader<v1::MapChunk>>> map_readers;
+  for (int k = 0; k < kMapStreams; ++k) {
+    map_contexts.push_back(Context());
+    map_readers.push_back(maps->GetMaps(map_contexts.back().get(), all_dense));
+  }
+  auto lookup_context = Context();
+  auto lookups = maps->StreamLookup(lookup_context.get());
+  std::atomic<int> written{0};
+  std::thread writer([&] {  // as fast as flow control lets it; bounded in count
+    v1::LookupPointsRequest request = lookup;
+    for (int k = 0; k < 400; ++k) {
+      request.set_request_id(k);
+      if (!lookups->Write(request)) return;
+      ++written;
+    }
+  });
+  int64_t largest = baseline;
+  int read = 0;
+  for (int second = 0; second < 12; ++second) {
+    std::this_thread::sleep_for(std::chrono::seconds(1));
+    largest = std::max(largest, ResidentBytes(server.pid()));
+    v1::StreamLookupResponse answer;
+    if (lookups->Read(&answer)) {
+      EXPECT_EQ(answer.request_id(), static_cast<uint64_t>(read));
+      EXPECT_EQ(answer.response().images_size(), 100'000);
+      ++read;
+    }
+    v1::MapChunk chunk;
+    for (auto& reader : map_readers) reader->Read(&chunk);
+  }
+  largest = std::max(largest, ResidentBytes(server.pid()));
+  lookup_context->TryCancel();
+  for (auto& context : map_contexts) context->TryCancel();
+  writer.join();
+  EXPECT_EQ(read, 12);
+  // The client got many more requests in than it read answers: the server held them
+  // back, it did not queue their answers.
+  std::fprintf(stderr,
+               "slow readers: %d lookup requests written, %d answers read; "
+               "server RSS %.1f MiB at the start, at most %.1f MiB\n",
+               written.load(), read, baseline / 1048576.0, largest / 1048576.0);
+  EXPECT_LT(largest - baseline, int64_t{64} << 20);
+  server.Signal(SIGTERM);
   EXPECT_EQ(server.Wait(), 0);
 }
 
