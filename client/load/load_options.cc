@@ -25,6 +25,7 @@ const std::vector<FlagSpec>& Specs() {
                                               {"server-cpus", true},
                                               {"client-cpus", true},
                                               {"server-pid", true},
+                                              {"tls-ca", true},
                                               {"server-worker-threads", true},
                                               {"collection", true},
                                               {"build", false},
@@ -95,6 +96,10 @@ absl::Status ParseServer(const ParsedFlags& flags, LoadOptions& o) {
   CMAPS_ASSIGN_OR_RETURN(o.server_worker_threads,
                          flags.GetInt("server-worker-threads", 0, 0, 64));
   CMAPS_ASSIGN_OR_RETURN(o.server_pid, flags.GetInt("server-pid", 0, 0, 1 << 30));
+  o.tls_ca = flags.Get("tls-ca").value_or("");
+  if (!o.tls_ca.empty() && o.spawn_server) {
+    return absl::InvalidArgumentError("--tls-ca goes with --server (a TLS server)");
+  }
   o.build = o.spawn_server || flags.Has("build");
   if (flags.Has("verify") && !o.spawn_server && o.data_dir.empty()) {
     return absl::InvalidArgumentError(
@@ -207,6 +212,7 @@ Server
   --client-cpus LIST       pin this process
   --server-worker-threads N  the spawned server's --worker-threads
   --server-pid PID         with --server: the local server's pid, for its CPU and RSS
+  --tls-ca FILE            with --server: TLS, trusting the PEM certificate(s) in FILE
 Collection (generated figures, initial maps from ground truth)
   --collection NAME (load)  --build (implied by --spawn-server)  --shapes N (4)
   --min-vertices N (1500)  --max-vertices N (2500)  --samples M (128)

@@ -25,6 +25,7 @@ struct LoadOptions {
   std::vector<int> server_cpus, client_cpus;
   int server_worker_threads = 0;  // 0: the server's default
   int server_pid = 0;  // --server of a local process: its pid, for CPU and RSS figures
+  std::filesystem::path tls_ca;  // --tls-ca FILE: TLS to --server, trusting FILE (PEM)
 
   // The collection: built over RPC (always with --spawn-server; with --build otherwise).
   std::string collection = "load";

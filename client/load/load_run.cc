@@ -5,6 +5,8 @@
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
+#include <sstream>
 #include <thread>
 
 #include "absl/strings/str_cat.h"
@@ -182,6 +184,19 @@ int Measure(const LoadOptions& options, LoadContext& context, Server& server,
   return code;
 }
 
+// Plaintext, or TLS trusting --tls-ca.
+absl::StatusOr<std::shared_ptr<grpc::ChannelCredentials>> ChannelCredentials(
+    const LoadOptions& options) {
+  if (options.tls_ca.empty()) return grpc::InsecureChannelCredentials();
+  std::ifstream in(options.tls_ca);
+  if (!in) return absl::NotFoundError("cannot open --tls-ca " + options.tls_ca.string());
+  std::stringstream pem;
+  pem << in.rdbuf();
+  grpc::SslCredentialsOptions ssl;
+  ssl.pem_root_certs = pem.str();
+  return grpc::SslCredentials(ssl);
+}
+
 }  // namespace
 
 int RunLoad(const LoadOptions& options) {
@@ -201,7 +216,10 @@ int RunLoad(const LoadOptions& options) {
     return 1;
   };
   if (!server.ok()) return fail(server.status());
-  auto channel = grpc::CreateChannel(server->address, grpc::InsecureChannelCredentials());
+  const absl::StatusOr<std::shared_ptr<grpc::ChannelCredentials>> credentials =
+      ChannelCredentials(options);
+  if (!credentials.ok()) return fail(credentials.status());
+  auto channel = grpc::CreateChannel(server->address, *credentials);
   auto collections = v1::Collections::NewStub(channel);
   Progress(absl::StrCat("server at ", server->address));
   if (absl::Status serving = WaitServing(channel); !serving.ok()) return fail(serving);
@@ -223,7 +241,7 @@ int RunLoad(const LoadOptions& options) {
   if (!target.ok()) return fail(target.status());
   context.target = *std::move(target);
   for (int k = 0; k < options.clients; ++k) {
-    context.clients.push_back(std::make_unique<Client>(server->address, k));
+    context.clients.push_back(std::make_unique<Client>(server->address, k, *credentials));
   }
   std::unique_ptr<Reference> reference;
   std::unique_ptr<MapDigests> digests;

@@ -5,14 +5,14 @@
 
 namespace cmaps::load {
 
-Client::Client(const std::string& address, int index) {
+Client::Client(const std::string& address, int index,
+               std::shared_ptr<grpc::ChannelCredentials> credentials) {
   grpc::ChannelArguments arguments;
   // A distinct argument per channel, so that channels never share a connection.
   arguments.SetInt("cmaps.load.client", index);
   arguments.SetInt(GRPC_ARG_USE_LOCAL_SUBCHANNEL_POOL, 1);
   arguments.SetMaxReceiveMessageSize(16 << 20);
-  channel =
-      grpc::CreateCustomChannel(address, grpc::InsecureChannelCredentials(), arguments);
+  channel = grpc::CreateCustomChannel(address, std::move(credentials), arguments);
   maps = v1::Maps::NewStub(channel);
   transfer = v1::Transfer::NewStub(channel);
 }

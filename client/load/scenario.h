@@ -27,7 +27,8 @@ using Clock = std::chrono::steady_clock;
 
 // One channel (its own TCP connection) with the stubs the scenarios use.
 struct Client {
-  explicit Client(const std::string& address, int index);
+  Client(const std::string& address, int index,
+         std::shared_ptr<grpc::ChannelCredentials> credentials);
   std::shared_ptr<grpc::Channel> channel;
   std::unique_ptr<v1::Maps::Stub> maps;
   std::unique_ptr<v1::Transfer::Stub> transfer;

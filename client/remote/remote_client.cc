@@ -16,10 +16,11 @@ constexpr std::chrono::seconds kUnaryDeadline(300);
 
 }  // namespace
 
-RemoteClient::RemoteClient(std::string address, std::string token)
+RemoteClient::RemoteClient(std::string address, std::string token,
+                           std::shared_ptr<grpc::ChannelCredentials> credentials)
     : address_(std::move(address)),
       token_(std::move(token)),
-      channel_(grpc::CreateChannel(address_, grpc::InsecureChannelCredentials())),
+      channel_(grpc::CreateChannel(address_, std::move(credentials))),
       collections_(v1::Collections::NewStub(channel_)),
       maps_(v1::Maps::NewStub(channel_)),
       transfer_(v1::Transfer::NewStub(channel_)) {}

@@ -39,9 +39,11 @@ struct TransferredAttributes {
 
 class RemoteClient {
  public:
-  // `address` is host:port; `token` may be empty (no authorization metadata). The
-  // channel connects lazily, at the first call.
-  RemoteClient(std::string address, std::string token);
+  // `address` is host:port; `token` may be empty (no authorization metadata);
+  // `credentials` plaintext or TLS. The channel connects lazily, at the first call.
+  RemoteClient(std::string address, std::string token,
+               std::shared_ptr<grpc::ChannelCredentials> credentials =
+                   grpc::InsecureChannelCredentials());
 
   const std::string& address() const { return address_; }
 

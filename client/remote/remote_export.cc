@@ -18,14 +18,16 @@ namespace {
 
 constexpr char kHelp[] =
     R"(usage: cmaps --server HOST:PORT export --collection NAME [--version N]
-                    --level samples|vertices [--pairs FILE] --out CSV
+                    --level samples|vertices [--initial] [--pairs FILE] --out CSV
 
 Writes the maps of a collection on the server (Maps.GetMaps) with the header
 source_shape,target_shape,source_vertex,target_vertex, for every ordered pair of shapes
 or for the pairs listed in --pairs (one "source,target" pair of shape names per line):
 the same file `cmaps export` writes from the collection's snapshot. --level vertices
-maps are made dense by the server (computed once per pair, then cached). --initial is
-not available remotely. --out is written to CSV.tmp-<pid>, fsynced and renamed.
+maps are made dense by the server (computed once per pair, then cached). --initial
+writes the initial maps the version was built from instead (always samples level; only
+the pairs with an initial map, all of them without --pairs), as `cmaps export --initial`
+does. --out is written to CSV.tmp-<pid>, fsynced and renamed.
 )";
 
 using Pair = std::pair<std::string, std::string>;
@@ -76,10 +78,12 @@ std::vector<Pair> AllPairs(const v1::CollectionInfo& info) {
 
 // Writes the rows of the streamed pairs in the order listed. The server answers a
 // pair listed twice once (GetMaps), `cmaps export` writes it twice: the rows of such
-// pairs are kept and written again where the list repeats them.
+// pairs are kept and written again where the list repeats them. An open sink takes the
+// pairs in the order the server sends them (the initial maps, when none are listed).
 class CsvSink {
  public:
-  CsvSink(std::FILE* out, const std::vector<Pair>& listed) : out_(out), listed_(listed) {
+  CsvSink(std::FILE* out, std::vector<Pair> listed, bool open = false)
+      : out_(out), listed_(std::move(listed)), open_(open) {
     std::map<Pair, int> count;
     for (const Pair& pair : listed_) ++count[pair];
     for (const auto& [pair, n] : count) {
@@ -89,6 +93,10 @@ class CsvSink {
   }
 
   absl::Status Take(const v1::MapChunk& chunk) {
+    if (open_ && next_ == listed_.size() && chunk.first_row() == 0 &&
+        seen_.count({chunk.source(), chunk.target()}) == 0) {
+      listed_.emplace_back(chunk.source(), chunk.target());
+    }
     if (next_ >= listed_.size() || chunk.source() != listed_[next_].first ||
         chunk.target() != listed_[next_].second) {
       return absl::DataLossError(absl::StrCat("the server sent the map ", chunk.source(),
@@ -143,7 +151,8 @@ class CsvSink {
   }
 
   std::FILE* const out_;
-  const std::vector<Pair>& listed_;
+  std::vector<Pair> listed_;
+  const bool open_;
   std::map<Pair, std::string> kept_;
   std::set<Pair> seen_;
   size_t next_ = 0;
@@ -160,18 +169,23 @@ absl::Status Export(RemoteClient& client, const ParsedFlags& flags) {
   if (!ref.ok()) return ref.status();
   absl::StatusOr<v1::CollectionInfo> info = client.GetCollection(*ref);
   if (!info.ok()) return info.status();
+  // --initial without --pairs: the server lists the pairs (those with an initial map).
+  const bool initial = flags.Has("initial");
+  const bool listed_by_server = initial && !flags.Has("pairs");
   std::vector<Pair> pairs;
   if (const std::optional<std::string> path = flags.Get("pairs")) {
     absl::StatusOr<std::vector<Pair>> read = ReadPairs(*path, *info);
     if (!read.ok()) return read.status();
     pairs = *std::move(read);
-  } else {
+  } else if (!initial) {
     pairs = AllPairs(*info);
   }
+  const bool dense = level == "vertices" && !initial;
   v1::GetMapsRequest request;
   *request.mutable_ref() = *ref;
   request.mutable_ref()->set_version(info->version());  // the shapes just read
-  request.set_level(level == "vertices" ? v1::MAP_LEVEL_VERTICES : v1::MAP_LEVEL_SAMPLES);
+  request.set_level(dense ? v1::MAP_LEVEL_VERTICES : v1::MAP_LEVEL_SAMPLES);
+  request.set_initial(initial);
   std::set<Pair> requested;
   for (const Pair& pair : pairs) {
     if (!requested.insert(pair).second) continue;
@@ -186,10 +200,10 @@ absl::Status Export(RemoteClient& client, const ParsedFlags& flags) {
   if (out == nullptr)
     return absl::UnavailableError(absl::StrCat("cannot write ", out_path));
   std::fputs("source_shape,target_shape,source_vertex,target_vertex\n", out);
-  CsvSink sink(out, pairs);
+  CsvSink sink(out, pairs, listed_by_server);
   absl::Status status = absl::OkStatus();
-  if (!pairs.empty()) {
-    StderrProgress progress(/*quiet=*/level != "vertices");
+  if (!pairs.empty() || listed_by_server) {
+    StderrProgress progress(/*quiet=*/!dense);
     progress.BeginStage("dense maps", static_cast<int>(pairs.size()));
     status = client.GetMaps(request, [&](const v1::MapChunk& chunk) {
       absl::Status taken = sink.Take(chunk);
@@ -210,16 +224,12 @@ absl::Status Export(RemoteClient& client, const ParsedFlags& flags) {
   if (absl::Status committed = CommitTemporaryFile(temp, out_path); !committed.ok())
     return committed;
   std::printf("wrote %lld rows for %zu pairs to %s\n",
-              static_cast<long long>(sink.rows()), pairs.size(), out_path.c_str());
+              static_cast<long long>(sink.rows()),
+              listed_by_server ? sink.pairs_done() : pairs.size(), out_path.c_str());
   return absl::OkStatus();
 }
 
 int Run(const RemoteCommand& command, RemoteClient& client, const ParsedFlags& flags) {
-  if (flags.Has("initial")) {
-    return RemoteUsageError(command,
-                            "--initial is not available remotely (the server serves the "
-                            "consistent maps only)");
-  }
   const absl::Status status = Export(client, flags);
   return status.ok() ? 0 : RemoteFailure(command, status);
 }

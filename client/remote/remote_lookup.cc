@@ -11,28 +11,30 @@ namespace {
 
 constexpr char kHelp[] =
     R"(usage: cmaps --server HOST:PORT lookup --collection NAME [--version N]
-                    --source SHAPE --target SHAPE --vertex V...
+                    --source SHAPE --target SHAPE (--vertex V... | --sample S...)
 
-For each source vertex prints its image on the target (sample id and mesh vertex), the
+For each source point prints its image on the target (sample id and mesh vertex), the
 network distance dist_G and the route: the shapes the correspondence passes through
-(Maps.LookupPoints; the output of `cmaps lookup`). A vertex is looked up through its
-nearest sample. --sample is not available remotely (the contract takes vertices).
+(Maps.LookupPoints; the output of `cmaps lookup`), vertices first, then samples. A
+vertex is looked up through its nearest sample.
 )";
 
-// The vertex ids, checked against the shape's vertex count as `cmaps lookup` does.
-absl::StatusOr<std::vector<int>> ParseVertices(const std::vector<std::string>& texts,
-                                               const v1::ShapeInfo& source) {
-  std::vector<int> vertices;
+// The ids of --vertex or --sample (`what`), checked against `count` with the message
+// of `cmaps lookup`.
+absl::StatusOr<std::vector<int>> ParseIds(const std::vector<std::string>& texts,
+                                          absl::string_view what, int count,
+                                          const std::string& shape) {
+  std::vector<int> ids;
   for (const std::string& text : texts) {
-    int v = -1;
-    if (!absl::SimpleAtoi(text, &v) || v < 0 || v >= source.num_vertices()) {
-      return absl::InvalidArgumentError(
-          absl::StrCat("--vertex ", text, " is not a vertex of ", source.name(), " (0..",
-                       source.num_vertices() - 1, ")"));
+    int id = -1;
+    if (!absl::SimpleAtoi(text, &id) || id < 0 || id >= count) {
+      return absl::InvalidArgumentError(absl::StrCat("--", what, " ", text, " is not a ",
+                                                     what, " of ", shape, " (0..",
+                                                     count - 1, ")"));
     }
-    vertices.push_back(v);
+    ids.push_back(id);
   }
-  return vertices;
+  return ids;
 }
 
 absl::Status Lookup(RemoteClient& client, const ParsedFlags& flags) {
@@ -44,9 +46,12 @@ absl::Status Lookup(RemoteClient& client, const ParsedFlags& flags) {
   if (!source.ok()) return source.status();
   absl::StatusOr<const v1::ShapeInfo*> target = FindShape(*info, *flags.Get("target"));
   if (!target.ok()) return target.status();
-  absl::StatusOr<std::vector<int>> vertices =
-      ParseVertices(flags.GetAll("vertex"), **source);
+  absl::StatusOr<std::vector<int>> vertices = ParseIds(
+      flags.GetAll("vertex"), "vertex", (*source)->num_vertices(), (*source)->name());
   if (!vertices.ok()) return vertices.status();
+  absl::StatusOr<std::vector<int>> samples = ParseIds(
+      flags.GetAll("sample"), "sample", (*source)->num_samples(), (*source)->name());
+  if (!samples.ok()) return samples.status();
 
   v1::LookupPointsRequest request;
   *request.mutable_ref() = *ref;
@@ -54,6 +59,7 @@ absl::Status Lookup(RemoteClient& client, const ParsedFlags& flags) {
   request.set_source((*source)->name());
   request.set_target((*target)->name());
   request.mutable_vertices()->Add(vertices->begin(), vertices->end());
+  request.mutable_samples()->Add(samples->begin(), samples->end());
   request.set_with_route(true);
   absl::StatusOr<v1::LookupPointsResponse> response = client.LookupPoints(request);
   if (!response.ok()) return response.status();
@@ -67,11 +73,9 @@ absl::Status Lookup(RemoteClient& client, const ParsedFlags& flags) {
 }
 
 int Run(const RemoteCommand& command, RemoteClient& client, const ParsedFlags& flags) {
-  if (flags.Has("sample")) {
-    return RemoteUsageError(command,
-                            "--sample is not available remotely; look up --vertex ids");
+  if (!flags.Has("vertex") && !flags.Has("sample")) {
+    return RemoteUsageError(command, "give --vertex or --sample");
   }
-  if (!flags.Has("vertex")) return RemoteUsageError(command, "--vertex is required");
   const absl::Status status = Lookup(client, flags);
   return status.ok() ? 0 : RemoteFailure(command, status);
 }

@@ -12,16 +12,21 @@ namespace cmaps::cli::remote {
 namespace {
 
 constexpr char kRemoteUsage[] =
-    R"(usage: cmaps --server HOST:PORT [--token-file FILE] <command> [flags]
+    R"(usage: cmaps --server HOST:PORT [--token-file FILE] [--tls-ca FILE | --tls]
+             <command> [flags]
 
 Runs a command against a cmaps-server (the cmaps.v1 contract, proto/cmaps/v1) instead
 of in-process. Collections live on the server and are named (--collection NAME, the
 current version unless --version N pins one) where the in-process commands name a
 snapshot file; outputs and exit status are those of the in-process commands.
 
-  --server HOST:PORT   the server's address (plain gRPC, e.g. 127.0.0.1:50051)
+  --server HOST:PORT   the server's address (e.g. 127.0.0.1:50051; plaintext gRPC
+                       unless --tls-ca or --tls is given)
   --token-file FILE    a file holding the bearer token the server was started with
                        (sent as "authorization: Bearer <token>")
+  --tls-ca FILE        TLS, trusting the PEM certificate(s) in FILE (the CA that signed
+                       the server's --tls-cert, or that certificate itself)
+  --tls                TLS, trusting the system's certificate authorities
 
 commands:
 )";
@@ -52,6 +57,8 @@ int UsageError(const std::string& message) {
 struct GlobalFlags {
   std::string server;
   std::string token_file;
+  std::string tls_ca_file;
+  bool tls = false;
   size_t next = 0;  // index of the command name
 };
 
@@ -64,7 +71,7 @@ bool ParseGlobalFlags(const std::vector<std::string>& args, GlobalFlags* flags) 
     if (eq != std::string::npos) {
       value = name.substr(eq + 1);
       name = name.substr(0, eq);
-    } else if (name == "--server" || name == "--token-file") {
+    } else if (name == "--server" || name == "--token-file" || name == "--tls-ca") {
       if (k + 1 >= args.size()) {
         UsageError(name + " needs a value");
         return false;
@@ -75,6 +82,11 @@ bool ParseGlobalFlags(const std::vector<std::string>& args, GlobalFlags* flags) 
       flags->server = value;
     } else if (name == "--token-file") {
       flags->token_file = value;
+    } else if (name == "--tls-ca") {
+      flags->tls_ca_file = value;
+      flags->tls = true;
+    } else if (name == "--tls" && eq == std::string::npos) {
+      flags->tls = true;
     } else {
       UsageError("unknown flag " + name + " before the command");
       return false;
@@ -86,6 +98,29 @@ bool ParseGlobalFlags(const std::vector<std::string>& args, GlobalFlags* flags) 
     return false;
   }
   return true;
+}
+
+// The channel's credentials: plaintext, or TLS trusting --tls-ca (else the system's
+// authorities).
+absl::StatusOr<std::shared_ptr<grpc::ChannelCredentials>> Credentials(
+    const GlobalFlags& global) {
+  if (!global.tls) return grpc::InsecureChannelCredentials();
+  grpc::SslCredentialsOptions ssl;
+  if (!global.tls_ca_file.empty()) {
+    std::ifstream in(global.tls_ca_file);
+    if (!in) {
+      return absl::NotFoundError(
+          absl::StrCat("cannot open --tls-ca ", global.tls_ca_file));
+    }
+    std::stringstream pem;
+    pem << in.rdbuf();
+    if (pem.str().find("-----BEGIN CERTIFICATE-----") == std::string::npos) {
+      return absl::InvalidArgumentError(
+          absl::StrCat("--tls-ca ", global.tls_ca_file, " holds no PEM certificate"));
+    }
+    ssl.pem_root_certs = pem.str();
+  }
+  return grpc::SslCredentials(ssl);
 }
 
 absl::StatusOr<std::string> ReadToken(const std::string& path) {
@@ -100,8 +135,8 @@ absl::StatusOr<std::string> ReadToken(const std::string& path) {
   return token;
 }
 
-int RunCommand(const RemoteCommand& command, const std::string& server,
-               const std::string& token_file, const std::vector<std::string>& args) {
+int RunCommand(const RemoteCommand& command, const GlobalFlags& global,
+               const std::vector<std::string>& args) {
   std::vector<FlagSpec> specs = command.flags;
   specs.push_back({"help", false});
   const absl::StatusOr<ParsedFlags> flags = ParseFlags(args, specs);
@@ -118,9 +153,12 @@ int RunCommand(const RemoteCommand& command, const std::string& server,
       !ref.ok()) {
     return RemoteUsageError(command, ref.status().message());
   }
-  const absl::StatusOr<std::string> token = ReadToken(token_file);
+  const absl::StatusOr<std::string> token = ReadToken(global.token_file);
   if (!token.ok()) return RemoteFailure(command, token.status());
-  RemoteClient client(server, *token);
+  absl::StatusOr<std::shared_ptr<grpc::ChannelCredentials>> credentials =
+      Credentials(global);
+  if (!credentials.ok()) return RemoteFailure(command, credentials.status());
+  RemoteClient client(global.server, *token, *std::move(credentials));
   return command.run(command, client, *flags);
 }
 
@@ -130,7 +168,8 @@ bool IsRemoteCommandLine(const std::vector<std::string>& args) {
   if (args.empty()) return false;
   const std::string& first = args[0];
   return first == "--server" || first.rfind("--server=", 0) == 0 ||
-         first == "--token-file" || first.rfind("--token-file=", 0) == 0;
+         first == "--token-file" || first.rfind("--token-file=", 0) == 0 ||
+         first == "--tls-ca" || first.rfind("--tls-ca=", 0) == 0 || first == "--tls";
 }
 
 int RunRemote(const std::vector<std::string>& args) {
@@ -144,8 +183,7 @@ int RunRemote(const std::vector<std::string>& args) {
   }
   const std::vector<std::string> rest(args.begin() + global.next + 1, args.end());
   for (const RemoteCommand* command : Commands()) {
-    if (command->name == name)
-      return RunCommand(*command, global.server, global.token_file, rest);
+    if (command->name == name) return RunCommand(*command, global, rest);
   }
   return UsageError(absl::StrCat("unknown remote command '", name, "'"));
 }

@@ -9,7 +9,8 @@ cmaps_cc_test(NAME client_remote_cli_test
   SRCS remote_cli_test.cc server_process.cc tiny_collection.cc
   DEPS cmaps::mesh cmaps::collection cmaps::maps cmaps::proto gRPC::grpc++)
 target_compile_definitions(client_remote_cli_test PRIVATE
-  CMAPS_BINARY="$<TARGET_FILE:cmaps>" CMAPS_SERVER_BINARY="$<TARGET_FILE:cmaps-server>")
-add_dependencies(client_remote_cli_test cmaps cmaps-server)
+  CMAPS_BINARY="$<TARGET_FILE:cmaps>" CMAPS_SERVER_BINARY="$<TARGET_FILE:cmaps-server>"
+  CMAPS_LOAD_BINARY="$<TARGET_FILE:cmaps-load>")
+add_dependencies(client_remote_cli_test cmaps cmaps-server cmaps-load)
 cmaps_cc_test(NAME client_transfer_files_test SRCS transfer_files_test.cc
   DEPS cmaps::cli_transfer)

@@ -11,6 +11,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -38,10 +39,9 @@ struct CommandResult {
   std::string output;  // stdout, then stderr
 };
 
-// Runs the cmaps binary, bounded by coreutils' timeout.
-CommandResult RunCmaps(const std::string& args) {
-  const std::string command =
-      "timeout 300 " + std::string(CMAPS_BINARY) + " " + args + " 2>&1";
+// Runs a shell command line, bounded by coreutils' timeout.
+CommandResult RunCommand(const std::string& command_line) {
+  const std::string command = "timeout 300 " + command_line + " 2>&1";
   FILE* pipe = popen(command.c_str(), "r");
   std::string output;
   char buffer[4096];
@@ -49,6 +49,11 @@ CommandResult RunCmaps(const std::string& args) {
     output += buffer;
   const int status = pipe == nullptr ? -1 : pclose(pipe);
   return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, output};
+}
+
+// Runs the cmaps binary.
+CommandResult RunCmaps(const std::string& args) {
+  return RunCommand(std::string(CMAPS_BINARY) + " " + args);
 }
 
 // The cmaps binary as a child process (stdout and stderr into one pipe), for tests
@@ -223,6 +228,63 @@ TEST_F(RemoteCliTest, ExportEqualsLocalExportByteForByte) {
     EXPECT_EQ(entry.path().string().find(".tmp-"), std::string::npos) << entry.path();
 }
 
+// --initial: the initial maps the version was built from, all of them or the listed
+// pairs (one without an initial map, one repeated), the bytes `cmaps export --initial`
+// writes from the snapshot.
+TEST_F(RemoteCliTest, ExportInitialEqualsLocalExportByteForByte) {
+  ExpectBuilt();
+  const std::string network = " --network " + snapshot().string();
+  const CommandResult local = RunCmaps("export --initial --level samples --out " +
+                                       path("local_initial.csv").string() + network);
+  ASSERT_EQ(local.exit_status, 0) << local.output;
+  const CommandResult remote =
+      RunCmaps(Remote("export --collection tiny --initial --level vertices --out " +
+                      path("remote_initial.csv").string()));
+  ASSERT_EQ(remote.exit_status, 0) << remote.output;
+  const std::string expected = ReadFile(path("local_initial.csv"));
+  EXPECT_GT(expected.size(), 1000u);
+  EXPECT_TRUE(expected == ReadFile(path("remote_initial.csv"))) << "initial maps differ";
+  EXPECT_EQ(remote.output.substr(0, remote.output.find(" to ")),
+            local.output.substr(0, local.output.find(" to ")));  // rows and pairs
+  // They are not the consistent maps.
+  ASSERT_EQ(RunCmaps("export --level samples --out " + path("consistent.csv").string() +
+                     network)
+                .exit_status,
+            0);
+  EXPECT_FALSE(expected == ReadFile(path("consistent.csv")));
+
+  std::ofstream(path("initial_pairs.txt"))
+      << "figure_00,figure_01\nfigure_02,figure_02\nfigure_00,figure_01\n"
+         "figure_04,figure_03\n";
+  const std::string pairs = " --initial --pairs " + path("initial_pairs.txt").string();
+  const CommandResult listed_local = RunCmaps("export --level samples" + network + pairs +
+                                              " --out " + path("local_ip.csv").string());
+  ASSERT_EQ(listed_local.exit_status, 0) << listed_local.output;
+  const CommandResult listed_remote = RunCmaps(Remote(
+      "export --collection tiny" + pairs + " --out " + path("remote_ip.csv").string()));
+  ASSERT_EQ(listed_remote.exit_status, 0) << listed_remote.output;
+  EXPECT_GT(ReadFile(path("local_ip.csv")).size(), 100u);
+  EXPECT_TRUE(ReadFile(path("local_ip.csv")) == ReadFile(path("remote_ip.csv")));
+}
+
+TEST_F(RemoteCliTest, LookupOfSamplesPrintsWhatTheLocalCommandPrints) {
+  ExpectBuilt();
+  const std::string points =
+      " --source figure_02 --target figure_05 --vertex 3 --sample 0 11 47";
+  const CommandResult local =
+      RunCmaps("lookup --network " + snapshot().string() + points);
+  ASSERT_EQ(local.exit_status, 0) << local.output;
+  const CommandResult remote = RunCmaps(Remote("lookup --collection tiny" + points));
+  ASSERT_EQ(remote.exit_status, 0) << remote.output;
+  EXPECT_EQ(remote.output, local.output);
+  EXPECT_EQ(std::count(remote.output.begin(), remote.output.end(), '\n'), 5);
+  // A sample out of range: the local command's message, exit 1.
+  const CommandResult bad = RunCmaps(Remote(
+      "lookup --collection tiny --source figure_02 --target figure_05 --sample 48"));
+  EXPECT_EQ(bad.exit_status, 1);
+  EXPECT_THAT(bad.output, HasSubstr("--sample 48 is not a sample of figure_02 (0..47)"));
+}
+
 TEST_F(RemoteCliTest, LookupAndStatsPrintWhatTheLocalCommandsPrint) {
   ExpectBuilt();
   const std::string points = " --source figure_01 --target figure_04 --vertex 0 7 123";
@@ -355,11 +417,8 @@ TEST_F(RemoteCliTest, UsageErrorsExitWithTwo) {
   EXPECT_EQ(RunCmaps(s + "export --level samples --out x.csv").exit_status, 2);
   EXPECT_EQ(RunCmaps(s + "stats --collection tiny --bogus").exit_status, 2);
   EXPECT_EQ(RunCmaps(s + "stats --collection tiny --version zero").exit_status, 2);
-  EXPECT_EQ(RunCmaps(s + "lookup --collection tiny --source a --target b --sample 1")
-                .exit_status,
-            2);
-  EXPECT_EQ(RunCmaps(s + "export --collection tiny --initial --out x.csv").exit_status,
-            2);
+  EXPECT_EQ(RunCmaps(s + "lookup --collection tiny --source a --target b").exit_status,
+            2);  // neither --vertex nor --sample
   EXPECT_EQ(RunCmaps(s + "build --collection tiny --shapes x --samples 1").exit_status,
             2);
   EXPECT_EQ(RunCmaps(s + "transfer --collection tiny --source a --target b "
@@ -402,6 +461,63 @@ TEST_F(RemoteCliTest, CtrlCDuringABuildCancelsTheJobOnTheServer) {
   v1::CollectionInfo info;
   EXPECT_EQ(collections->GetCollection(&get_context, get, &info).error_code(),
             grpc::StatusCode::NOT_FOUND);
+}
+
+// A key and a self-signed certificate for 127.0.0.1 made with the openssl CLI; false
+// when it is missing.
+bool MakeSelfSignedCertificate(const fs::path& key, const fs::path& cert) {
+  const std::string command =
+      "timeout 60 openssl req -x509 -newkey rsa:2048 -nodes -days 1 -subj /CN=localhost "
+      "-addext subjectAltName=IP:127.0.0.1,DNS:localhost -keyout " +
+      key.string() + " -out " + cert.string() + " >/dev/null 2>&1";
+  return std::system(command.c_str()) == 0;
+}
+
+// The server with --tls-cert/--tls-key: `cmaps --server A --tls-ca CERT` and cmaps-load
+// --tls-ca talk to it; a plaintext client, or one trusting another certificate, is
+// refused with UNAVAILABLE (exit 1) at once, and the server keeps serving.
+TEST(RemoteCliTlsTest, TlsClientsAreServedAndPlaintextOnesRefused) {
+  const fs::path root =
+      fs::path(testing::TempDir()) / ("remote_cli_tls_" + std::to_string(::getpid()));
+  fs::remove_all(root);
+  fs::create_directories(root / "data");
+  if (!MakeSelfSignedCertificate(root / "key.pem", root / "cert.pem") ||
+      !MakeSelfSignedCertificate(root / "other_key.pem", root / "other.pem")) {
+    GTEST_SKIP() << "the openssl command is not available";
+  }
+  ServerProcess server(CMAPS_SERVER_BINARY, root / "data",
+                       {"--tls-cert", (root / "cert.pem").string(), "--tls-key",
+                        (root / "key.pem").string()});
+  ASSERT_TRUE(server.ok()) << server.startup_output();
+  const std::string stats = " stats --collection none";
+  const std::string tls = "--server " + server.address() + " --tls-ca ";
+  const CommandResult served = RunCmaps(tls + (root / "cert.pem").string() + stats);
+  EXPECT_EQ(served.exit_status, 1);
+  EXPECT_THAT(served.output, HasSubstr("NOT_FOUND"));  // the server answered
+
+  const auto start = std::chrono::steady_clock::now();
+  const CommandResult plain = RunCmaps("--server " + server.address() + stats);
+  EXPECT_EQ(plain.exit_status, 1);
+  EXPECT_THAT(plain.output, HasSubstr("UNAVAILABLE"));
+  const CommandResult untrusted = RunCmaps(tls + (root / "other.pem").string() + stats);
+  EXPECT_EQ(untrusted.exit_status, 1);
+  EXPECT_THAT(untrusted.output, HasSubstr("UNAVAILABLE"));
+  EXPECT_LT(std::chrono::steady_clock::now() - start, std::chrono::seconds(60));
+  const CommandResult not_pem = RunCmaps(tls + (root / "data").string() + stats);
+  EXPECT_EQ(not_pem.exit_status, 1);
+
+  // cmaps-load over TLS: builds a small collection and runs lookups without an error.
+  const CommandResult load = RunCommand(
+      std::string(CMAPS_LOAD_BINARY) + " --server " + server.address() + " --tls-ca " +
+      (root / "cert.pem").string() +
+      " --build --collection tls --shapes 2 --min-vertices 400 --max-vertices 500 "
+      "--samples 32 --scenario lookup --warmup 0 --duration 1");
+  EXPECT_EQ(load.exit_status, 0) << load.output;
+  EXPECT_EQ(RunCmaps(tls + (root / "cert.pem").string() + " stats --collection tls")
+                .exit_status,
+            0);
+  EXPECT_EQ(server.Stop(), 0);
+  fs::remove_all(root);
 }
 
 TEST(RemoteCliTokenTest, ATokenIsSentFromTheTokenFile) {

@@ -405,6 +405,53 @@ class TokenTest(unittest.TestCase):
         self.assertEqual(raised.exception.code, grpc.StatusCode.NOT_FOUND)
 
 
+def make_self_signed_certificate(folder):
+    """A key and a self-signed certificate for 127.0.0.1 (openssl CLI), or None."""
+    key, cert = os.path.join(folder, "key.pem"), os.path.join(folder, "cert.pem")
+    try:
+        subprocess.run(["openssl", "req", "-x509", "-newkey", "rsa:2048", "-nodes",
+                        "-days", "1", "-subj", "/CN=localhost",
+                        "-addext", "subjectAltName=IP:127.0.0.1,DNS:localhost",
+                        "-keyout", key, "-out", cert],
+                       check=True, capture_output=True, timeout=60)
+    except (OSError, subprocess.SubprocessError):
+        return None
+    return key, cert
+
+
+class TlsTest(unittest.TestCase):
+    """A server with --tls-cert/--tls-key: a client trusting its certificate is served;
+    a plaintext client is refused with UNAVAILABLE, and the server keeps serving."""
+
+    @classmethod
+    def setUpClass(cls):
+        cls.root = temporary_folder("cmaps_python_tls_test_")
+        cls.addClassCleanup(shutil.rmtree, cls.root, ignore_errors=True)
+        pair = make_self_signed_certificate(cls.root)
+        if pair is None:
+            raise unittest.SkipTest("the openssl command is not available")
+        key, cert = pair
+        with open(cert, "rb") as stream:
+            cls.certificate = stream.read()
+        cls.server = ServerProcess(os.path.join(cls.root, "data"),
+                                   os.path.join(cls.root, "server.log"),
+                                   "--tls-cert", cert, "--tls-key", key)
+        cls.addClassCleanup(cls.server.stop)
+
+    def test_tls_client_is_served_and_plaintext_is_refused(self):
+        secure = Client(self.server.address, root_certificates=self.certificate,
+                        timeout=RPC_SECONDS)
+        self.addCleanup(secure.close)
+        secure.wait_serving(timeout=STARTUP_SECONDS)
+        self.assertEqual(secure.list_collections(), [])
+        plain = Client(self.server.address, timeout=RPC_SECONDS)
+        self.addCleanup(plain.close)
+        with self.assertRaises(CmapsError) as raised:
+            plain.list_collections()
+        self.assertEqual(raised.exception.code, grpc.StatusCode.UNAVAILABLE)
+        self.assertEqual(secure.list_collections(), [])
+
+
 class AssembleMapsTest(unittest.TestCase):
     """The client's reassembly of MapChunk streams, on made-up chunks (no server)."""
 
