@@ -36,6 +36,22 @@ absl::StatusOr<MapRows> ComputeMapRows(const LoadedVersion& version, int i, int 
   return rows;
 }
 
+MapRows InitialMapRows(const LoadedVersion& version, int i, int j) {
+  const Shape& source = version.shape(i);
+  const Shape& target = version.shape(j);
+  auto targets = std::make_shared<std::vector<int>>();
+  MapRows rows;
+  const std::optional<ModelGraph>& graph = version.collection().initial;
+  const InitialMap* found = graph ? graph->Find(i, j) : nullptr;
+  for (int s = 0; found != nullptr && s < source.num_samples(); ++s) {
+    if (found->map[s] == kUnmapped) continue;
+    rows.source_vertices.push_back(source.samples[s]);
+    targets->push_back(target.samples[found->map[s]]);
+  }
+  rows.target_vertices = std::move(targets);
+  return rows;
+}
+
 size_t FillMapChunk(const MapRows& rows, size_t first_row, size_t max_bytes,
                     v1::MapChunk* out) {
   using google::protobuf::io::CodedOutputStream;
@@ -67,17 +83,24 @@ size_t FillMapChunk(const MapRows& rows, size_t first_row, size_t max_bytes,
 
 MapStream::MapStream(grpc::CallbackServerContext* context, const ServiceContext& service,
                      VersionPtr version, std::vector<std::pair<int, int>> pairs,
-                     v1::MapLevel level)
+                     v1::MapLevel level, bool initial)
     : StreamWriter(context, service.pool),
       service_(service),
       version_(std::move(version)),
       pairs_(std::move(pairs)),
-      level_(level) {
+      level_(level),
+      initial_(initial) {
   Start();
 }
 
 grpc::Status MapStream::Work() {
   const auto [i, j] = pairs_[pair_];
+  if (initial_) {
+    rows_ = InitialMapRows(*version_, i, j);
+    have_rows_ = true;
+    next_row_ = 0;
+    return grpc::Status::OK;
+  }
   absl::StatusOr<MapRows> rows =
       ComputeMapRows(*version_, i, j, level_, *service_.dense_maps);
   if (!rows.ok()) return ToGrpcStatus(rows.status());
@@ -104,6 +127,7 @@ Produced MapStream::Next(v1::MapChunk* out) {
   out->set_source(version_->shape(pairs_[pair_].first).name);
   out->set_target(version_->shape(pairs_[pair_].second).name);
   out->set_level(level_);
+  out->set_initial(initial_);
   out->set_first_row(static_cast<uint32_t>(next_row_));
   out->set_total_rows(static_cast<uint32_t>(targets.size()));
   next_row_ = FillMapChunk(rows_, next_row_, service_.limits().max_map_chunk_bytes, out);

@@ -29,6 +29,9 @@ struct MapRows {
 // vertex level the first time: call from the pool.
 absl::StatusOr<MapRows> ComputeMapRows(const LoadedVersion& version, int i, int j,
                                        v1::MapLevel level, DenseMapCache& cache);
+// The initial map i -> j of the version's model graph as sample-level rows (none when
+// the graph has no such map).
+MapRows InitialMapRows(const LoadedVersion& version, int i, int j);
 
 // Appends rows [first_row, end) of `rows` to *out, whose other fields are already set,
 // and returns end: at most kMapChunkRows rows, and no more than keep
@@ -40,7 +43,7 @@ class MapStream final : public StreamWriter<v1::MapChunk> {
  public:
   MapStream(grpc::CallbackServerContext* context, const ServiceContext& service,
             VersionPtr version, std::vector<std::pair<int, int>> pairs,
-            v1::MapLevel level);
+            v1::MapLevel level, bool initial = false);
 
  private:
   Produced Next(v1::MapChunk* out) override;
@@ -50,7 +53,8 @@ class MapStream final : public StreamWriter<v1::MapChunk> {
   const VersionPtr version_;
   const std::vector<std::pair<int, int>> pairs_;
   const v1::MapLevel level_;
-  size_t pair_ = 0;  // the pair being sent
+  const bool initial_;  // the initial maps instead (sample level)
+  size_t pair_ = 0;     // the pair being sent
   bool have_rows_ = false;
   MapRows rows_;
   size_t next_row_ = 0;

@@ -124,8 +124,24 @@ MapWriter* MapsService::GetMaps(grpc::CallbackServerContext* context,
   if (!version.ok()) {
     return new RefusedWrite<v1::MapChunk>(ToGrpcStatus(version.status()));
   }
+  const bool initial = request->initial();
+  if (initial && request->level() != v1::MAP_LEVEL_SAMPLES) {
+    return new RefusedWrite<v1::MapChunk>(
+        grpc::Status(grpc::StatusCode::INVALID_ARGUMENT,
+                     "level: initial maps are at MAP_LEVEL_SAMPLES"));
+  }
+  const std::optional<ModelGraph>& graph = (*version)->collection().initial;
+  if (initial && !graph) {
+    return new RefusedWrite<v1::MapChunk>(
+        grpc::Status(grpc::StatusCode::FAILED_PRECONDITION,
+                     absl::StrCat("initial: the snapshot of version ",
+                                  (*version)->version(), " holds no initial maps")));
+  }
   std::vector<std::pair<int, int>> pairs;
-  if (request->pairs().empty()) {
+  if (request->pairs().empty() && initial) {
+    for (const InitialMap& map : graph->maps())
+      pairs.emplace_back(map.source, map.target);
+  } else if (request->pairs().empty()) {
     const int n = (*version)->num_shapes();
     for (int i = 0; i < n; ++i) {
       for (int j = 0; j < n; ++j) {
@@ -141,7 +157,7 @@ MapWriter* MapsService::GetMaps(grpc::CallbackServerContext* context,
     if (seen.insert(*ij).second) pairs.push_back(*ij);
   }
   return new MapStream(context, service_, *std::move(version), std::move(pairs),
-                       request->level());
+                       request->level(), initial);
 }
 
 grpc::ServerUnaryReactor* MapsService::LookupPoints(

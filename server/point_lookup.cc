@@ -5,6 +5,24 @@
 
 namespace cmaps::server {
 
+namespace {
+
+// InvalidArgument unless every id of `ids` (field `field`) is in [0, count).
+grpc::Status CheckIds(const google::protobuf::RepeatedField<int32_t>& ids,
+                      absl::string_view field, absl::string_view what, int count,
+                      const std::string& shape) {
+  for (int k = 0; k < ids.size(); ++k) {
+    if (ids[k] < 0 || ids[k] >= count) {
+      return grpc::Status(grpc::StatusCode::INVALID_ARGUMENT,
+                          absl::StrCat(field, "[", k, "]: ", ids[k], " is not a ", what,
+                                       " of ", shape, " (0..", count - 1, ")"));
+    }
+  }
+  return grpc::Status::OK;
+}
+
+}  // namespace
+
 grpc::Status LookupPoints(const LoadedVersion& version,
                           const v1::LookupPointsRequest& request, int max_points,
                           v1::LookupPointsResponse* response) {
@@ -12,37 +30,46 @@ grpc::Status LookupPoints(const LoadedVersion& version,
   if (!i.ok()) return ToGrpcStatus(i.status());
   const absl::StatusOr<int> j = version.FindShape(request.target(), "target");
   if (!j.ok()) return ToGrpcStatus(j.status());
-  if (request.vertices_size() > max_points) {
+  const int64_t points = int64_t{request.vertices_size()} + request.samples_size();
+  if (points > max_points) {
     return grpc::Status(grpc::StatusCode::RESOURCE_EXHAUSTED,
-                        absl::StrCat("vertices: ", request.vertices_size(),
+                        absl::StrCat("vertices and samples: ", points,
                                      " points, more than the limit of ", max_points));
   }
   const Shape& source = version.shape(*i);
   const Shape& target = version.shape(*j);
-  for (int k = 0; k < request.vertices_size(); ++k) {
-    const int v = request.vertices(k);
-    if (v < 0 || v >= source.mesh.num_vertices()) {
-      return grpc::Status(
-          grpc::StatusCode::INVALID_ARGUMENT,
-          absl::StrCat("vertices[", k, "]: ", v, " is not a vertex of ", source.name,
-                       " (0..", source.mesh.num_vertices() - 1, ")"));
-    }
+  if (grpc::Status s = CheckIds(request.vertices(), "vertices", "vertex",
+                                source.mesh.num_vertices(), source.name);
+      !s.ok()) {
+    return s;
+  }
+  if (grpc::Status s = CheckIds(request.samples(), "samples", "sample",
+                                source.num_samples(), source.name);
+      !s.ok()) {
+    return s;
   }
   response->set_version(version.version());
-  response->mutable_images()->Reserve(request.vertices_size());
-  for (const int v : request.vertices()) {
-    const int sample = source.vertex_to_sample[v];
+  response->mutable_images()->Reserve(static_cast<int>(points));
+  // A vertex goes through its nearest sample; a sample is its own vertex's image.
+  const auto look_up = [&](int vertex, int sample) -> grpc::Status {
     const absl::StatusOr<PointLookup> found =
         version.network().Lookup(*i, sample, *j, request.with_route());
     if (!found.ok()) return ToGrpcStatus(found.status());
     v1::PointImage* image = response->add_images();
-    image->set_source_vertex(v);
+    image->set_source_vertex(vertex);
     image->set_source_sample(sample);
     image->set_target_sample(found->image == kUnmapped ? -1 : found->image);
     image->set_target_vertex(found->image == kUnmapped ? -1
                                                        : target.samples[found->image]);
     image->set_distance(found->distance);
     for (const int shape : found->route) image->add_route(version.shape(shape).name);
+    return grpc::Status::OK;
+  };
+  for (const int v : request.vertices()) {
+    if (grpc::Status s = look_up(v, source.vertex_to_sample[v]); !s.ok()) return s;
+  }
+  for (const int sample : request.samples()) {
+    if (grpc::Status s = look_up(source.samples[sample], sample); !s.ok()) return s;
   }
   return grpc::Status::OK;
 }

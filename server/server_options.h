@@ -12,13 +12,13 @@
 namespace cmaps::server {
 
 struct ServerLimits {
-  int64_t max_upload_bytes = int64_t{1} << 30;     // one build's uploaded files, in all
-  int max_shapes = 1000;                           // meshes per build
-  int max_vertices = 1'000'000;                    // per mesh
-  int max_concurrent_builds = 1;                   // builds running at once
-  int max_queued_builds = 8;                       // builds waiting (and running)
-  int max_concurrent_streams = 256;                // per connection (HTTP/2 streams)
-  int max_message_bytes = 4 << 20;                 // largest request message
+  int64_t max_upload_bytes = int64_t{1} << 30;  // one build's uploaded files, in all
+  int max_shapes = 1000;                        // meshes per build
+  int max_vertices = 1'000'000;                 // per mesh
+  int max_concurrent_builds = 1;                // builds running at once
+  int max_queued_builds = 8;                    // builds waiting (and running)
+  int max_concurrent_streams = 256;             // per connection (HTTP/2 streams)
+  int max_message_bytes = 4 << 20;              // largest request message
   // Points in one lookup request: 100k images are 2.2 MB, under a stock client's
   // 4 MiB receive limit (and about 7 MB in the server's memory).
   int max_lookup_points = 100'000;

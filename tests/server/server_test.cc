@@ -243,6 +243,92 @@ TEST_F(ServerTest, RandomLookupsEqualTheMap) {
   }
 }
 
+// Samples are looked up as they are (after the vertices), each the image phi_ij gives
+// it; a sample out of range is refused naming the field.
+TEST_F(ServerTest, LookupsOfSamplesEqualTheMap) {
+  const int i = 1, j = 4;
+  const PointMap phi = *built_->maps->network.MapSamples(i, j);
+  v1::LookupPointsRequest request;
+  *request.mutable_ref() = Ref("demo");
+  request.set_source(shape(i).name);
+  request.set_target(shape(j).name);
+  request.add_vertices(5);
+  for (int s = 0; s < shape(i).num_samples(); ++s) request.add_samples(s);
+  v1::LookupPointsResponse response;
+  ASSERT_TRUE(stubs_->maps->LookupPoints(Context().get(), request, &response).ok());
+  ASSERT_EQ(response.images_size(), 1 + shape(i).num_samples());
+  EXPECT_EQ(response.images(0).source_vertex(), 5);
+  for (int s = 0; s < shape(i).num_samples(); ++s) {
+    const v1::PointImage& image = response.images(1 + s);
+    EXPECT_EQ(image.source_sample(), s);
+    EXPECT_EQ(image.source_vertex(), shape(i).samples[s]);
+    EXPECT_EQ(image.target_sample(), phi[s]);
+    EXPECT_EQ(image.target_vertex(), shape(j).samples[phi[s]]);
+  }
+  request.clear_vertices();
+  request.clear_samples();
+  request.add_samples(shape(i).num_samples());
+  const grpc::Status bad =
+      stubs_->maps->LookupPoints(Context().get(), request, &response);
+  EXPECT_EQ(bad.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
+  EXPECT_THAT(bad.error_message(), HasSubstr("samples[0]"));
+}
+
+// GetMaps with `initial`: the model graph's initial maps, in its order when no pair is
+// asked; an asked pair without one streams one empty chunk; sample level only.
+TEST_F(ServerTest, GetMapsOfInitialMapsEqualTheModelGraph) {
+  ASSERT_TRUE(built_->initial.has_value());
+  v1::GetMapsRequest request;
+  *request.mutable_ref() = Ref("demo");
+  request.set_level(v1::MAP_LEVEL_SAMPLES);
+  request.set_initial(true);
+  std::vector<std::pair<std::string, std::string>> pairs;
+  std::vector<int> sources, targets;
+  auto context = Context();
+  auto reader = stubs_->maps->GetMaps(context.get(), request);
+  v1::MapChunk chunk;
+  while (reader->Read(&chunk)) {
+    EXPECT_TRUE(chunk.initial());
+    if (chunk.first_row() == 0) pairs.emplace_back(chunk.source(), chunk.target());
+    sources.insert(sources.end(), chunk.source_vertices().begin(),
+                   chunk.source_vertices().end());
+    targets.insert(targets.end(), chunk.target_vertices().begin(),
+                   chunk.target_vertices().end());
+  }
+  ASSERT_TRUE(reader->Finish().ok());
+  std::vector<std::pair<std::string, std::string>> expected_pairs;
+  std::vector<int> expected_sources, expected_targets;
+  for (const InitialMap& map : built_->initial->maps()) {
+    expected_pairs.emplace_back(shape(map.source).name, shape(map.target).name);
+    for (int s = 0; s < shape(map.source).num_samples(); ++s) {
+      if (map.map[s] == kUnmapped) continue;
+      expected_sources.push_back(shape(map.source).samples[s]);
+      expected_targets.push_back(shape(map.target).samples[map.map[s]]);
+    }
+  }
+  EXPECT_EQ(pairs, expected_pairs);
+  EXPECT_EQ(sources, expected_sources);
+  EXPECT_EQ(targets, expected_targets);
+
+  // A pair without an initial map (a shape to itself): one empty chunk.
+  v1::ShapePair* self = request.add_pairs();
+  self->set_source(shape(2).name);
+  self->set_target(shape(2).name);
+  auto self_context = Context();
+  auto self_reader = stubs_->maps->GetMaps(self_context.get(), request);
+  ASSERT_TRUE(self_reader->Read(&chunk));
+  EXPECT_EQ(chunk.total_rows(), 0u);
+  EXPECT_TRUE(chunk.last());
+  EXPECT_FALSE(self_reader->Read(&chunk));
+  EXPECT_TRUE(self_reader->Finish().ok());
+
+  request.set_level(v1::MAP_LEVEL_VERTICES);
+  auto dense_context = Context();
+  auto dense_reader = stubs_->maps->GetMaps(dense_context.get(), request);
+  EXPECT_FALSE(dense_reader->Read(&chunk));
+  EXPECT_EQ(dense_reader->Finish().error_code(), grpc::StatusCode::INVALID_ARGUMENT);
+}
+
 TEST_F(ServerTest, StreamLookupAnswersEachRequestWithItsOwnStatus) {
   auto context = Context();
   auto stream = stubs_->maps->StreamLookup(context.get());
