@@ -50,3 +50,12 @@ cmaps_cc_library(
   INCLUDE_DIR ${generated_dir}
   SRCS ${health_sources}
   DEPS protobuf::libprotobuf gRPC::grpc++)
+
+# cmaps::proto_convert: conversions between cmaps.v1 messages and core types that both
+# the server and the remote CLI need (one copy; core stays free of protobuf).
+cmaps_cc_library(
+  NAME proto_convert
+  INCLUDE_DIR ${CMAKE_CURRENT_SOURCE_DIR}
+  HDRS convert/attribute_kind.h
+  SRCS convert/attribute_kind.cc
+  DEPS cmaps::proto cmaps::transfer absl::status absl::statusor absl::strings)

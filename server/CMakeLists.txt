@@ -12,7 +12,7 @@ cmaps_cc_library(
        collection_registry.cc collection_store.cc collections_service.cc
        dense_map_cache.cc grpc_status.cc loaded_version.cc map_stream.cc maps_service.cc
        point_lookup.cc server_options.cc transfer_service.cc worker_pool.cc
-  DEPS cmaps::proto cmaps::pipeline cmaps::network cmaps::transfer
+  DEPS cmaps::proto cmaps::proto_convert cmaps::pipeline cmaps::network cmaps::transfer
        gRPC::grpc++ gRPC::grpc++_reflection absl::flat_hash_map absl::flat_hash_set
        absl::status absl::statusor absl::strings absl::str_format OpenMP::OpenMP_CXX)
 

@@ -5,7 +5,7 @@
 
 #include "absl/strings/str_cat.h"
 #include "cmaps/base/file_error.h"
-#include "remote/attribute_proto.h"
+#include "convert/attribute_kind.h"
 #include "remote/grpc_errors.h"
 
 namespace cmaps::cli::remote {
@@ -17,10 +17,11 @@ constexpr std::chrono::seconds kUnaryDeadline(300);
 
 }  // namespace
 
-RemoteClient::RemoteClient(std::string address, std::string token)
+RemoteClient::RemoteClient(std::string address, std::string token,
+                           std::shared_ptr<grpc::ChannelCredentials> credentials)
     : address_(std::move(address)),
       token_(std::move(token)),
-      channel_(grpc::CreateChannel(address_, grpc::InsecureChannelCredentials())),
+      channel_(grpc::CreateChannel(address_, std::move(credentials))),
       collections_(v1::Collections::NewStub(channel_)),
       maps_(v1::Maps::NewStub(channel_)),
       transfer_(v1::Transfer::NewStub(channel_)) {}
@@ -84,6 +85,10 @@ absl::StatusOr<v1::BuildEvent> RemoteClient::WatchBuild(
   const auto context = NewContext(/*with_deadline=*/false);
   v1::WatchBuildRequest request;
   request.set_job_id(job_id);
+  {
+    const std::lock_guard<std::mutex> lock(watch_mutex_);
+    watch_context_ = context.get();
+  }
   auto reader = collections_->WatchBuild(context.get(), request);
   v1::BuildEvent event, last;
   bool any = false;
@@ -93,13 +98,24 @@ absl::StatusOr<v1::BuildEvent> RemoteClient::WatchBuild(
     any = true;
   }
   const grpc::Status status = reader->Finish();
+  {
+    const std::lock_guard<std::mutex> lock(watch_mutex_);
+    watch_context_ = nullptr;
+  }
   if (!status.ok()) return Error(status, "Collections.WatchBuild");
   if (!any) return absl::UnavailableError("WatchBuild ended without any event");
   return last;
 }
 
+void RemoteClient::StopWatching() {
+  const std::lock_guard<std::mutex> lock(watch_mutex_);
+  if (watch_context_ != nullptr) watch_context_->TryCancel();
+}
+
 absl::StatusOr<v1::BuildJob> RemoteClient::CancelBuild(const std::string& job_id) {
   const auto context = NewContext();
+  // Called on Ctrl-C: the user is waiting, and the server answers at once.
+  context->set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(10));
   v1::CancelBuildRequest request;
   request.set_job_id(job_id);
   v1::BuildJob job;
@@ -221,7 +237,7 @@ absl::StatusOr<TransferredAttributes> RemoteClient::TransferAttributes(
   for (const AttributeChannel& channel : channels) {
     v1::AttributeChannel* declared = header->add_channels();
     declared->set_name(channel.name);
-    declared->set_kind(ToProtoKind(channel.kind));
+    declared->set_kind(convert::ToProtoKind(channel.kind));
     declared->set_components(channel.components);
     result.channels.push_back(
         {channel.name, channel.kind, channel.components, /*values=*/{}, /*labels=*/{}});

@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <functional>
 #include <memory>
+#include <mutex>
 #include <span>
 #include <string>
 #include <vector>
@@ -38,9 +39,11 @@ struct TransferredAttributes {
 
 class RemoteClient {
  public:
-  // `address` is host:port; `token` may be empty (no authorization metadata). The
-  // channel connects lazily, at the first call.
-  RemoteClient(std::string address, std::string token);
+  // `address` is host:port; `token` may be empty (no authorization metadata);
+  // `credentials` plaintext or TLS. The channel connects lazily, at the first call.
+  RemoteClient(std::string address, std::string token,
+               std::shared_ptr<grpc::ChannelCredentials> credentials =
+                   grpc::InsecureChannelCredentials());
 
   const std::string& address() const { return address_; }
 
@@ -52,6 +55,9 @@ class RemoteClient {
   absl::StatusOr<v1::BuildEvent> WatchBuild(
       const std::string& job_id,
       const std::function<void(const v1::BuildEvent&)>& on_event);
+  // Ends a WatchBuild running on another thread (it returns CANCELLED); a no-op
+  // when none runs.
+  void StopWatching();
   absl::StatusOr<v1::BuildJob> CancelBuild(const std::string& job_id);
 
   absl::StatusOr<v1::CollectionInfo> GetCollection(const v1::CollectionRef& ref);
@@ -82,6 +88,8 @@ class RemoteClient {
   std::unique_ptr<v1::Collections::Stub> collections_;
   std::unique_ptr<v1::Maps::Stub> maps_;
   std::unique_ptr<v1::Transfer::Stub> transfer_;
+  std::mutex watch_mutex_;
+  grpc::ClientContext* watch_context_ = nullptr;  // of the running WatchBuild
 };
 
 }  // namespace cmaps::cli::remote

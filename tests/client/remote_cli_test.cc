@@ -2,19 +2,30 @@
 // by the test on loopback: the remote commands give the files and output of the
 // in-process commands run on the snapshot the server wrote (byte for byte), and the
 // exit status and messages of failures and usage errors.
+#include <fcntl.h>
 #include <gmock/gmock.h>
+#include <grpcpp/grpcpp.h>
 #include <gtest/gtest.h>
+#include <poll.h>
+#include <signal.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
+#include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <memory>
+#include <regex>
 #include <sstream>
 #include <string>
+#include <thread>
+#include <vector>
 
 #include "client/server_process.h"
 #include "client/tiny_collection.h"
+#include "cmaps/v1/collections.grpc.pb.h"
 
 namespace cmaps {
 namespace {
@@ -28,10 +39,9 @@ struct CommandResult {
   std::string output;  // stdout, then stderr
 };
 
-// Runs the cmaps binary, bounded by coreutils' timeout.
-CommandResult RunCmaps(const std::string& args) {
-  const std::string command =
-      "timeout 300 " + std::string(CMAPS_BINARY) + " " + args + " 2>&1";
+// Runs a shell command line, bounded by coreutils' timeout.
+CommandResult RunCommand(const std::string& command_line) {
+  const std::string command = "timeout 300 " + command_line + " 2>&1";
   FILE* pipe = popen(command.c_str(), "r");
   std::string output;
   char buffer[4096];
@@ -40,6 +50,77 @@ CommandResult RunCmaps(const std::string& args) {
   const int status = pipe == nullptr ? -1 : pclose(pipe);
   return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, output};
 }
+
+// Runs the cmaps binary.
+CommandResult RunCmaps(const std::string& args) {
+  return RunCommand(std::string(CMAPS_BINARY) + " " + args);
+}
+
+// The cmaps binary as a child process (stdout and stderr into one pipe), for tests
+// that signal it; bounded waits only.
+class CmapsProcess {
+ public:
+  explicit CmapsProcess(const std::vector<std::string>& args) {
+    int out[2];
+    if (pipe(out) != 0) return;
+    pid_ = fork();
+    if (pid_ == 0) {
+      dup2(out[1], STDOUT_FILENO);
+      dup2(out[1], STDERR_FILENO);
+      close(out[0]);
+      close(out[1]);
+      std::vector<char*> argv = {const_cast<char*>(CMAPS_BINARY)};
+      for (const std::string& arg : args) argv.push_back(const_cast<char*>(arg.c_str()));
+      argv.push_back(nullptr);
+      execv(CMAPS_BINARY, argv.data());
+      _exit(127);
+    }
+    close(out[1]);
+    fd_ = out[0];
+  }
+  ~CmapsProcess() {
+    if (pid_ > 0) {
+      kill(pid_, SIGKILL);
+      waitpid(pid_, nullptr, 0);
+    }
+    if (fd_ >= 0) close(fd_);
+  }
+  // Reads output until it contains `text` or the stream ends or `seconds` pass.
+  bool ReadUntil(const std::string& text, double seconds) {
+    const auto end = std::chrono::steady_clock::now() +
+                     std::chrono::milliseconds(static_cast<int>(seconds * 1000));
+    while (output_.find(text) == std::string::npos) {
+      const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(
+          end - std::chrono::steady_clock::now());
+      if (left.count() <= 0) return false;
+      pollfd wait = {fd_, POLLIN, 0};
+      if (poll(&wait, 1, static_cast<int>(left.count())) <= 0) continue;
+      char buffer[4096];
+      const ssize_t got = read(fd_, buffer, sizeof buffer);
+      if (got <= 0) return false;
+      output_.append(buffer, static_cast<size_t>(got));
+    }
+    return true;
+  }
+  void Signal(int number) const { kill(pid_, number); }
+  // The exit status once the output has ended (at most `seconds`): -1 when killed by
+  // a signal or still running.
+  int Wait(double seconds) {
+    ReadUntil(std::string(1, '\0'), seconds);  // to the end of the output
+    int status = 0;
+    for (int k = 0; k < 100 && waitpid(pid_, &status, WNOHANG) == 0; ++k)
+      std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    if (!WIFEXITED(status)) return -1;
+    pid_ = -1;
+    return WEXITSTATUS(status);
+  }
+  const std::string& output() const { return output_; }
+
+ private:
+  pid_t pid_ = -1;
+  int fd_ = -1;
+  std::string output_;
+};
 
 std::string ReadFile(const fs::path& path) {
   std::ifstream in(path, std::ios::binary);
@@ -145,6 +226,63 @@ TEST_F(RemoteCliTest, ExportEqualsLocalExportByteForByte) {
   EXPECT_TRUE(dense == ReadFile(path("remote_dense.csv"))) << "dense maps differ";
   for (const auto& entry : fs::directory_iterator(*root_))
     EXPECT_EQ(entry.path().string().find(".tmp-"), std::string::npos) << entry.path();
+}
+
+// --initial: the initial maps the version was built from, all of them or the listed
+// pairs (one without an initial map, one repeated), the bytes `cmaps export --initial`
+// writes from the snapshot.
+TEST_F(RemoteCliTest, ExportInitialEqualsLocalExportByteForByte) {
+  ExpectBuilt();
+  const std::string network = " --network " + snapshot().string();
+  const CommandResult local = RunCmaps("export --initial --level samples --out " +
+                                       path("local_initial.csv").string() + network);
+  ASSERT_EQ(local.exit_status, 0) << local.output;
+  const CommandResult remote =
+      RunCmaps(Remote("export --collection tiny --initial --level vertices --out " +
+                      path("remote_initial.csv").string()));
+  ASSERT_EQ(remote.exit_status, 0) << remote.output;
+  const std::string expected = ReadFile(path("local_initial.csv"));
+  EXPECT_GT(expected.size(), 1000u);
+  EXPECT_TRUE(expected == ReadFile(path("remote_initial.csv"))) << "initial maps differ";
+  EXPECT_EQ(remote.output.substr(0, remote.output.find(" to ")),
+            local.output.substr(0, local.output.find(" to ")));  // rows and pairs
+  // They are not the consistent maps.
+  ASSERT_EQ(RunCmaps("export --level samples --out " + path("consistent.csv").string() +
+                     network)
+                .exit_status,
+            0);
+  EXPECT_FALSE(expected == ReadFile(path("consistent.csv")));
+
+  std::ofstream(path("initial_pairs.txt"))
+      << "figure_00,figure_01\nfigure_02,figure_02\nfigure_00,figure_01\n"
+         "figure_04,figure_03\n";
+  const std::string pairs = " --initial --pairs " + path("initial_pairs.txt").string();
+  const CommandResult listed_local = RunCmaps("export --level samples" + network + pairs +
+                                              " --out " + path("local_ip.csv").string());
+  ASSERT_EQ(listed_local.exit_status, 0) << listed_local.output;
+  const CommandResult listed_remote = RunCmaps(Remote(
+      "export --collection tiny" + pairs + " --out " + path("remote_ip.csv").string()));
+  ASSERT_EQ(listed_remote.exit_status, 0) << listed_remote.output;
+  EXPECT_GT(ReadFile(path("local_ip.csv")).size(), 100u);
+  EXPECT_TRUE(ReadFile(path("local_ip.csv")) == ReadFile(path("remote_ip.csv")));
+}
+
+TEST_F(RemoteCliTest, LookupOfSamplesPrintsWhatTheLocalCommandPrints) {
+  ExpectBuilt();
+  const std::string points =
+      " --source figure_02 --target figure_05 --vertex 3 --sample 0 11 47";
+  const CommandResult local =
+      RunCmaps("lookup --network " + snapshot().string() + points);
+  ASSERT_EQ(local.exit_status, 0) << local.output;
+  const CommandResult remote = RunCmaps(Remote("lookup --collection tiny" + points));
+  ASSERT_EQ(remote.exit_status, 0) << remote.output;
+  EXPECT_EQ(remote.output, local.output);
+  EXPECT_EQ(std::count(remote.output.begin(), remote.output.end(), '\n'), 5);
+  // A sample out of range: the local command's message, exit 1.
+  const CommandResult bad = RunCmaps(Remote(
+      "lookup --collection tiny --source figure_02 --target figure_05 --sample 48"));
+  EXPECT_EQ(bad.exit_status, 1);
+  EXPECT_THAT(bad.output, HasSubstr("--sample 48 is not a sample of figure_02 (0..47)"));
 }
 
 TEST_F(RemoteCliTest, LookupAndStatsPrintWhatTheLocalCommandsPrint) {
@@ -279,11 +417,8 @@ TEST_F(RemoteCliTest, UsageErrorsExitWithTwo) {
   EXPECT_EQ(RunCmaps(s + "export --level samples --out x.csv").exit_status, 2);
   EXPECT_EQ(RunCmaps(s + "stats --collection tiny --bogus").exit_status, 2);
   EXPECT_EQ(RunCmaps(s + "stats --collection tiny --version zero").exit_status, 2);
-  EXPECT_EQ(RunCmaps(s + "lookup --collection tiny --source a --target b --sample 1")
-                .exit_status,
-            2);
-  EXPECT_EQ(RunCmaps(s + "export --collection tiny --initial --out x.csv").exit_status,
-            2);
+  EXPECT_EQ(RunCmaps(s + "lookup --collection tiny --source a --target b").exit_status,
+            2);  // neither --vertex nor --sample
   EXPECT_EQ(RunCmaps(s + "build --collection tiny --shapes x --samples 1").exit_status,
             2);
   EXPECT_EQ(RunCmaps(s + "transfer --collection tiny --source a --target b "
@@ -292,6 +427,97 @@ TEST_F(RemoteCliTest, UsageErrorsExitWithTwo) {
             2);  // a mesh output needs --target-mesh
   EXPECT_EQ(RunCmaps(s + "help").exit_status, 0);
   EXPECT_EQ(RunCmaps(s + "export --help").exit_status, 0);
+}
+
+// Ctrl-C during a remote build cancels the job on the server before the command exits.
+// The build is from the meshes alone (the built-in matcher), so it runs for a while.
+TEST_F(RemoteCliTest, CtrlCDuringABuildCancelsTheJobOnTheServer) {
+  CmapsProcess build({"--server", server_->address(), "build", "--samples", "48",
+                      "--collection", "interrupted", "--shapes", shapes().string()});
+  ASSERT_TRUE(build.ReadUntil("[initial maps] started", 120)) << build.output();
+  build.Signal(SIGINT);
+  EXPECT_EQ(build.Wait(60), 130) << build.output();
+  std::smatch job;
+  const std::string output = build.output();
+  ASSERT_TRUE(std::regex_search(output, job,
+                                std::regex("cancelled job ([0-9a-f]{16}) on the server")))
+      << output;
+  EXPECT_THAT(output, HasSubstr("(JOB_STATE_CANCELLED)"));
+  // The server says so too, and no version of the collection was made.
+  auto channel =
+      grpc::CreateChannel(server_->address(), grpc::InsecureChannelCredentials());
+  auto collections = v1::Collections::NewStub(channel);
+  grpc::ClientContext watch_context;
+  watch_context.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(30));
+  v1::WatchBuildRequest watch;
+  watch.set_job_id(job[1]);
+  auto reader = collections->WatchBuild(&watch_context, watch);
+  v1::BuildEvent event;
+  ASSERT_TRUE(reader->Read(&event));
+  EXPECT_EQ(event.state(), v1::JOB_STATE_CANCELLED);
+  grpc::ClientContext get_context;
+  v1::GetCollectionRequest get;
+  get.mutable_ref()->set_collection("interrupted");
+  v1::CollectionInfo info;
+  EXPECT_EQ(collections->GetCollection(&get_context, get, &info).error_code(),
+            grpc::StatusCode::NOT_FOUND);
+}
+
+// A key and a self-signed certificate for 127.0.0.1 made with the openssl CLI; false
+// when it is missing.
+bool MakeSelfSignedCertificate(const fs::path& key, const fs::path& cert) {
+  const std::string command =
+      "timeout 60 openssl req -x509 -newkey rsa:2048 -nodes -days 1 -subj /CN=localhost "
+      "-addext subjectAltName=IP:127.0.0.1,DNS:localhost -keyout " +
+      key.string() + " -out " + cert.string() + " >/dev/null 2>&1";
+  return std::system(command.c_str()) == 0;
+}
+
+// The server with --tls-cert/--tls-key: `cmaps --server A --tls-ca CERT` and cmaps-load
+// --tls-ca talk to it; a plaintext client, or one trusting another certificate, is
+// refused with UNAVAILABLE (exit 1) at once, and the server keeps serving.
+TEST(RemoteCliTlsTest, TlsClientsAreServedAndPlaintextOnesRefused) {
+  const fs::path root =
+      fs::path(testing::TempDir()) / ("remote_cli_tls_" + std::to_string(::getpid()));
+  fs::remove_all(root);
+  fs::create_directories(root / "data");
+  if (!MakeSelfSignedCertificate(root / "key.pem", root / "cert.pem") ||
+      !MakeSelfSignedCertificate(root / "other_key.pem", root / "other.pem")) {
+    GTEST_SKIP() << "the openssl command is not available";
+  }
+  ServerProcess server(CMAPS_SERVER_BINARY, root / "data",
+                       {"--tls-cert", (root / "cert.pem").string(), "--tls-key",
+                        (root / "key.pem").string()});
+  ASSERT_TRUE(server.ok()) << server.startup_output();
+  const std::string stats = " stats --collection none";
+  const std::string tls = "--server " + server.address() + " --tls-ca ";
+  const CommandResult served = RunCmaps(tls + (root / "cert.pem").string() + stats);
+  EXPECT_EQ(served.exit_status, 1);
+  EXPECT_THAT(served.output, HasSubstr("NOT_FOUND"));  // the server answered
+
+  const auto start = std::chrono::steady_clock::now();
+  const CommandResult plain = RunCmaps("--server " + server.address() + stats);
+  EXPECT_EQ(plain.exit_status, 1);
+  EXPECT_THAT(plain.output, HasSubstr("UNAVAILABLE"));
+  const CommandResult untrusted = RunCmaps(tls + (root / "other.pem").string() + stats);
+  EXPECT_EQ(untrusted.exit_status, 1);
+  EXPECT_THAT(untrusted.output, HasSubstr("UNAVAILABLE"));
+  EXPECT_LT(std::chrono::steady_clock::now() - start, std::chrono::seconds(60));
+  const CommandResult not_pem = RunCmaps(tls + (root / "data").string() + stats);
+  EXPECT_EQ(not_pem.exit_status, 1);
+
+  // cmaps-load over TLS: builds a small collection and runs lookups without an error.
+  const CommandResult load = RunCommand(
+      std::string(CMAPS_LOAD_BINARY) + " --server " + server.address() + " --tls-ca " +
+      (root / "cert.pem").string() +
+      " --build --collection tls --shapes 2 --min-vertices 400 --max-vertices 500 "
+      "--samples 32 --scenario lookup --warmup 0 --duration 1");
+  EXPECT_EQ(load.exit_status, 0) << load.output;
+  EXPECT_EQ(RunCmaps(tls + (root / "cert.pem").string() + " stats --collection tls")
+                .exit_status,
+            0);
+  EXPECT_EQ(server.Stop(), 0);
+  fs::remove_all(root);
 }
 
 TEST(RemoteCliTokenTest, ATokenIsSentFromTheTokenFile) {
