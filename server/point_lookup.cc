@@ -52,9 +52,15 @@ grpc::Status LookupPoints(const LoadedVersion& version,
   response->mutable_images()->Reserve(static_cast<int>(points));
   // A vertex goes through its nearest sample; a sample is its own vertex's image.
   const auto look_up = [&](int vertex, int sample) -> grpc::Status {
-    const absl::StatusOr<PointLookup> found =
-        version.network().Lookup(*i, sample, *j, request.with_route());
-    if (!found.ok()) return ToGrpcStatus(found.status());
+    absl::StatusOr<PointLookup> found = PointLookup{};
+    if (request.with_route()) {
+      found = version.network().Lookup(*i, sample, *j, /*with_route=*/true);
+      if (!found.ok()) return ToGrpcStatus(found.status());
+    } else {  // the ids are checked above: no status per point
+      float distance;
+      found->image = version.network().index().Image(*i, sample, *j, &distance);
+      if (found->image != kUnmapped) found->distance = distance;
+    }
     v1::PointImage* image = response->add_images();
     image->set_source_vertex(vertex);
     image->set_source_sample(sample);
