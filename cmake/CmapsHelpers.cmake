@@ -2,12 +2,25 @@
 # CMake/AbseilHelpers.cmake): a library always gets an alias cmaps::<name>, warnings
 # and sanitizers are per-target options, never global flags.
 
+# cmaps_target_sanitizers(target): the flags of CMAPS_SANITIZE (ASan + UBSan, every
+# UBSan finding fatal so that a test fails on it) or CMAPS_TSAN. Applied to every target
+# the project compiles, generated code included (the top-level CMakeLists.txt adds the
+# proto libraries, which proto/ declares without helpers). Libraries from Debian stay
+# uninstrumented: see docs/SANITIZERS.md for what that means for TSan.
+function(cmaps_target_sanitizers target)
+  if(CMAPS_SANITIZE)
+    target_compile_options(${target} PRIVATE -fsanitize=address,undefined
+                           -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
+    target_link_options(${target} PRIVATE -fsanitize=address,undefined)
+  elseif(CMAPS_TSAN)
+    target_compile_options(${target} PRIVATE -fsanitize=thread -fno-omit-frame-pointer)
+    target_link_options(${target} PRIVATE -fsanitize=thread)
+  endif()
+endfunction()
+
 function(cmaps_target_defaults target)
   target_compile_options(${target} PRIVATE -Wall -Wextra -Wno-unused-parameter)
-  if(CMAPS_SANITIZE)
-    target_compile_options(${target} PRIVATE -fsanitize=address,undefined -fno-omit-frame-pointer)
-    target_link_options(${target} PRIVATE -fsanitize=address,undefined)
-  endif()
+  cmaps_target_sanitizers(${target})
 endfunction()
 
 # cmaps_cc_library(NAME n [HDRS ...] [SRCS ...] [DEPS ...] [INCLUDE_DIR dir] [GENERATED])
@@ -38,7 +51,9 @@ function(cmaps_cc_library)
     set(scope PUBLIC)
     add_library(${target} STATIC ${CC_SRCS})
     set_target_properties(${target} PROPERTIES POSITION_INDEPENDENT_CODE ON)
-    if(NOT CC_GENERATED)
+    if(CC_GENERATED)
+      cmaps_target_sanitizers(${target})
+    else()
       cmaps_target_defaults(${target})
     endif()
     if(NOT CC_INCLUDE_DIR)
