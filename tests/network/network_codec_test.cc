@@ -14,7 +14,8 @@
 #include "testing/network_collections.h"
 
 // The largest single allocation while `g_watch_allocations` is set (this binary
-// replaces the global operator new; the default array and aligned forms call it).
+// replaces the global operator new and its array and nothrow forms; the aligned forms
+// are left to the runtime, new and delete alike).
 namespace {
 std::atomic<bool> g_watch_allocations{false};
 std::atomic<size_t> g_largest_allocation{0};
@@ -29,8 +30,25 @@ void* operator new(size_t size) {
   if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
   throw std::bad_alloc();
 }
+void* operator new(size_t size, const std::nothrow_t&) noexcept {
+  try {
+    return operator new(size);
+  } catch (const std::bad_alloc&) {
+    return nullptr;
+  }
+}
+void* operator new[](size_t size) { return operator new(size); }
+void* operator new[](size_t size, const std::nothrow_t& tag) noexcept {
+  return operator new(size, tag);
+}
+// Every form that frees what the forms above return (under ASan, one left to the
+// sanitizer's runtime frees malloc'ed memory as `new`'ed: alloc-dealloc-mismatch).
 void operator delete(void* p) noexcept { std::free(p); }
 void operator delete(void* p, size_t) noexcept { std::free(p); }
+void operator delete(void* p, const std::nothrow_t&) noexcept { std::free(p); }
+void operator delete[](void* p) noexcept { std::free(p); }
+void operator delete[](void* p, size_t) noexcept { std::free(p); }
+void operator delete[](void* p, const std::nothrow_t&) noexcept { std::free(p); }
 
 namespace cmaps {
 namespace {
