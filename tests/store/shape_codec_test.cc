@@ -6,6 +6,7 @@
 #include <cmath>
 #include <limits>
 
+#include "cmaps/store/snapshot_file.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
 
@@ -123,6 +124,37 @@ TEST(ShapeCodecTest, RefusesNonFiniteVertexCoordinates) {
   ExpectRefused(
       [](Shape& s) { s.mesh.vertices(3, 0) = -std::numeric_limits<double>::infinity(); },
       "vertex");
+}
+
+// Crafted snapshots whose checksums are valid, so that the container passes them on
+// and only the decoder stands between them and the rest of cmaps.
+absl::Status DecodeThroughASnapshot(const std::vector<Shape>& shapes) {
+  SnapshotFile file;
+  file.SetSection(kShapesSectionTag, EncodeShapes(shapes));
+  const absl::StatusOr<SnapshotFile> parsed = SnapshotFile::Parse(file.Serialize());
+  if (!parsed.ok()) return parsed.status();
+  return DecodeShapes(*parsed->FindSection(kShapesSectionTag)).status();
+}
+
+TEST(ShapeCodecTest, CraftedSnapshotsWithDuplicateOrEmptyNamesAreRefused) {
+  ASSERT_TRUE(DecodeThroughASnapshot({Tetrahedron("a"), Tetrahedron("b")}).ok());
+  const absl::Status twice = DecodeThroughASnapshot({Tetrahedron("a"), Tetrahedron("a")});
+  EXPECT_EQ(twice.code(), absl::StatusCode::kDataLoss);
+  EXPECT_THAT(twice.message(), HasSubstr("two shapes are named a"));
+  const absl::Status empty = DecodeThroughASnapshot({Tetrahedron("a"), Tetrahedron("")});
+  EXPECT_EQ(empty.code(), absl::StatusCode::kDataLoss);
+  EXPECT_THAT(empty.message(), HasSubstr("empty name"));
+}
+
+TEST(ShapeCodecTest, CraftedSnapshotsWithNonFiniteVerticesAreRefused) {
+  for (const double bad : {std::numeric_limits<double>::quiet_NaN(),
+                           std::numeric_limits<double>::infinity()}) {
+    std::vector<Shape> shapes = {Tetrahedron("a"), Tetrahedron("b")};
+    shapes[1].mesh.vertices(2, 1) = bad;
+    const absl::Status status = DecodeThroughASnapshot(shapes);
+    EXPECT_EQ(status.code(), absl::StatusCode::kDataLoss) << bad;
+    EXPECT_THAT(status.message(), HasSubstr("b: vertex not finite")) << bad;
+  }
 }
 
 }  // namespace

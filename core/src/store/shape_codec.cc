@@ -1,6 +1,8 @@
 #include "cmaps/store/shape_codec.h"
 
 #include <cmath>
+#include <set>
+#include <string>
 
 #include "absl/strings/str_cat.h"
 #include "cmaps/base/status_macros.h"
@@ -31,6 +33,8 @@ absl::StatusOr<Shape> DecodeShape(ByteReader& in) {
   CMAPS_ASSIGN_OR_RETURN(auto vertex_to_sample, in.GetVector<int32_t>());
   CMAPS_ASSIGN_OR_RETURN(auto distances, in.GetVector<float>());
   shape.name = name;
+  // Names identify shapes in CSVs, --pairs and the service's requests.
+  if (name.empty()) return Corrupt("a shape has an empty name");
   if (metric > 1) return Corrupt(absl::StrCat(name, ": unknown metric"));
   if (!(area > 0.0) || !std::isfinite(area)) return Corrupt(absl::StrCat(name, ": area"));
   if (vertices.size() % 3 != 0 || faces.size() % 3 != 0) {
@@ -110,9 +114,13 @@ absl::StatusOr<std::vector<Shape>> DecodeShapes(std::string_view bytes) {
   CMAPS_ASSIGN_OR_RETURN(auto count, in.Get<uint64_t>());
   if (count > in.remaining()) return Corrupt("shape count");
   std::vector<Shape> shapes;
+  std::set<std::string> names;
   for (uint64_t i = 0; i < count; ++i) {
     absl::StatusOr<Shape> shape = DecodeShape(in);
     if (!shape.ok()) return shape.status();
+    if (!names.insert(shape->name).second) {
+      return Corrupt(absl::StrCat("two shapes are named ", shape->name));
+    }
     shapes.push_back(*std::move(shape));
   }
   if (in.remaining() != 0) return Corrupt("trailing bytes");

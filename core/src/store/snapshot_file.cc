@@ -1,14 +1,21 @@
 #include "cmaps/store/snapshot_file.h"
 
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <algorithm>
 #include <array>
 #include <cerrno>
 #include <cstring>
-#include <fstream>
-#include <system_error>
+#include <memory>
+#include <set>
+#include <vector>
 
 #include "absl/strings/str_cat.h"
 #include "cmaps/base/atomic_file.h"
 #include "cmaps/base/file_error.h"
+#include "cmaps/base/status_macros.h"
 #include "cmaps/store/byte_io.h"
 
 namespace cmaps {
@@ -16,6 +23,14 @@ namespace {
 
 constexpr std::string_view kMagic = "CMAPSNAP";
 constexpr size_t kTagSize = 4;
+// Written as a little-endian u32: a file of the other byte order reads 0x04030201.
+constexpr uint32_t kByteOrderMark = 0x01020304;
+// Format 1: magic, version, count; format 2 adds the byte-order mark.
+constexpr uint64_t kHeaderSizeV1 = 16;
+constexpr uint64_t kHeaderSizeV2 = 20;
+constexpr uint64_t kSectionHeaderSizeV1 = 16;  // tag, u64 size, u32 CRC
+constexpr uint64_t kTableEntrySizeV2 = 20;     // tag, u32 version, u64 size, u32 CRC
+constexpr uint64_t kCrcSize = 4;
 
 std::array<uint32_t, 256> MakeCrcTable() {
   std::array<uint32_t, 256> table{};
@@ -25,6 +40,231 @@ std::array<uint32_t, 256> MakeCrcTable() {
     table[n] = c;
   }
   return table;
+}
+
+// Random access to a snapshot's bytes, in memory or in a file, so that one parser
+// serves Parse and Read and a file is read only where its checked layout says.
+class ByteSource {
+ public:
+  virtual ~ByteSource() = default;
+  virtual uint64_t size() const = 0;
+  // Exactly `n` bytes at `offset`; the caller has checked offset + n <= size().
+  virtual absl::Status ReadAt(uint64_t offset, size_t n, char* out) const = 0;
+
+  absl::StatusOr<std::string> Bytes(uint64_t offset, uint64_t n) const {
+    std::string bytes(n, '\0');
+    CMAPS_RETURN_IF_ERROR(ReadAt(offset, n, bytes.data()));
+    return bytes;
+  }
+};
+
+class BufferSource : public ByteSource {
+ public:
+  explicit BufferSource(std::string_view bytes) : bytes_(bytes) {}
+  uint64_t size() const override { return bytes_.size(); }
+  absl::Status ReadAt(uint64_t offset, size_t n, char* out) const override {
+    if (n > 0) std::memcpy(out, bytes_.data() + offset, n);
+    return absl::OkStatus();
+  }
+
+ private:
+  std::string_view bytes_;
+};
+
+class FileSource : public ByteSource {
+ public:
+  static absl::StatusOr<std::unique_ptr<FileSource>> Open(
+      const std::filesystem::path& path) {
+    const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+    if (fd < 0) return OpenError(path);
+    auto source = std::unique_ptr<FileSource>(new FileSource(fd, path.string()));
+    struct stat info {};
+    if (::fstat(fd, &info) != 0) return FileError("stat", source->name_, errno);
+    if (!S_ISREG(info.st_mode)) {
+      return absl::InvalidArgumentError(
+          absl::StrCat(source->name_, ": not a regular file"));
+    }
+    source->size_ = static_cast<uint64_t>(info.st_size);
+    return source;
+  }
+  ~FileSource() override { ::close(fd_); }
+  uint64_t size() const override { return size_; }
+  absl::Status ReadAt(uint64_t offset, size_t n, char* out) const override {
+    while (n > 0) {
+      const ssize_t got = ::pread(fd_, out, n, static_cast<off_t>(offset));
+      if (got < 0 && errno == EINTR) continue;
+      if (got < 0) return FileError("read", name_, errno);
+      if (got == 0) return absl::DataLossError("the file shrank while it was read");
+      out += got;
+      n -= static_cast<size_t>(got);
+      offset += static_cast<uint64_t>(got);
+    }
+    return absl::OkStatus();
+  }
+
+ private:
+  FileSource(int fd, std::string name) : fd_(fd), name_(std::move(name)) {}
+  int fd_;
+  std::string name_;
+  uint64_t size_ = 0;
+};
+
+// Where a section lies in the file, as its header or table entry claims (checked
+// against the file's size before any payload is read).
+struct SectionEntry {
+  std::string tag;
+  uint32_t version = 1;
+  uint64_t offset = 0;
+  uint64_t size = 0;
+  uint32_t crc = 0;
+};
+
+absl::Status Truncated(absl::string_view what) {
+  return absl::DataLossError(absl::StrCat("snapshot ", what, " truncated"));
+}
+
+template <typename T>
+T Load(const std::string& bytes, size_t at) {
+  T value;
+  std::memcpy(&value, bytes.data() + at, sizeof(T));
+  return value;
+}
+
+absl::Status CheckUniqueTag(const std::string& tag, std::set<std::string>& seen) {
+  if (!seen.insert(tag).second) {
+    return absl::DataLossError(absl::StrCat("snapshot section ", tag, " appears twice"));
+  }
+  return absl::OkStatus();
+}
+
+// Format 1: each section's header sits before its payload; walk them, checking each
+// claimed size against what is left of the file before skipping to the next.
+absl::StatusOr<std::vector<SectionEntry>> ReadLayoutV1(const ByteSource& source) {
+  const uint64_t end = source.size() - kCrcSize;
+  CMAPS_ASSIGN_OR_RETURN(const std::string header, source.Bytes(0, kHeaderSizeV1));
+  const uint32_t count = Load<uint32_t>(header, 12);
+  std::vector<SectionEntry> entries;
+  std::set<std::string> seen;
+  uint64_t at = kHeaderSizeV1;
+  for (uint32_t i = 0; i < count; ++i) {
+    if (end - at < kSectionHeaderSizeV1) {
+      return Truncated(absl::StrCat("section ", i, " header"));
+    }
+    CMAPS_ASSIGN_OR_RETURN(const std::string raw, source.Bytes(at, kSectionHeaderSizeV1));
+    SectionEntry entry;
+    entry.tag = raw.substr(0, kTagSize);
+    entry.size = Load<uint64_t>(raw, 4);
+    entry.crc = Load<uint32_t>(raw, 12);
+    entry.offset = at + kSectionHeaderSizeV1;
+    if (entry.size > end - entry.offset) return Truncated(absl::StrCat("section ", i));
+    CMAPS_RETURN_IF_ERROR(CheckUniqueTag(entry.tag, seen));
+    at = entry.offset + entry.size;
+    entries.push_back(std::move(entry));
+  }
+  if (at != end) return absl::DataLossError("snapshot has trailing bytes");
+  return entries;
+}
+
+// Format 2: the header and the whole table come first, under their own CRC; the
+// payloads must tile the rest of the file exactly.
+absl::StatusOr<std::vector<SectionEntry>> ReadLayoutV2(const ByteSource& source) {
+  const uint64_t file_size = source.size();
+  if (file_size < kHeaderSizeV2 + 2 * kCrcSize) return Truncated("header");
+  CMAPS_ASSIGN_OR_RETURN(const std::string header, source.Bytes(0, kHeaderSizeV2));
+  const uint32_t byte_order = Load<uint32_t>(header, 12);
+  if (byte_order != kByteOrderMark) {
+    return absl::DataLossError(absl::StrCat(
+        "snapshot byte-order mark is ", absl::Hex(byte_order), ", not ",
+        absl::Hex(kByteOrderMark), " (another byte order, or a corrupt header)"));
+  }
+  const uint64_t count = Load<uint32_t>(header, 16);
+  const uint64_t table_size = count * kTableEntrySizeV2;
+  if (table_size > file_size - kHeaderSizeV2 - 2 * kCrcSize) {
+    return Truncated(absl::StrCat("section table (", count, " sections)"));
+  }
+  CMAPS_ASSIGN_OR_RETURN(const std::string table,
+                         source.Bytes(kHeaderSizeV2, table_size + kCrcSize));
+  if (Crc32(table.substr(0, table_size), Crc32(header)) !=
+      Load<uint32_t>(table, table_size)) {
+    return absl::DataLossError("snapshot header checksum mismatch (corrupt file)");
+  }
+  const uint64_t end = file_size - kCrcSize;
+  std::vector<SectionEntry> entries;
+  std::set<std::string> seen;
+  uint64_t at = kHeaderSizeV2 + table_size + kCrcSize;
+  for (uint64_t i = 0; i < count; ++i) {
+    const size_t base = i * kTableEntrySizeV2;
+    SectionEntry entry;
+    entry.tag = table.substr(base, kTagSize);
+    entry.version = Load<uint32_t>(table, base + 4);
+    entry.size = Load<uint64_t>(table, base + 8);
+    entry.crc = Load<uint32_t>(table, base + 16);
+    entry.offset = at;
+    CMAPS_RETURN_IF_ERROR(CheckUniqueTag(entry.tag, seen));
+    if (entry.size > end - at) {
+      return absl::DataLossError(absl::StrCat("snapshot section ", entry.tag, " claims ",
+                                              entry.size, " bytes, more than the ",
+                                              end - at, " left in the file"));
+    }
+    at += entry.size;
+    entries.push_back(std::move(entry));
+  }
+  if (at != end) {
+    return absl::DataLossError(absl::StrCat("snapshot sections end at byte ", at,
+                                            " but the file has ", file_size));
+  }
+  return entries;
+}
+
+absl::StatusOr<std::vector<SectionEntry>> ReadLayout(const ByteSource& source) {
+  const uint64_t size = source.size();
+  if (size == 0) return absl::InvalidArgumentError("empty file, not a cmaps snapshot");
+  CMAPS_ASSIGN_OR_RETURN(const std::string prefix,
+                         source.Bytes(0, std::min<uint64_t>(size, kMagic.size())));
+  if (prefix != kMagic.substr(0, prefix.size())) {
+    return absl::InvalidArgumentError("not a cmaps snapshot (bad magic)");
+  }
+  if (size < kHeaderSizeV1 + kCrcSize) return Truncated("header");
+  CMAPS_ASSIGN_OR_RETURN(const std::string version_bytes, source.Bytes(kMagic.size(), 4));
+  const uint32_t version = Load<uint32_t>(version_bytes, 0);
+  if (version == 1) return ReadLayoutV1(source);
+  if (version == 2) return ReadLayoutV2(source);
+  return absl::InvalidArgumentError(absl::StrCat(
+      "snapshot format version ", version, " is not supported (this build reads 1 to ",
+      kSnapshotFormatVersion, ")"));
+}
+
+// Reads the payloads of a checked layout, each against its CRC, and the whole file
+// against the trailer.
+absl::StatusOr<SnapshotFile> ReadSections(const ByteSource& source,
+                                          const std::vector<SectionEntry>& entries) {
+  SnapshotFile file;
+  uint32_t crc = 0;
+  uint64_t cursor = 0;
+  for (const SectionEntry& entry : entries) {
+    CMAPS_ASSIGN_OR_RETURN(const std::string headers,
+                           source.Bytes(cursor, entry.offset - cursor));
+    CMAPS_ASSIGN_OR_RETURN(std::string payload, source.Bytes(entry.offset, entry.size));
+    if (Crc32(payload) != entry.crc) {
+      return absl::DataLossError(
+          absl::StrCat("snapshot section ", entry.tag, " corrupt"));
+    }
+    crc = Crc32(payload, Crc32(headers, crc));
+    cursor = entry.offset + entry.size;
+    file.SetSection(entry.tag, std::move(payload), entry.version);
+  }
+  const uint64_t end = source.size() - kCrcSize;
+  CMAPS_ASSIGN_OR_RETURN(const std::string rest, source.Bytes(cursor, end - cursor));
+  CMAPS_ASSIGN_OR_RETURN(const std::string trailer, source.Bytes(end, kCrcSize));
+  if (Crc32(rest, crc) != Load<uint32_t>(trailer, 0)) {
+    return absl::DataLossError("snapshot checksum mismatch (truncated or corrupt file)");
+  }
+  return file;
+}
+
+absl::StatusOr<SnapshotFile> ParseSource(const ByteSource& source) {
+  CMAPS_ASSIGN_OR_RETURN(const std::vector<SectionEntry> entries, ReadLayout(source));
+  return ReadSections(source, entries);
 }
 
 }  // namespace
@@ -38,8 +278,10 @@ uint32_t Crc32(std::string_view bytes, uint32_t crc) {
   return ~crc;
 }
 
-void SnapshotFile::SetSection(std::string_view tag, std::string payload) {
+void SnapshotFile::SetSection(std::string_view tag, std::string payload,
+                              uint32_t version) {
   sections_[std::string(tag)] = std::move(payload);
+  versions_[std::string(tag)] = version;
 }
 
 const std::string* SnapshotFile::FindSection(std::string_view tag) const {
@@ -47,17 +289,37 @@ const std::string* SnapshotFile::FindSection(std::string_view tag) const {
   return it == sections_.end() ? nullptr : &it->second;
 }
 
+uint32_t SnapshotFile::SectionVersion(std::string_view tag) const {
+  const auto it = versions_.find(tag);
+  return it == versions_.end() ? 0 : it->second;
+}
+
+absl::StatusOr<const std::string*> SnapshotFile::SupportedSection(
+    std::string_view tag, uint32_t supported_version) const {
+  const uint32_t version = SectionVersion(tag);
+  if (version > supported_version) {
+    return absl::InvalidArgumentError(absl::StrCat(
+        "snapshot section ", absl::string_view(tag.data(), tag.size()), " has version ",
+        version, "; this build reads up to ", supported_version));
+  }
+  return FindSection(tag);
+}
+
 std::string SnapshotFile::Serialize() const {
   ByteWriter out;
   out.PutArray(kMagic.data(), kMagic.size());
   out.Put<uint32_t>(kSnapshotFormatVersion);
+  out.Put<uint32_t>(kByteOrderMark);
   out.Put<uint32_t>(static_cast<uint32_t>(sections_.size()));
   for (const auto& [tag, payload] : sections_) {
     out.PutArray(tag.data(), kTagSize);
+    out.Put<uint32_t>(SectionVersion(tag));
     out.Put<uint64_t>(payload.size());
     out.Put<uint32_t>(Crc32(payload));
-    out.PutArray(payload.data(), payload.size());
   }
+  out.Put<uint32_t>(Crc32(out.bytes()));
+  for (const auto& [tag, payload] : sections_)
+    out.PutArray(payload.data(), payload.size());
   std::string bytes = out.Release();
   const uint32_t trailer = Crc32(bytes);
   bytes.append(reinterpret_cast<const char*>(&trailer), sizeof(trailer));
@@ -65,49 +327,7 @@ std::string SnapshotFile::Serialize() const {
 }
 
 absl::StatusOr<SnapshotFile> SnapshotFile::Parse(std::string_view bytes) {
-  if (bytes.size() < kMagic.size() + 12 || bytes.substr(0, kMagic.size()) != kMagic) {
-    return absl::InvalidArgumentError("not a cmaps snapshot (bad magic)");
-  }
-  uint32_t trailer;
-  std::memcpy(&trailer, bytes.data() + bytes.size() - sizeof(trailer), sizeof(trailer));
-  const std::string_view body = bytes.substr(0, bytes.size() - sizeof(trailer));
-  if (Crc32(body) != trailer) {
-    return absl::DataLossError("snapshot checksum mismatch (truncated or corrupt file)");
-  }
-  ByteReader in(body.substr(kMagic.size()));
-  const absl::StatusOr<uint32_t> version = in.Get<uint32_t>();
-  const absl::StatusOr<uint32_t> count = in.Get<uint32_t>();
-  if (!version.ok() || !count.ok())
-    return absl::DataLossError("snapshot header truncated");
-  if (*version != kSnapshotFormatVersion) {
-    return absl::InvalidArgumentError(absl::StrCat("snapshot format version ", *version,
-                                                   " is not supported (this build reads ",
-                                                   kSnapshotFormatVersion, ")"));
-  }
-  SnapshotFile file;
-  for (uint32_t i = 0; i < *count; ++i) {
-    std::vector<char> tag;
-    absl::Status status = in.GetArray(kTagSize, &tag);
-    const absl::StatusOr<uint64_t> size = in.Get<uint64_t>();
-    const absl::StatusOr<uint32_t> crc = in.Get<uint32_t>();
-    if (!status.ok() || !size.ok() || !crc.ok()) {
-      return absl::DataLossError(
-          absl::StrCat("snapshot section ", i, " header truncated"));
-    }
-    std::vector<char> payload;
-    status = in.GetArray(*size, &payload);
-    if (!status.ok()) {
-      return absl::DataLossError(absl::StrCat("snapshot section ", i, " truncated"));
-    }
-    std::string data(payload.begin(), payload.end());
-    const std::string name(tag.begin(), tag.end());
-    if (Crc32(data) != *crc) {
-      return absl::DataLossError(absl::StrCat("snapshot section ", name, " corrupt"));
-    }
-    file.SetSection(name, std::move(data));
-  }
-  if (in.remaining() != 0) return absl::DataLossError("snapshot has trailing bytes");
-  return file;
+  return ParseSource(BufferSource(bytes));
 }
 
 absl::Status SnapshotFile::WriteAtomically(const std::filesystem::path& path) const {
@@ -116,22 +336,13 @@ absl::Status SnapshotFile::WriteAtomically(const std::filesystem::path& path) co
 
 absl::StatusOr<SnapshotFile> SnapshotFile::Read(const std::filesystem::path& path,
                                                 uint64_t max_bytes) {
-  std::error_code error;
-  const uint64_t size = std::filesystem::file_size(path, error);
-  if (error) {
-    return FileError("open", path.string(), error);
-  }
-  if (size > max_bytes) {
+  CMAPS_ASSIGN_OR_RETURN(const std::unique_ptr<FileSource> source,
+                         FileSource::Open(path));
+  if (source->size() > max_bytes) {
     return absl::ResourceExhaustedError(absl::StrCat(
-        path.string(), " is ", size, " bytes, over the limit of ", max_bytes));
+        path.string(), " is ", source->size(), " bytes, over the limit of ", max_bytes));
   }
-  std::ifstream stream(path, std::ios::binary);
-  if (!stream) return OpenError(path);
-  std::string bytes(size, '\0');
-  if (!stream.read(bytes.data(), static_cast<std::streamsize>(size))) {
-    return absl::DataLossError(absl::StrCat("cannot read ", path.string()));
-  }
-  absl::StatusOr<SnapshotFile> file = Parse(bytes);
+  absl::StatusOr<SnapshotFile> file = ParseSource(*source);
   if (!file.ok()) {
     return absl::Status(file.status().code(),
                         absl::StrCat(path.string(), ": ", file.status().message()));

@@ -4,6 +4,7 @@
 #ifndef CMAPS_STORE_BYTE_IO_H_
 #define CMAPS_STORE_BYTE_IO_H_
 
+#include <bit>
 #include <cstdint>
 #include <cstring>
 #include <string>
@@ -16,6 +17,11 @@
 
 namespace cmaps {
 
+// Values are copied byte for byte, so the encoding is the machine's: refuse to build
+// where that is not little endian (the snapshot also carries a byte-order mark).
+static_assert(std::endian::native == std::endian::little,
+              "the snapshot encoding assumes a little-endian machine");
+
 class ByteWriter {
  public:
   template <typename T>
@@ -23,8 +29,7 @@ class ByteWriter {
     static_assert(std::is_arithmetic_v<T>);
     const size_t at = bytes_.size();
     bytes_.resize(at + sizeof(T));
-    std::memcpy(bytes_.data() + at, &value,
-                sizeof(T));  // x86-64 / aarch64: little endian
+    std::memcpy(bytes_.data() + at, &value, sizeof(T));
   }
   template <typename T>
   void PutVector(const std::vector<T>& values) {
