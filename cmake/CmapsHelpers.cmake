@@ -8,6 +8,11 @@
 # proto libraries, which proto/ declares without helpers). Libraries from Debian stay
 # uninstrumented: see docs/SANITIZERS.md for what that means for TSan.
 function(cmaps_target_sanitizers target)
+  if(CMAPS_FUZZ)
+    # Coverage for libFuzzer in every target; the fuzz binaries add -fsanitize=fuzzer.
+    target_compile_options(${target} PRIVATE -fsanitize=fuzzer-no-link)
+    target_link_options(${target} PRIVATE -fsanitize=fuzzer-no-link)
+  endif()
   if(CMAPS_SANITIZE)
     target_compile_options(${target} PRIVATE -fsanitize=address,undefined
                            -fno-sanitize-recover=undefined -fno-omit-frame-pointer)

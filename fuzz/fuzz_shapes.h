@@ -1,0 +1,17 @@
+// The shapes the CSV fuzz targets read against, and their seeds are written for: three
+// shapes "a", "b", "c" of 8 vertices (a cube's corners), 4 samples each, every vertex
+// mapped to a sample. Built in code, so a fuzz target needs no file.
+#ifndef CMAPS_FUZZ_FUZZ_SHAPES_H_
+#define CMAPS_FUZZ_FUZZ_SHAPES_H_
+
+#include <vector>
+
+#include "cmaps/shape/shape.h"
+
+namespace cmaps::fuzz {
+
+const std::vector<Shape>& FuzzShapes();
+
+}  // namespace cmaps::fuzz
+
+#endif  // CMAPS_FUZZ_FUZZ_SHAPES_H_
