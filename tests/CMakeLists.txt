@@ -13,6 +13,7 @@ add_subdirectory(network)
 add_subdirectory(initial)
 add_subdirectory(pipeline)
 add_subdirectory(client)
+add_subdirectory(crash)
 add_subdirectory(server)
 
 # Every Options struct of core: defaults validate, and none is left out (the test reads
