@@ -15,7 +15,7 @@ cmaps_cc_library(
 
 # name -> sources and libraries; the four mesh targets share mesh_fuzzer.cc.
 set(cmaps_fuzz_targets mesh_off mesh_obj mesh_ply mesh_stl initial_map_csv snapshot
-    snapshot_sections shape_codec)
+    snapshot_sections shape_codec model_graph_codec network_codec)
 set(seeds_dir ${CMAKE_CURRENT_BINARY_DIR}/seeds)
 
 add_executable(cmaps_fuzz_seeds make_seeds.cc)
@@ -39,6 +39,10 @@ foreach(name ${cmaps_fuzz_targets})
       set(deps cmaps::fuzz_support cmaps::maps)
     elseif(name STREQUAL "shape_codec")
       set(deps cmaps::store)
+    elseif(name STREQUAL "model_graph_codec")
+      set(deps cmaps::fuzz_support cmaps::store)
+    elseif(name STREQUAL "network_codec")
+      set(deps cmaps::fuzz_support cmaps::network)
     else()  # the snapshot's sections are decoded by FromSnapshot
       set(deps cmaps::fuzz_support cmaps::pipeline)
     endif()

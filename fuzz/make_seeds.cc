@@ -12,9 +12,11 @@
 #include "cmaps/base/progress.h"
 #include "cmaps/maps/initial_map_csv.h"
 #include "cmaps/mesh/mesh_io.h"
+#include "cmaps/network/network_codec.h"
 #include "cmaps/network/quality.h"
 #include "cmaps/pipeline/build_pipeline.h"
 #include "cmaps/pipeline/snapshot_conversion.h"
+#include "cmaps/store/model_graph_codec.h"
 #include "cmaps/store/shape_codec.h"
 #include "cmaps/store/snapshot_file.h"
 #include "fuzz_shapes.h"
@@ -111,6 +113,7 @@ void SnapshotSeeds(const fs::path& out, const ModelGraph& initial) {
     files.emplace_back("shapes_only.cmaps", ToSnapshot(shapes_only));
   }
   collection.initial = initial;
+  Write(out / "model_graph_codec", "three_cubes.init", EncodeModelGraph(initial));
   files.emplace_back("initial_maps.cmaps", ToSnapshot(collection));
   NullProgress progress;
   BuildSummary summary;
@@ -120,6 +123,8 @@ void SnapshotSeeds(const fs::path& out, const ModelGraph& initial) {
     Fail("BuildMaps: " + std::string(built.message()));
   } else {
     files.emplace_back("network.cmaps", ToSnapshot(collection));
+    Write(out / "network_codec", "three_cubes.netw",
+          EncodeNetwork(collection.maps->network));
   }
   for (const auto& [name, file] : files) {
     const std::string bytes = file.Serialize();
