@@ -48,10 +48,10 @@ cmaps_cc_library(NAME bench_sparse
 # Writes the keypoint maps as the initial-maps CSV that `cmaps build --initial-maps`
 # reads.
 cmaps_cc_bench(NAME cmaps-make-sparse-maps SRCS make_sparse_maps.cc
-  DEPS cmaps::bench_sparse cmaps::maps cmaps::mesh)
+  DEPS cmaps::bench_sparse cmaps::maps cmaps::mesh cmaps::command_line)
 # The issue's table: input, the two references and cmaps on FAUST-20 and TOSCA classes.
 cmaps_cc_bench(NAME sparse_maps_bench SRCS sparse_maps_bench.cc
-  DEPS cmaps::bench_sparse cmaps::pipeline OpenMP::OpenMP_CXX)
+  DEPS cmaps::bench_sparse cmaps::pipeline cmaps::command_line OpenMP::OpenMP_CXX)
 if(CMAPS_BUILD_TESTS)
   cmaps_cc_test(NAME bench_sparse_test SRCS ${PROJECT_SOURCE_DIR}/tests/bench/sparse_test.cc
     DEPS cmaps::bench_sparse)

@@ -9,8 +9,11 @@
 // whose name is PREFIX followed by a digit (a TOSCA class). The shapes' files are
 // printed on stdout, one per line, for `cmaps build --shapes`.
 #include <algorithm>
+#include <cstdint>
 #include <cstdio>
 #include <filesystem>
+#include <limits>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -18,13 +21,16 @@
 #include "absl/strings/match.h"
 #include "absl/strings/numbers.h"
 #include "absl/strings/string_view.h"
+#include "bench_flags.h"
 #include "cmaps/eval/ground_truth.h"
 #include "cmaps/maps/initial_map_csv.h"
 #include "cmaps/mesh/mesh_io.h"
+#include "command_line.h"
 #include "sparse/keypoint_maps.h"
 
 namespace {
 
+constexpr char kProgram[] = "cmaps-make-sparse-maps";
 constexpr char kUsage[] =
     "usage: cmaps-make-sparse-maps --collection DIR --out FILE.csv [options]\n"
     "  --shapes N | --class PREFIX   which meshes (default: 20)\n"
@@ -34,13 +40,39 @@ constexpr char kUsage[] =
     "  --pairs all|knn:K             all ordered pairs (default) or valence about K\n"
     "  --seed S                      seed (1)\n";
 
-int Usage(const std::string& message) {
-  std::fprintf(stderr, "cmaps-make-sparse-maps: %s\n%s", message.c_str(), kUsage);
+// After an error already printed by the flag helpers, or with `message`: the usage on
+// stderr and exit code 2.
+int Usage(const std::string& message = "") {
+  if (!message.empty()) std::fprintf(stderr, "%s: %s\n", kProgram, message.c_str());
+  std::fputs(kUsage, stderr);
   return 2;
 }
 
+// --pairs all|knn:K (K >= 1); `*degree` is 0 for all ordered pairs.
+bool ReadPairs(const cmaps::cli::ParsedFlags& flags, int* degree) {
+  const std::optional<std::string> pairs = flags.Get("pairs");
+  if (!pairs) return true;
+  *degree = 0;
+  if (*pairs == "all" ||
+      (absl::StartsWith(*pairs, "knn:") &&
+       absl::SimpleAtoi(absl::string_view(*pairs).substr(4), degree) && *degree >= 1)) {
+    return true;
+  }
+  std::fprintf(stderr, "%s: --pairs must be all or knn:K, got '%s'\n", kProgram,
+               pairs->c_str());
+  return false;
+}
+
+bool ReadSeed(const cmaps::cli::ParsedFlags& flags, uint64_t* seed) {
+  const std::optional<std::string> text = flags.Get("seed");
+  if (!text || absl::SimpleAtoi(*text, seed)) return true;
+  std::fprintf(stderr, "%s: --seed must be an unsigned integer, got '%s'\n", kProgram,
+               text->c_str());
+  return false;
+}
+
 int Fail(const absl::Status& status) {
-  std::fprintf(stderr, "cmaps-make-sparse-maps: %s\n", status.ToString().c_str());
+  std::fprintf(stderr, "%s: %s\n", kProgram, status.ToString().c_str());
   return 1;
 }
 
@@ -52,44 +84,42 @@ bool IsMesh(const std::filesystem::path& path) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::filesystem::path collection, out;
-  std::string class_prefix;
+  if (argc == 2 && absl::string_view(argv[1]) == "-h") {
+    std::fputs(kUsage, stdout);
+    return 0;
+  }
+  const std::optional<cmaps::cli::ParsedFlags> flags =
+      cmaps::bench::ParseBenchFlags(kProgram, argc, argv,
+                                    {{"help", false},
+                                     {"collection", true},
+                                     {"out", true},
+                                     {"shapes", true},
+                                     {"class", true},
+                                     {"keypoints", true},
+                                     {"random", true},
+                                     {"flip", true},
+                                     {"pairs", true},
+                                     {"seed", true}});
+  if (!flags) return Usage();
+  if (flags->Has("help")) {
+    std::fputs(kUsage, stdout);
+    return 0;
+  }
+  const std::filesystem::path collection = flags->Get("collection").value_or("");
+  const std::filesystem::path out = flags->Get("out").value_or("");
+  const std::string class_prefix = flags->Get("class").value_or("");
   int num_shapes = 20, keypoints = 128;
   cmaps::bench::KeypointMapsOptions options;
-  for (int a = 1; a < argc; ++a) {
-    const absl::string_view flag = argv[a];
-    if (flag == "--help" || flag == "-h") {
-      std::fputs(kUsage, stdout);
-      return 0;
-    }
-    if (a + 1 >= argc) return Usage("missing value for " + std::string(flag));
-    const absl::string_view value = argv[++a];
-    bool ok = true;
-    if (flag == "--collection") {
-      collection = std::string(value);
-    } else if (flag == "--out") {
-      out = std::string(value);
-    } else if (flag == "--shapes") {
-      ok = absl::SimpleAtoi(value, &num_shapes) && num_shapes >= 2;
-    } else if (flag == "--class") {
-      class_prefix = std::string(value);
-    } else if (flag == "--keypoints") {
-      ok = absl::SimpleAtoi(value, &keypoints);
-    } else if (flag == "--random") {
-      ok = absl::SimpleAtod(value, &options.random_fraction);
-    } else if (flag == "--flip") {
-      ok = absl::SimpleAtod(value, &options.flip_fraction);
-    } else if (flag == "--seed") {
-      ok = absl::SimpleAtoi(value, &options.seed);
-    } else if (flag == "--pairs") {
-      options.degree = 0;
-      ok = value == "all" || (absl::StartsWith(value, "knn:") &&
-                              absl::SimpleAtoi(value.substr(4), &options.degree));
-    } else {
-      return Usage("unknown flag " + std::string(flag));
-    }
-    if (!ok) return Usage("bad value for " + std::string(flag));
-  }
+  constexpr int kMaxInt = std::numeric_limits<int>::max();
+  const bool ok =
+      cmaps::bench::ReadInt(kProgram, *flags, "shapes", 2, kMaxInt, &num_shapes) &&
+      cmaps::bench::ReadInt(kProgram, *flags, "keypoints", 2, kMaxInt, &keypoints) &&
+      cmaps::bench::ReadDouble(kProgram, *flags, "random", 0.0, 1.0,
+                               &options.random_fraction) &&
+      cmaps::bench::ReadDouble(kProgram, *flags, "flip", 0.0, 1.0,
+                               &options.flip_fraction) &&
+      ReadPairs(*flags, &options.degree) && ReadSeed(*flags, &options.seed);
+  if (!ok) return Usage();
   if (collection.empty() || out.empty())
     return Usage("--collection and --out are required");
 
