@@ -6,18 +6,20 @@
 // gRPC answer is compared with the floor's. Prints ns per lookup and the two
 // ratios. Usage:
 //   lookup_floor_bench [--snapshot build/demo/collection.cmaps] [--queries 200000]
-//                      [--calls 20000] [--repetitions 5]
+//                      [--calls 20000] [--repetitions 5] [--help]
 #include <grpcpp/grpcpp.h>
 
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
+#include <optional>
 #include <random>
 #include <string>
 #include <vector>
 
 #include "absl/status/statusor.h"
+#include "bench_flags.h"
 #include "cmaps/pipeline/build_pipeline.h"
 #include "cmaps/pipeline/snapshot_conversion.h"
 #include "cmaps/v1/maps.grpc.pb.h"
@@ -28,6 +30,14 @@ namespace {
 
 namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
+
+constexpr char kProgram[] = "lookup_floor_bench";
+constexpr char kUsage[] =
+    "usage: lookup_floor_bench [options]\n"
+    "  --snapshot FILE     the snapshot to serve (build/demo/collection.cmaps)\n"
+    "  --queries N         random point queries, in [1000, 2^26] (200000)\n"
+    "  --calls N           of them sent one per unary call, in [256, 2^24] (20000)\n"
+    "  --repetitions R     timed runs, the median reported, in [1, 100] (5)\n";
 
 struct Query {
   int source = 0;
@@ -155,15 +165,15 @@ size_t GrpcLookups(cmaps::v1::Maps::Stub& stub, const cmaps::BuiltCollection& c,
   return mismatches;
 }
 
-int Run(const cmaps::cli::ParsedFlags& flags) {
-  const fs::path snapshot = flags.Get("snapshot").value_or("build/demo/collection.cmaps");
-  const absl::StatusOr<int> num_queries = flags.GetInt("queries", 200000, 1000, 1 << 26);
-  const absl::StatusOr<int> num_calls = flags.GetInt("calls", 20000, 256, 1 << 24);
-  const absl::StatusOr<int> repetitions = flags.GetInt("repetitions", 5, 1, 100);
-  for (const absl::Status& s :
-       {num_queries.status(), num_calls.status(), repetitions.status()}) {
-    if (!s.ok()) return std::fprintf(stderr, "%s\n", s.ToString().c_str()), 2;
-  }
+struct Flags {
+  fs::path snapshot = "build/demo/collection.cmaps";
+  int num_queries = 200000;
+  int num_calls = 20000;
+  int repetitions = 5;
+};
+
+int Run(const Flags& flags) {
+  const fs::path& snapshot = flags.snapshot;
   absl::StatusOr<cmaps::SnapshotFile> file = cmaps::SnapshotFile::Read(snapshot);
   if (!file.ok())
     return std::fprintf(stderr, "%s\n", file.status().ToString().c_str()), 1;
@@ -173,13 +183,13 @@ int Run(const cmaps::cli::ParsedFlags& flags) {
     return 1;
   }
   const AnswerTable table = BuildTable(*c);
-  const std::vector<Query> queries = RandomQueries(*c, *num_queries);
+  const std::vector<Query> queries = RandomQueries(*c, flags.num_queries);
 
   long checksum = 0;
-  const double floor_ns = MedianNs(*repetitions, queries.size(), [&] {
+  const double floor_ns = MedianNs(flags.repetitions, queries.size(), [&] {
     for (const Query& q : queries) checksum += table.At(q);
   });
-  const double index_ns = MedianNs(*repetitions, queries.size(), [&] {
+  const double index_ns = MedianNs(flags.repetitions, queries.size(), [&] {
     for (const Query& q : queries) checksum += InProcessLookup(*c, q);
   });
 
@@ -191,13 +201,14 @@ int Run(const cmaps::cli::ParsedFlags& flags) {
                           grpc::InsecureChannelCredentials());
   auto stub = cmaps::v1::Maps::NewStub(channel);
   const std::vector<Query> calls(
-      queries.begin(), queries.begin() + std::min<size_t>(*num_calls, queries.size()));
+      queries.begin(),
+      queries.begin() + std::min<size_t>(flags.num_calls, queries.size()));
   GrpcLookups(*stub, *c, table, {calls.begin(), calls.begin() + 256}, 1);  // warm-up
   size_t grpc_mismatches = 0;
-  const double unary_ns = MedianNs(*repetitions, calls.size(), [&] {
+  const double unary_ns = MedianNs(flags.repetitions, calls.size(), [&] {
     grpc_mismatches += GrpcLookups(*stub, *c, table, calls, 1);
   });
-  const double batch_ns = MedianNs(*repetitions, queries.size(), [&] {
+  const double batch_ns = MedianNs(flags.repetitions, queries.size(), [&] {
     grpc_mismatches += GrpcLookups(*stub, *c, table, queries, 256);
   });
 
@@ -218,12 +229,25 @@ int Run(const cmaps::cli::ParsedFlags& flags) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  const absl::StatusOr<cmaps::cli::ParsedFlags> flags = cmaps::cli::ParseFlags(
-      {argv + 1, argv + argc},
-      {{"snapshot", true}, {"queries", true}, {"calls", true}, {"repetitions", true}});
-  if (!flags.ok()) {
-    std::fprintf(stderr, "%s\n", flags.status().ToString().c_str());
-    return 2;
+  const std::optional<cmaps::cli::ParsedFlags> parsed =
+      cmaps::bench::ParseBenchFlags(kProgram, argc, argv,
+                                    {{"help", false},
+                                     {"snapshot", true},
+                                     {"queries", true},
+                                     {"calls", true},
+                                     {"repetitions", true}});
+  if (!parsed) return 2;
+  if (parsed->Has("help")) {
+    std::fputs(kUsage, stdout);
+    return 0;
   }
-  return Run(*flags);
+  Flags flags;
+  if (parsed->Has("snapshot")) flags.snapshot = *parsed->Get("snapshot");
+  const bool ok =
+      cmaps::bench::ReadInt(kProgram, *parsed, "queries", 1000, 1 << 26,
+                            &flags.num_queries) &&
+      cmaps::bench::ReadInt(kProgram, *parsed, "calls", 256, 1 << 24, &flags.num_calls) &&
+      cmaps::bench::ReadInt(kProgram, *parsed, "repetitions", 1, 100, &flags.repetitions);
+  if (!ok) return 2;
+  return Run(flags);
 }

@@ -9,7 +9,7 @@
 //
 //   sparse_maps_bench [--collection DIR] [--shapes N | --class PREFIX] [--samples M]
 //       [--keypoints K] [--random 0.3,0.5,0.7] [--flip F] [--pairs all,knn:6]
-//       [--seed S] [--methods input,spectral,power,cmaps-off,cmaps]
+//       [--seed S] [--methods input,spectral,power,cmaps-off,cmaps] [--help]
 //
 // Errors: mean geodesic error / sqrt(area) over every template point of every ordered
 // pair (../shared/data protocol). The references' and the input's keypoint maps are
@@ -20,8 +20,11 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdint>
 #include <cstdio>
 #include <filesystem>
+#include <limits>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -30,12 +33,14 @@
 #include "absl/strings/numbers.h"
 #include "absl/strings/str_split.h"
 #include "absl/strings/string_view.h"
+#include "bench_flags.h"
 #include "cmaps/base/progress.h"
 #include "cmaps/eval/ground_truth.h"
 #include "cmaps/maps/vertex_map.h"
 #include "cmaps/mesh/mesh_io.h"
 #include "cmaps/pipeline/build_pipeline.h"
 #include "cmaps/pipeline/collection_evaluation.h"
+#include "command_line.h"
 #include "sparse/keypoint_maps.h"
 #include "sparse/permutation_sync.h"
 
@@ -43,8 +48,10 @@ namespace {
 
 using cmaps::bench::KeypointMap;
 
+constexpr char kProgram[] = "sparse_maps_bench";
+
 int Fail(const absl::Status& status) {
-  std::fprintf(stderr, "sparse_maps_bench: %s\n", status.ToString().c_str());
+  std::fprintf(stderr, "%s: %s\n", kProgram, status.ToString().c_str());
   return 1;
 }
 
@@ -79,46 +86,92 @@ struct Flags {
   }
 };
 
-bool ParseFlag(absl::string_view flag, absl::string_view value, Flags& f) {
-  if (flag == "--collection") {
-    f.collection = std::string(value);
-  } else if (flag == "--shapes") {
-    return absl::SimpleAtoi(value, &f.num_shapes) && f.num_shapes >= 2;
-  } else if (flag == "--class") {
-    f.class_prefix = std::string(value);
-  } else if (flag == "--samples") {
-    return absl::SimpleAtoi(value, &f.samples);
-  } else if (flag == "--keypoints") {
-    return absl::SimpleAtoi(value, &f.keypoints);
-  } else if (flag == "--flip") {
-    return absl::SimpleAtod(value, &f.flip);
-  } else if (flag == "--seed") {
-    return absl::SimpleAtoi(value, &f.seed);
-  } else if (flag == "--random") {
-    f.random.clear();
-    for (absl::string_view part : absl::StrSplit(value, ',')) {
-      double r = 0.0;
-      if (!absl::SimpleAtod(part, &r)) return false;
-      f.random.push_back(r);
-    }
-  } else if (flag == "--pairs") {
-    f.degrees.clear();
-    for (absl::string_view part : absl::StrSplit(value, ',')) {
-      int degree = 0;
-      if (part == "all") {
-        degree = 0;
-      } else if (!absl::StartsWith(part, "knn:") ||
-                 !absl::SimpleAtoi(part.substr(4), &degree) || degree < 1) {
-        return false;
-      }
-      f.degrees.push_back(degree);
-    }
-  } else if (flag == "--methods") {
-    f.methods = absl::StrSplit(value, ',');
-  } else {
-    return false;
+constexpr char kUsage[] =
+    "usage: sparse_maps_bench [options]\n"
+    "  --collection DIR              the meshes and their ground truth "
+    "(../shared/data/faust5k)\n"
+    "  --shapes N | --class PREFIX   which meshes (default: 20)\n"
+    "  --samples M                   samples per shape for cmaps (512)\n"
+    "  --keypoints K                 keypoints per shape (128)\n"
+    "  --random F,F,...              fractions of random correspondences (0.3,0.5,0.7)\n"
+    "  --flip F                      fraction of maps flipped left-right (0.2)\n"
+    "  --pairs all|knn:K,...         pair graphs: all ordered pairs or valence about K "
+    "(all,knn:6)\n"
+    "  --seed S                      seed (1)\n"
+    "  --methods M,M,...             of input,spectral,power,cmaps-off,cmaps (all)\n";
+
+bool BadList(const char* flag, const std::string& value, const char* expected) {
+  std::fprintf(stderr, "%s: --%s must be %s, got '%s'\n", kProgram, flag, expected,
+               value.c_str());
+  return false;
+}
+
+// --random F,F,...: each a fraction in [0, 1].
+bool ReadRandom(const cmaps::cli::ParsedFlags& flags, std::vector<double>* random) {
+  const std::optional<std::string> value = flags.Get("random");
+  if (!value) return true;
+  random->clear();
+  for (absl::string_view part : absl::StrSplit(*value, ',')) {
+    double r = 0.0;
+    if (!absl::SimpleAtod(part, &r) || !(r >= 0.0 && r <= 1.0))
+      return BadList("random", *value, "fractions in [0, 1] separated by commas");
+    random->push_back(r);
   }
   return true;
+}
+
+// --pairs all|knn:K,...: 0 stands for all ordered pairs.
+bool ReadPairs(const cmaps::cli::ParsedFlags& flags, std::vector<int>* degrees) {
+  const std::optional<std::string> value = flags.Get("pairs");
+  if (!value) return true;
+  degrees->clear();
+  for (absl::string_view part : absl::StrSplit(*value, ',')) {
+    int degree = 0;
+    if (part != "all" && !(absl::StartsWith(part, "knn:") &&
+                           absl::SimpleAtoi(part.substr(4), &degree) && degree >= 1)) {
+      return BadList("pairs", *value, "all or knn:K (K >= 1) separated by commas");
+    }
+    degrees->push_back(degree);
+  }
+  return true;
+}
+
+// --methods M,M,...: each one of kMethods.
+bool ReadMethods(const cmaps::cli::ParsedFlags& flags,
+                 std::vector<std::string>* methods) {
+  static const std::vector<std::string> kMethods = {"input", "spectral", "power",
+                                                    "cmaps-off", "cmaps"};
+  const std::optional<std::string> value = flags.Get("methods");
+  if (!value) return true;
+  *methods = absl::StrSplit(*value, ',');
+  for (const std::string& method : *methods) {
+    if (std::find(kMethods.begin(), kMethods.end(), method) == kMethods.end()) {
+      return BadList("methods", *value,
+                     "of input,spectral,power,cmaps-off,cmaps separated by commas");
+    }
+  }
+  return true;
+}
+
+bool ReadSeed(const cmaps::cli::ParsedFlags& flags, uint64_t* seed) {
+  const std::optional<std::string> text = flags.Get("seed");
+  if (!text || absl::SimpleAtoi(*text, seed)) return true;
+  std::fprintf(stderr, "%s: --seed must be an unsigned integer, got '%s'\n", kProgram,
+               text->c_str());
+  return false;
+}
+
+// Fills `f` from the command line; false (after printing why) on a bad flag or value.
+bool ReadFlags(const cmaps::cli::ParsedFlags& flags, Flags& f) {
+  if (flags.Has("collection")) f.collection = *flags.Get("collection");
+  f.class_prefix = flags.Get("class").value_or("");
+  constexpr int kMaxInt = std::numeric_limits<int>::max();
+  return cmaps::bench::ReadInt(kProgram, flags, "shapes", 2, kMaxInt, &f.num_shapes) &&
+         cmaps::bench::ReadInt(kProgram, flags, "samples", 1, kMaxInt, &f.samples) &&
+         cmaps::bench::ReadInt(kProgram, flags, "keypoints", 2, kMaxInt, &f.keypoints) &&
+         cmaps::bench::ReadDouble(kProgram, flags, "flip", 0.0, 1.0, &f.flip) &&
+         ReadRandom(flags, &f.random) && ReadPairs(flags, &f.degrees) &&
+         ReadMethods(flags, &f.methods) && ReadSeed(flags, &f.seed);
 }
 
 std::vector<std::filesystem::path> SelectFiles(const Flags& f) {
@@ -193,17 +246,26 @@ void Print(const Cell& cell) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  const std::optional<cmaps::cli::ParsedFlags> parsed =
+      cmaps::bench::ParseBenchFlags(kProgram, argc, argv,
+                                    {{"help", false},
+                                     {"collection", true},
+                                     {"shapes", true},
+                                     {"class", true},
+                                     {"samples", true},
+                                     {"keypoints", true},
+                                     {"random", true},
+                                     {"flip", true},
+                                     {"pairs", true},
+                                     {"seed", true},
+                                     {"methods", true}});
+  if (!parsed) return 2;
+  if (parsed->Has("help")) {
+    std::fputs(kUsage, stdout);
+    return 0;
+  }
   Flags flags;
-  for (int a = 1; a + 1 < argc; a += 2) {
-    if (!ParseFlag(argv[a], argv[a + 1], flags)) {
-      std::fprintf(stderr, "sparse_maps_bench: bad flag %s %s\n", argv[a], argv[a + 1]);
-      return 2;
-    }
-  }
-  if (argc % 2 == 0) {
-    std::fprintf(stderr, "sparse_maps_bench: flags come as --flag value pairs\n");
-    return 2;
-  }
+  if (!ReadFlags(*parsed, flags)) return 2;
   std::error_code error;
   if (!std::filesystem::is_directory(flags.collection, error)) {
     std::printf("sparse_maps_bench: %s is absent, nothing to measure\n",
