@@ -17,7 +17,7 @@ cmaps_cc_library(
   INCLUDE_DIR ${CMAKE_CURRENT_SOURCE_DIR}
   HDRS commands.h stderr_progress.h
   SRCS commands.cc stderr_progress.cc
-       build_command.cc demo_command.cc export_command.cc
+       build_command.cc build_stages_command.cc demo_command.cc export_command.cc
        stats_command.cc lookup_command.cc transfer_command.cc
   DEPS cmaps::command_line cmaps::pipeline cmaps::collection cmaps::cli_transfer
        absl::str_format)

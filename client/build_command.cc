@@ -3,6 +3,7 @@
 #include <filesystem>
 
 #include "absl/strings/str_cat.h"
+#include "build_stages_command.h"
 #include "cmaps/pipeline/build_pipeline.h"
 #include "cmaps/pipeline/shape_files.h"
 #include "cmaps/pipeline/snapshot_conversion.h"
@@ -16,6 +17,9 @@ namespace cmaps::cli {
 
 const char kBuildHelp[] =
     R"(usage: cmaps build --shapes DIR|FILE... --out FILE [options]
+       cmaps build --shapes DIR|FILE... [options] --work-dir DIR [--out FILE]
+                   [--stage NAME [--shard K/N | --shards N]]
+       cmaps build --list-stages
 
 Builds the consistent-map network of a shape collection and writes it to FILE.
 
@@ -31,6 +35,13 @@ Builds the consistent-map network of a shape collection and writes it to FILE.
   --skip-invalid         leave malformed shapes out and list them, instead of failing
   --summary FILE         write a JSON summary: stage_seconds, base_shapes, quality
   --quiet                no progress display on stderr
+  --work-dir DIR         build in stages over DIR, keeping each unit's checksummed
+                         result: an interrupted build run again resumes where it
+                         stopped, and gives the same snapshot
+  --stage NAME           run only this stage (with --work-dir; see --list-stages)
+  --shard K/N            run shard K of N of the stage (units u with u % N == K)
+  --shards N             the same, K from JOB_COMPLETION_INDEX (Kubernetes Indexed Job)
+  --list-stages          print the stages in order: "<name> <shardable|whole>"
 
 Without --initial-maps the built-in matcher computes the initial maps from the meshes
 alone (WKS descriptors, an orientation-aware term and ZoomOut; initial/initial_maps.h).
@@ -67,7 +78,11 @@ absl::Status ReadOptions(const ParsedFlags& flags, BuildOptions* options) {
 }  // namespace
 
 int RunBuild(const Command& command, const ParsedFlags& flags) {
-  const std::string out = *flags.Get("out");
+  if (flags.Has("list-stages")) return ListBuildStages();
+  if (!flags.Has("shapes")) return UsageError(command, "--shapes is required");
+  if (!flags.Has("out") && !flags.Has("stage")) {
+    return UsageError(command, "--out is required");
+  }
   BuildOptions options;
   if (const absl::Status status = ReadOptions(flags, &options); !status.ok()) {
     return UsageError(command, status.message());
@@ -76,6 +91,8 @@ int RunBuild(const Command& command, const ParsedFlags& flags) {
   const absl::StatusOr<std::vector<std::filesystem::path>> files =
       ExpandShapePaths(flags.GetAll("shapes"));
   if (!files.ok()) return Failure(command, files.status().message());
+  if (IsStagedBuild(flags)) return RunStagedBuild(command, flags, options, *files);
+  const std::string out = *flags.Get("out");
   StderrProgress progress(flags.Has("quiet"));
   BuildSummary summary;
   const absl::StatusOr<BuiltCollection> collection =

@@ -1,5 +1,8 @@
 // Progress display on stderr for long stages: one line per stage that is rewritten in
-// place on a terminal, and plain lines (start and end of each stage) otherwise.
+// place on a terminal, and plain lines otherwise (start and end of each stage, and one
+// per tenth of the stage, for logs such as a Kubernetes pod's). Both show done/total and,
+// once a unit is done, an estimate of the time left (the stage's elapsed time per unit
+// so far, times the units left).
 #ifndef CMAPS_CLIENT_STDERR_PROGRESS_H_
 #define CMAPS_CLIENT_STDERR_PROGRESS_H_
 
@@ -12,6 +15,8 @@
 namespace cmaps::cli {
 
 class StderrProgress final : public ProgressSink {
+  using Clock = std::chrono::steady_clock;
+
  public:
   explicit StderrProgress(bool quiet = false);
   ~StderrProgress() override;
@@ -21,7 +26,8 @@ class StderrProgress final : public ProgressSink {
 
  private:
   void FinishLine();
-  using Clock = std::chrono::steady_clock;
+  // "12/40, 3.1s elapsed, ~9.0s left" (no estimate before the first unit).
+  std::string Status(Clock::time_point now) const;
   const bool quiet_;
   const bool terminal_;
   std::mutex mutex_;

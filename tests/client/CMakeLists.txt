@@ -13,3 +13,9 @@ target_compile_definitions(client_remote_cli_test PRIVATE
 add_dependencies(client_remote_cli_test cmaps cmaps-server)
 cmaps_cc_test(NAME client_transfer_files_test SRCS transfer_files_test.cc
   DEPS cmaps::cli_transfer)
+
+# Staged builds (--work-dir, --stage, --shard): each shard a separate process.
+cmaps_cc_test(NAME client_build_stages_test SRCS build_stages_test.cc tiny_collection.cc
+  DEPS cmaps::mesh cmaps::collection cmaps::maps)
+target_compile_definitions(client_build_stages_test PRIVATE CMAPS_BINARY="$<TARGET_FILE:cmaps>")
+add_dependencies(client_build_stages_test cmaps)

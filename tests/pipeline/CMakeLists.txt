@@ -4,3 +4,5 @@ cmaps_cc_test(NAME pipeline_dense_maps_test SRCS dense_maps_test.cc DEPS cmaps::
 cmaps_cc_test(NAME pipeline_dense_data_codec_test SRCS dense_data_codec_test.cc
   DEPS cmaps::testing cmaps::pipeline)
 cmaps_cc_test(NAME pipeline_consistent_maps_test SRCS consistent_maps_test.cc DEPS cmaps::testing cmaps::pipeline)
+cmaps_cc_test(NAME pipeline_spectrum_codec_test SRCS spectrum_codec_test.cc
+  DEPS cmaps::testing cmaps::pipeline)

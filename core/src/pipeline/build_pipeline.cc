@@ -33,13 +33,6 @@ class StageTimer {
   Clock::time_point start_;
 };
 
-// True when loading found something the user should hear about (see docs/INPUT.md).
-bool HasFindings(const MeshReport& report) {
-  return report.degenerate_faces_removed > 0 || report.duplicate_faces_removed > 0 ||
-         report.unreferenced_vertices > 0 || !report.is_manifold() ||
-         report.num_components > 1;
-}
-
 // Reads input `i` into a mesh; `report` receives what loading found.
 using MeshLoader =
     std::function<absl::StatusOr<TriangleMesh>(size_t i, MeshReport* report)>;
@@ -61,7 +54,7 @@ absl::StatusOr<std::vector<TriangleMesh>> LoadAll(
       summary->skipped.push_back({name(i), std::string(mesh.status().message())});
       progress.Note(absl::StrCat("skipped ", mesh.status().message()));
     } else {
-      if (HasFindings(report)) {
+      if (HasInputFindings(report)) {
         summary->input_notes.push_back(report.BriefReport());
       }
       meshes.push_back(*std::move(mesh));
@@ -187,6 +180,12 @@ absl::StatusOr<BuiltCollection> Build(size_t count, const MeshLoader& load_mesh,
 }
 
 }  // namespace
+
+bool HasInputFindings(const MeshReport& report) {
+  return report.degenerate_faces_removed > 0 || report.duplicate_faces_removed > 0 ||
+         report.unreferenced_vertices > 0 || !report.is_manifold() ||
+         report.num_components > 1;
+}
 
 absl::Status BuildOptions::Validate() const {
   CMAPS_RETURN_IF_ERROR(preprocess.Validate());

@@ -106,6 +106,10 @@ struct CollectionBytes {
   std::string initial_maps_name = "initial maps";
 };
 
+// True when loading found something the user should hear about (docs/INPUT.md): the
+// build lists report.BriefReport() as a note.
+bool HasInputFindings(const MeshReport& report);
+
 // Runs the stages above. A malformed input fails the whole call naming the file, unless
 // skip_invalid (then it is listed in summary->skipped).
 absl::StatusOr<BuiltCollection> BuildCollection(
