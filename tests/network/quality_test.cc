@@ -8,6 +8,7 @@
 #include <limits>
 #include <random>
 
+#include "cmaps/network/network.h"
 #include "testing/network_collections.h"
 
 namespace cmaps {
@@ -153,6 +154,52 @@ TEST(QualityTest, LargeCollectionsUseAFixedCycleSample) {
   EXPECT_FALSE(full->cycles_sampled);
   EXPECT_LE(sampled->cycle.max, full->cycle.max + 1e-9);
   EXPECT_NEAR(sampled->cycle.mean, full->cycle.mean, 0.15 * full->cycle.mean + 1e-6);
+}
+
+// EvaluateQuality streams the maps of a network (one map at a time for eq 17, only the
+// cycles' maps for eq 16): it must give exactly what all maps materialised give.
+TEST(QualityTest, NetworkQualityEqualsQualityOfAllItsMaps) {
+  const int n = 9;
+  const test::Collection c = test::MakeCollection(n, 30, 0.01, 5);
+  const absl::StatusOr<Network> network =
+      BuildNetwork(c.shapes, test::MakeBaseMaps(c, {0, 4}, 0.2, 0.05, 6),
+                   CollectionSigma(c.shapes), NetworkOptions());
+  ASSERT_TRUE(network.ok()) << network.status();
+  std::vector<std::vector<int>> phi(n * n);
+  for (int i = 0; i < n; ++i) {
+    for (int j = 0; j < n; ++j) {
+      if (i == j) continue;
+      absl::StatusOr<PointMap> m = network->MapSamples(i, j);
+      ASSERT_TRUE(m.ok());
+      phi[i * n + j] = *m;
+    }
+  }
+  const double sigma = CollectionSigma(c.shapes);
+  QualityOptions sampled;
+  sampled.max_sampled_cycles = 40;  // of 72 2-cycles and 504 3-cycles
+  for (const QualityOptions& options : {QualityOptions(), sampled}) {
+    const absl::StatusOr<QualityReport> streamed =
+        EvaluateQuality(*network, c.shapes, sigma, options);
+    const absl::StatusOr<QualityReport> all =
+        EvaluateMapQuality(c.shapes, phi, sigma, options);
+    ASSERT_TRUE(streamed.ok() && all.ok());
+    EXPECT_EQ(streamed->cycles_sampled, options.max_sampled_cycles == 40);
+    EXPECT_GT(all->neighbor.mean, 0.0);  // imperfect maps: terms to compare
+    EXPECT_GT(all->cycle.mean, 0.0);
+    EXPECT_EQ(streamed->neighbor.mean, all->neighbor.mean);
+    EXPECT_EQ(streamed->neighbor.max, all->neighbor.max);
+    EXPECT_EQ(streamed->cycle.mean, all->cycle.mean);
+    EXPECT_EQ(streamed->cycle.max, all->cycle.max);
+    EXPECT_EQ(streamed->qual_nb, all->qual_nb);
+    EXPECT_EQ(streamed->qual_cycle, all->qual_cycle);
+    EXPECT_EQ(streamed->mean_map_nb, all->mean_map_nb);
+    EXPECT_EQ(streamed->num_three_cycles, all->num_three_cycles);
+    ASSERT_EQ(streamed->per_shape.size(), all->per_shape.size());
+    for (size_t i = 0; i < all->per_shape.size(); ++i) {
+      EXPECT_EQ(streamed->per_shape[i].neighbor.mean, all->per_shape[i].neighbor.mean);
+      EXPECT_EQ(streamed->per_shape[i].cycle.mean, all->per_shape[i].cycle.mean);
+    }
+  }
 }
 
 TEST(QualityTest, RejectsMapsThatDoNotFit) {
