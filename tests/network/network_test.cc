@@ -14,6 +14,7 @@
 #include <tuple>
 
 #include "cmaps/network/edge_weights.h"
+#include "cmaps/network/network_codec.h"
 #include "cmaps/network/quality.h"
 #include "testing/network_collections.h"
 
@@ -370,6 +371,51 @@ TEST(NetworkTest, RejectsInputsThatDoNotFit) {
   absl::StatusOr<Network> single = BuildNetwork(one, {alone}, sigma, o);
   ASSERT_TRUE(single.ok()) << single.status();
   EXPECT_EQ(single->Lookup(0, 3, 0)->image, 3);
+}
+
+}  // namespace
+}  // namespace cmaps
+
+namespace cmaps {
+namespace {
+
+// The base loop adds one base at a time; a NetworkCache kept across the calls must give
+// the networks of fresh calls, byte for byte, and reuse only pairs whose maps it saw.
+TEST(NetworkCacheTest, KeptAcrossBasesGivesTheNetworksOfFreshBuilds) {
+  const Collection c = MakeCollection(8, 30, 0.01, 11);
+  const std::vector<BaseMaps> all = MakeBaseMaps(c, {1, 5, 2}, 0.15, 0.05, 12);
+  const double sigma = CollectionSigma(c.shapes);
+  NetworkCache cache;
+  for (size_t b = 1; b <= all.size(); ++b) {
+    const std::vector<BaseMaps> bases(all.begin(), all.begin() + b);
+    NetworkSummary cached_summary, fresh_summary;
+    const absl::StatusOr<Network> cached =
+        BuildNetwork(c.shapes, bases, sigma, NetworkOptions(), &cached_summary, &cache);
+    const absl::StatusOr<Network> fresh =
+        BuildNetwork(c.shapes, bases, sigma, NetworkOptions(), &fresh_summary);
+    ASSERT_TRUE(cached.ok() && fresh.ok());
+    EXPECT_EQ(EncodeNetwork(*cached), EncodeNetwork(*fresh)) << b << " bases";
+    EXPECT_EQ(cached_summary.pairs_reused, static_cast<int>(b - 1) * 7);
+    EXPECT_EQ(fresh_summary.pairs_reused, 0);
+  }
+  // Other maps for base 5 (as a different joint optimisation would give): its pairs
+  // are weighed again, the others reused.
+  std::vector<BaseMaps> changed = all;
+  changed[1] = MakeBaseMaps(c, {5}, 0.3, 0.05, 99).front();
+  NetworkSummary summary;
+  const absl::StatusOr<Network> cached =
+      BuildNetwork(c.shapes, changed, sigma, NetworkOptions(), &summary, &cache);
+  const absl::StatusOr<Network> fresh =
+      BuildNetwork(c.shapes, changed, sigma, NetworkOptions());
+  ASSERT_TRUE(cached.ok() && fresh.ok());
+  EXPECT_EQ(EncodeNetwork(*cached), EncodeNetwork(*fresh));
+  EXPECT_EQ(summary.pairs_reused, 14);
+  // Another sigma empties the cache.
+  EXPECT_TRUE(
+      BuildNetwork(c.shapes, changed, 1.5 * sigma, NetworkOptions(), &summary, &cache)
+          .ok());
+  EXPECT_EQ(summary.pairs_reused, 0);
+  EXPECT_GT(cache.MemoryBytes(), 0u);
 }
 
 }  // namespace

@@ -112,20 +112,63 @@ std::vector<SeedPair> MakePairs(const std::vector<BaseMaps>& bases, int n) {
   return pairs;
 }
 
-// Eq 14 weights of the edges of every pair and its 1 / align_2 weight (Sec. 5.1), in
-// parallel over pairs. Fails naming the first pair whose weights cannot be computed.
-absl::Status WeighPairs(std::span<const Shape> shapes, double sigma,
-                        const NetworkOptions& options, std::vector<SeedPair>& pairs) {
+// Eq 14's N(s) of every shape, from the cache when it holds them.
+const std::vector<KnnGraph>& EdgeGraphs(std::span<const Shape> shapes,
+                                        const NetworkOptions& options,
+                                        NetworkCache& cache) {
   const int n = static_cast<int>(shapes.size());
-  std::vector<KnnGraph> knn(n);
+  if (static_cast<int>(cache.knn.size()) != n ||
+      cache.edge_neighbors != options.edge_neighbors) {
+    cache.knn.assign(n, KnnGraph());
+    cache.edge_neighbors = options.edge_neighbors;
 #pragma omp parallel for schedule(dynamic, 1)
-  for (int i = 0; i < n; ++i)
-    knn[i] = KnnGraph(shapes[i].distances, options.edge_neighbors);
+    for (int i = 0; i < n; ++i)
+      cache.knn[i] = KnnGraph(shapes[i].distances, options.edge_neighbors);
+  }
+  return cache.knn;
+}
+
+// The cached pair with p's base, shape and maps, or nullptr.
+const SeedPair* FindWeighed(const NetworkCache& cache, const SeedPair& p) {
+  const auto it =
+      std::lower_bound(cache.weighed.begin(), cache.weighed.end(), p,
+                       [](const SeedPair& a, const SeedPair& b) {
+                         return std::tie(a.base, a.shape) < std::tie(b.base, b.shape);
+                       });
+  if (it == cache.weighed.end() || it->base != p.base || it->shape != p.shape ||
+      it->x != p.x || it->y != p.y) {
+    return nullptr;
+  }
+  return &*it;
+}
+
+// Eq 14 weights of the edges of every pair and its 1 / align_2 weight (Sec. 5.1), in
+// parallel over pairs; pairs found in the cache are copied from it. Fails naming the
+// first pair whose weights cannot be computed. Returns how many pairs were reused.
+absl::StatusOr<int> WeighPairs(std::span<const Shape> shapes, double sigma,
+                               const NetworkOptions& options, NetworkCache& cache,
+                               std::vector<SeedPair>& pairs) {
+  if (cache.sigma != sigma || cache.hop_cost != options.hop_cost ||
+      cache.alignment_radius_sigmas != options.alignment_radius_sigmas) {
+    cache.weighed.clear();
+    cache.sigma = sigma;
+    cache.hop_cost = options.hop_cost;
+    cache.alignment_radius_sigmas = options.alignment_radius_sigmas;
+  }
+  const std::vector<KnnGraph>& knn = EdgeGraphs(shapes, options, cache);
   std::vector<absl::Status> status(pairs.size());
+  std::vector<char> reused(pairs.size(), 0);
   const double radius = options.alignment_radius_sigmas * sigma;
 #pragma omp parallel for schedule(dynamic, 1)
   for (size_t k = 0; k < pairs.size(); ++k) {
     SeedPair& p = pairs[k];
+    if (const SeedPair* known = FindWeighed(cache, p)) {
+      p.x_weights = known->x_weights;
+      p.y_weights = known->y_weights;
+      p.align_weight = known->align_weight;
+      reused[k] = 1;
+      continue;
+    }
     const Shape& sb = shapes[p.base];
     const Shape& sj = shapes[p.shape];
     absl::StatusOr<std::vector<float>> xw =
@@ -147,7 +190,12 @@ absl::Status WeighPairs(std::span<const Shape> shapes, double sigma,
           "pair (", pairs[k].base, ", ", pairs[k].shape, "): ", status[k].message()));
     }
   }
-  return absl::OkStatus();
+  cache.weighed = pairs;  // MakePairs' order: by base, then shape
+  std::sort(cache.weighed.begin(), cache.weighed.end(),
+            [](const SeedPair& a, const SeedPair& b) {
+              return std::tie(a.base, a.shape) < std::tie(b.base, b.shape);
+            });
+  return static_cast<int>(std::count(reused.begin(), reused.end(), 1));
 }
 
 // The pairs in increasing weight, ties by (base, shape): the order of Kruskal's tree
@@ -246,10 +294,20 @@ std::vector<SeedPair> TakeSeed(std::vector<SeedPair>& pairs,
 
 }  // namespace
 
+size_t NetworkCache::MemoryBytes() const {
+  size_t bytes = 0;
+  for (const KnnGraph& g : knn) bytes += static_cast<size_t>(g.num_edges()) * sizeof(int);
+  for (const SeedPair& p : weighed) {
+    bytes += (p.x.size() + p.y.size()) * sizeof(int) +
+             (p.x_weights.size() + p.y_weights.size()) * sizeof(float);
+  }
+  return bytes;
+}
+
 absl::StatusOr<Network> BuildNetwork(std::span<const Shape> shapes,
                                      const std::vector<BaseMaps>& bases, double sigma,
                                      const NetworkOptions& options,
-                                     NetworkSummary* summary) {
+                                     NetworkSummary* summary, NetworkCache* cache) {
   const Clock::time_point start = Clock::now();
   const std::clock_t cpu_start = std::clock();
   CMAPS_RETURN_IF_ERROR(options.Validate());
@@ -269,7 +327,10 @@ absl::StatusOr<Network> BuildNetwork(std::span<const Shape> shapes,
 
   std::vector<SeedPair> pairs = MakePairs(bases, n);
   sum.num_pairs = static_cast<int>(pairs.size());
-  CMAPS_RETURN_IF_ERROR(WeighPairs(shapes, sigma, options, pairs));
+  NetworkCache local_cache;
+  CMAPS_ASSIGN_OR_RETURN(
+      sum.pairs_reused,
+      WeighPairs(shapes, sigma, options, cache != nullptr ? *cache : local_cache, pairs));
   sum.weights_seconds = Since(start);
 
   const std::vector<int> order = WeightOrder(pairs);

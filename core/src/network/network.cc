@@ -62,14 +62,15 @@ std::string NetworkSummary::BriefReport() const {
       "network: %d shapes, %d bases, %d map pairs; M_seed = %d tree + %d of %d "
       "candidates "
       "(refused: %d cycle, %d neighbour); qual_cycle %.3f -> %.3f, nb %.4f -> %.4f "
-      "(cycles: %d+%d%s); %.2f s, %.2f s CPU (weights %.2f, greedy %.2f, index %.2f); "
+      "(cycles: %d+%d%s); %.2f s, %.2f s CPU (weights %.2f with %d pairs reused, greedy "
+      "%.2f, index %.2f); "
       "%.1f MB network, %.1f MB greedy",
       num_shapes, num_bases, num_pairs, tree_pairs, candidates_accepted,
       candidates_considered, rejected_by_cycle, rejected_by_neighbor, cycle_before,
       cycle_after, neighbor_before, neighbor_after, sampled_two_cycles,
       sampled_three_cycles, cycles_sampled ? " sampled" : " all", total_seconds,
-      cpu_seconds, weights_seconds, greedy_seconds, index_seconds, network_bytes / 1e6,
-      greedy_bytes / 1e6);
+      cpu_seconds, weights_seconds, pairs_reused, greedy_seconds, index_seconds,
+      network_bytes / 1e6, greedy_bytes / 1e6);
 }
 
 absl::StatusOr<Network> Network::Create(std::vector<int> sample_counts,

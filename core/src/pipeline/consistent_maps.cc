@@ -119,6 +119,7 @@ absl::StatusOr<ConsistentMaps> ComputeConsistentMaps(const ModelGraph& initial,
   std::vector<BaseMaps> base_maps;
   std::vector<int> bases;
   std::vector<std::vector<double>> weights;
+  NetworkCache network_cache;  // eq 14 work of the bases so far, kept across bases
   progress.BeginStage("base shapes", max_bases);
   int base = FirstBaseShape(initial);
   while (base >= 0) {
@@ -144,9 +145,9 @@ absl::StatusOr<ConsistentMaps> ComputeConsistentMaps(const ModelGraph& initial,
     iteration.diffusion = std::move(diffusion);
 
     start = std::chrono::steady_clock::now();
-    CMAPS_ASSIGN_OR_RETURN(
-        Network network,
-        BuildNetwork(shapes, base_maps, sigma, options.network, &iteration.network));
+    CMAPS_ASSIGN_OR_RETURN(Network network,
+                           BuildNetwork(shapes, base_maps, sigma, options.network,
+                                        &iteration.network, &network_cache));
     summary->network_seconds += SecondsSince(start) - iteration.network.index_seconds;
     summary->index_seconds += iteration.network.index_seconds;
     CMAPS_ASSIGN_OR_RETURN(iteration.quality,

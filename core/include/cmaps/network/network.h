@@ -39,6 +39,7 @@
 #include "absl/status/statusor.h"
 #include "cmaps/maps/point_map.h"
 #include "cmaps/network/query_index.h"
+#include "cmaps/shape/knn_graph.h"
 #include "cmaps/shape/shape.h"
 #include "cmaps/sync/joint_optimization.h"
 
@@ -98,6 +99,7 @@ struct NetworkSummary {
   double greedy_cpu_seconds = 0.0;  // process CPU time of the augmentation loop
   size_t greedy_bytes = 0;          // distance columns kept during the greedy
   size_t network_bytes = 0;         // Network::MemoryBytes of the result
+  int pairs_reused = 0;             // weights taken from a NetworkCache
   std::string BriefReport() const;
 };
 
@@ -137,6 +139,19 @@ class Network {
   QueryIndex index_;
 };
 
+// The work of BuildNetwork that stays valid when a base is added (the base loop of
+// pipeline/consistent_maps.h calls it after every base): eq 14's kNN graphs N(s) and
+// the eq 14 / align_2 weights of every pair weighed so far. A pair is taken from here
+// only when its X_bj and Y_jb are the ones given again; the cache is emptied when sigma
+// or the weight options change. Results are the same with or without it, bit for bit.
+struct NetworkCache {
+  int edge_neighbors = -1;
+  double sigma = 0.0, hop_cost = 0.0, alignment_radius_sigmas = 0.0;
+  std::vector<KnnGraph> knn;      // per shape
+  std::vector<SeedPair> weighed;  // sorted by (base, shape); in_tree unset
+  size_t MemoryBytes() const;
+};
+
 // Sec. 5 end to end: eq 14 weights, MST, greedy augmentation, index.
 //   shapes: distances (M_i x M_i) are used; bases: one entry per base shape, with x[j]
 //   (M_b entries) and y[j] (M_j entries) for every j != base (entries for the base
@@ -145,7 +160,8 @@ class Network {
 absl::StatusOr<Network> BuildNetwork(std::span<const Shape> shapes,
                                      const std::vector<BaseMaps>& bases, double sigma,
                                      const NetworkOptions& options,
-                                     NetworkSummary* summary = nullptr);
+                                     NetworkSummary* summary = nullptr,
+                                     NetworkCache* cache = nullptr);
 
 }  // namespace cmaps
 
