@@ -39,7 +39,7 @@ Builds the consistent-map network of a shape collection and writes it to FILE.
                          result: an interrupted build run again resumes where it
                          stopped, and gives the same snapshot
   --stage NAME           run only this stage (with --work-dir; see --list-stages)
-  --shard K/N            run shard K of N of the stage (units u with u % N == K)
+  --shard K/N            run shard K of N of the stage (its K-th of N equal blocks)
   --shards N             the same, K from JOB_COMPLETION_INDEX (Kubernetes Indexed Job)
   --list-stages          print the stages in order: "<name> <shardable|whole>"
 

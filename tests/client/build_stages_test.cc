@@ -144,7 +144,7 @@ TEST_F(BuildStagesTest, LaterStageRefusesWhileAShardOfAnEarlierOneIsMissing) {
   const CommandResult early = Stage(false, dir, "--stage spectra");
   EXPECT_EQ(early.exit_status, 1);
   EXPECT_THAT(early.output, HasSubstr("stage preprocess is not complete"));
-  EXPECT_THAT(early.output, HasSubstr("figure_01.off"));  // shard 1/2's first input
+  EXPECT_THAT(early.output, HasSubstr("figure_03.off"));  // shard 1/2: inputs 3-5
 }
 
 // A partial run (one shard of the first stage), then the whole build: the finished

@@ -84,10 +84,13 @@ std::string Fingerprint(const StagedBuildInput& input) {
   return text;
 }
 
-// The units of [0, count) that a shard takes.
+// The units of [0, count) that a shard takes: the index-th of `count` equal blocks, so
+// a shard of initial_maps (edges sorted by source shape) reads the spectra of few shapes.
 std::vector<int> ShardUnits(int count, BuildShard shard) {
+  const int64_t begin = int64_t{count} * shard.index / shard.count;
+  const int64_t end = int64_t{count} * (shard.index + 1) / shard.count;
   std::vector<int> units;
-  for (int u = shard.index; u < count; u += shard.count) units.push_back(u);
+  for (int64_t u = begin; u < end; ++u) units.push_back(static_cast<int>(u));
   return units;
 }
 

@@ -49,7 +49,10 @@ struct BuildStage {
 // The stages above, in the order they must run.
 std::span<const BuildStage> BuildStages();
 
-// Shard `index` of `count` takes the units u with u % count == index.
+// Shard `index` of `count` takes the index-th of `count` consecutive, equal blocks of the
+// stage's units ([U index / count, U (index + 1) / count) of U units): the edges of
+// initial_maps are sorted by source shape, so a shard reads the spectra of about
+// U / count sources and their neighbours, not of every shape.
 struct BuildShard {
   int index = 0;
   int count = 1;
