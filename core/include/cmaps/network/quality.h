@@ -88,7 +88,9 @@ struct QualityReport {
 
 // Evaluates every phi_ij of `network` (from its query index). `shapes` must be the
 // shapes the network was built on (same count and sample counts); sigma > 0 should be
-// CollectionSigma(shapes).
+// CollectionSigma(shapes). Memory: the maps are streamed, one per thread at a time for
+// eq 17, and only those of the sampled cycles are kept for eq 16 (at most
+// 2 + 3 per sampled cycle), never all n^2 of them.
 absl::StatusOr<QualityReport> EvaluateQuality(const Network& network,
                                               std::span<const Shape> shapes, double sigma,
                                               const QualityOptions& options = {});
