@@ -15,8 +15,8 @@ add_subdirectory(transfer)
 cmaps_cc_library(
   NAME cli
   INCLUDE_DIR ${CMAKE_CURRENT_SOURCE_DIR}
-  HDRS commands.h stderr_progress.h
-  SRCS commands.cc stderr_progress.cc
+  HDRS commands.h pair_list.h stderr_progress.h
+  SRCS commands.cc pair_list.cc stderr_progress.cc
        build_command.cc demo_command.cc export_command.cc
        stats_command.cc lookup_command.cc transfer_command.cc
   DEPS cmaps::command_line cmaps::pipeline cmaps::collection cmaps::cli_transfer

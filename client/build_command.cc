@@ -1,8 +1,14 @@
 // `cmaps build`: the whole pipeline from meshes to a snapshot file.
 #include <cstdio>
 #include <filesystem>
+#include <optional>
+#include <span>
+#include <vector>
 
 #include "absl/strings/str_cat.h"
+#include "cmaps/base/atomic_file.h"
+#include "cmaps/base/output_paths.h"
+#include "cmaps/base/status_macros.h"
 #include "cmaps/pipeline/build_pipeline.h"
 #include "cmaps/pipeline/shape_files.h"
 #include "cmaps/pipeline/snapshot_conversion.h"
@@ -24,13 +30,21 @@ Builds the consistent-map network of a shape collection and writes it to FILE.
   --initial-maps FILE    the user's initial maps, CSV with header
                          source_shape,target_shape,source_vertex,target_vertex[,weight]
                          (0-based vertex ids of the input meshes)
-  --samples N            samples per shape, M (default 512)
+  --samples N            samples per shape, M (default 512); a shape whose main
+                         component has fewer vertices gets one sample per vertex,
+                         and a note names it
   --metric geodesic|euclidean
                          geodesic for organic shapes (default), euclidean for man-made
   --max-bases N          at most N base shapes (default 3)
   --skip-invalid         leave malformed shapes out and list them, instead of failing
   --summary FILE         write a JSON summary: stage_seconds, base_shapes, quality
   --quiet                no progress display on stderr
+
+--out and --summary are checked before any work: each one's folder exists and takes a
+new file, neither is a folder, device or FIFO, they differ, and neither is one of the
+inputs (compared as files, so links and hard links count). A symbolic link is followed
+and the file it points to is replaced. The summary is written just before the
+snapshot, which comes last: a failed build writes neither (docs/INPUT.md).
 
 Without --initial-maps the built-in matcher computes the initial maps from the meshes
 alone (WKS descriptors, an orientation-aware term and ZoomOut; initial/initial_maps.h).
@@ -64,6 +78,48 @@ absl::Status ReadOptions(const ParsedFlags& flags, BuildOptions* options) {
   return absl::OkStatus();
 }
 
+// --out and --summary against each other and against every input file.
+absl::Status CheckBuildPaths(const ParsedFlags& flags,
+                             std::span<const std::filesystem::path> files) {
+  std::vector<NamedPath> outputs = {{"--out", *flags.Get("out")}};
+  if (const std::optional<std::string> summary = flags.Get("summary")) {
+    outputs.push_back({"--summary", *summary});
+  }
+  std::vector<NamedPath> inputs;
+  for (const std::filesystem::path& file : files) inputs.push_back({"--shapes", file});
+  if (const std::optional<std::string> csv = flags.Get("initial-maps")) {
+    inputs.push_back({"--initial-maps", *csv});
+  }
+  return CheckOutputPaths(outputs, inputs);
+}
+
+// The summary is staged first and committed just before the snapshot, which comes
+// last: nothing can fail after the snapshot's commit, and a failure before it leaves
+// both files as they were.
+absl::Status WriteOutputs(const ParsedFlags& flags, const BuiltCollection& collection,
+                          const BuildSummary& summary) {
+  const std::string out = *flags.Get("out");
+  const std::optional<std::string> summary_path = flags.Get("summary");
+  std::optional<std::filesystem::path> staged_summary;
+  if (summary_path) {
+    CMAPS_ASSIGN_OR_RETURN(
+        staged_summary, StageFile(*summary_path, BuildSummaryJson(summary, collection)));
+  }
+  absl::StatusOr<std::filesystem::path> staged_snapshot =
+      StageFile(out, ToSnapshot(collection).Serialize());
+  if (!staged_snapshot.ok()) {
+    if (staged_summary) DiscardTemporaryFile(*staged_summary);
+    return staged_snapshot.status();
+  }
+  if (staged_summary) {
+    if (absl::Status s = CommitTemporaryFile(*staged_summary, *summary_path); !s.ok()) {
+      DiscardTemporaryFile(*staged_snapshot);
+      return s;
+    }
+  }
+  return CommitTemporaryFile(*staged_snapshot, out);
+}
+
 }  // namespace
 
 int RunBuild(const Command& command, const ParsedFlags& flags) {
@@ -76,6 +132,9 @@ int RunBuild(const Command& command, const ParsedFlags& flags) {
   const absl::StatusOr<std::vector<std::filesystem::path>> files =
       ExpandShapePaths(flags.GetAll("shapes"));
   if (!files.ok()) return Failure(command, files.status().message());
+  if (absl::Status paths = CheckBuildPaths(flags, *files); !paths.ok()) {
+    return Failure(command, paths.message());
+  }
   StderrProgress progress(flags.Has("quiet"));
   BuildSummary summary;
   const absl::StatusOr<BuiltCollection> collection =
@@ -87,14 +146,9 @@ int RunBuild(const Command& command, const ParsedFlags& flags) {
   for (const std::string& note : summary.input_notes)
     std::printf("note: %s\n", note.c_str());
 
-  if (const absl::Status written = ToSnapshot(*collection).WriteAtomically(out);
+  if (const absl::Status written = WriteOutputs(flags, *collection, summary);
       !written.ok()) {
     return Failure(command, written.message());
-  }
-  if (const std::optional<std::string> path = flags.Get("summary")) {
-    const absl::Status written =
-        WriteFileAtomically(*path, BuildSummaryJson(summary, *collection));
-    if (!written.ok()) return Failure(command, written.message());
   }
   std::printf("%s\n", summary.BriefReport().c_str());
   std::printf("%s\n", summary.maps.BriefReport().c_str());

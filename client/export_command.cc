@@ -1,15 +1,16 @@
 // `cmaps export`: writes maps of a built network as CSV rows
 // source_shape,target_shape,source_vertex,target_vertex.
+#include <fcntl.h>
+#include <unistd.h>
+
 #include <cerrno>
 #include <cstdio>
-#include <fstream>
-#include <sstream>
+#include <utility>
 
 #include "absl/strings/str_cat.h"
-#include "absl/strings/str_split.h"
-#include "absl/strings/strip.h"
 #include "cmaps/base/atomic_file.h"
 #include "cmaps/base/file_error.h"
+#include "cmaps/base/output_paths.h"
 #include "cmaps/base/status_macros.h"
 #include "cmaps/pipeline/build_pipeline.h"
 #include "cmaps/pipeline/dense_maps.h"
@@ -17,6 +18,7 @@
 #include "cmaps/store/snapshot_file.h"
 #include "command_line.h"
 #include "commands.h"
+#include "pair_list.h"
 #include "stderr_progress.h"
 
 namespace cmaps::cli {
@@ -27,7 +29,8 @@ const char kExportHelp[] =
 
 Writes maps with the header source_shape,target_shape,source_vertex,target_vertex
 (0-based vertex ids of the input meshes) for every ordered pair of shapes, or for the
-pairs listed in --pairs (one "source,target" pair of shape names per line).
+pairs listed in --pairs (one "source,target" pair of shape names per line; a pair
+listed again is exported once).
 
   --level samples    one row per sample of the source: the sample's vertex and the
                      vertex of its image sample phi_ij(s) (eq 15)
@@ -45,37 +48,87 @@ pairs listed in --pairs (one "source,target" pair of shape names per line).
                      whatever --level says; only the pairs with an initial map, only
                      their mapped samples)
   --out CSV          written to CSV.tmp-<pid>, fsynced and renamed, so readers (and a
-                     crash) never see half a file
+                     crash) never see half a file; checked before any work (its folder
+                     exists and takes a file; not a folder, device or FIFO; not the
+                     --network or --pairs file); a symbolic link is followed and its
+                     target replaced (docs/INPUT.md, "Output files")
 )";
 
 namespace {
 
-absl::StatusOr<std::vector<std::pair<int, int>>> ReadPairs(
-    const std::string& path, const BuiltCollection& collection) {
-  std::ifstream in(path);
-  if (!in) return OpenError(path);
-  std::vector<std::pair<int, int>> pairs;
-  std::string line;
-  for (int number = 1; std::getline(in, line); ++number) {
-    const absl::string_view text = absl::StripAsciiWhitespace(line);
-    if (text.empty() || text == "source_shape,target_shape") continue;
-    const std::vector<absl::string_view> names = absl::StrSplit(text, ',');
-    if (names.size() != 2) {
-      return absl::InvalidArgumentError(
-          absl::StrCat(path, ":", number, ": expected source,target"));
-    }
-    const int i = collection.FindShape(std::string(absl::StripAsciiWhitespace(names[0])));
-    const int j = collection.FindShape(std::string(absl::StripAsciiWhitespace(names[1])));
-    if (i < 0 || j < 0) {
-      return absl::InvalidArgumentError(absl::StrCat(
-          path, ":", number, ": unknown shape '", i < 0 ? names[0] : names[1], "'"));
-    }
-    pairs.emplace_back(i, j);
+// The output is checked before the snapshot is read: never replace the snapshot or the
+// pairs file, never compute for an hour and then fail to write.
+absl::Status CheckExportPaths(const ParsedFlags& flags) {
+  const NamedPath outputs[] = {{"--out", *flags.Get("out")}};
+  std::vector<NamedPath> inputs = {{"--network", *flags.Get("network")}};
+  if (const std::optional<std::string> pairs = flags.Get("pairs")) {
+    inputs.push_back({"--pairs", *pairs});
   }
-  return pairs;
+  return CheckOutputPaths(outputs, inputs);
 }
 
+absl::StatusOr<std::vector<std::pair<int, int>>> ReadPairs(
+    const std::string& path, const BuiltCollection& collection) {
+  CMAPS_ASSIGN_OR_RETURN(
+      PairList list, ReadPairList(path, [&](absl::string_view name) {
+        return collection.FindShape(std::string_view(name.data(), name.size()));
+      }));
+  if (list.repeated > 0) {
+    std::printf("note: %s: %lld repeated pair(s) exported once (first at line %lld)\n",
+                path.c_str(), static_cast<long long>(list.repeated),
+                static_cast<long long>(list.first_repeated_line));
+  }
+  return std::move(list.pairs);
+}
+
+// The streamed CSV: a temporary file (removed on failure and on SIGINT / SIGTERM),
+// committed once complete.
+class CsvOutput {
+ public:
+  static absl::StatusOr<CsvOutput> Open(const std::string& path) {
+    CsvOutput output(path);
+    const int fd = ::open(output.temporary_.c_str(),
+                          O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC | O_NOFOLLOW, 0644);
+    if (fd >= 0) output.file_ = ::fdopen(fd, "w");
+    if (output.file_ == nullptr) {
+      const absl::Status error = FileError("write", path, errno);
+      if (fd >= 0) ::close(fd);
+      DiscardTemporaryFile(output.temporary_);
+      return error;
+    }
+    return output;
+  }
+  CsvOutput(CsvOutput&& other)
+      : path_(std::move(other.path_)),
+        temporary_(std::move(other.temporary_)),
+        file_(std::exchange(other.file_, nullptr)) {}
+  ~CsvOutput() {
+    if (file_ != nullptr) {
+      std::fclose(file_);
+      DiscardTemporaryFile(temporary_);
+    }
+  }
+  std::FILE* file() { return file_; }
+  absl::Status Commit() {
+    const bool ok = std::ferror(file_) == 0;
+    const bool closed = std::fclose(std::exchange(file_, nullptr)) == 0;
+    if (!ok || !closed) {
+      DiscardTemporaryFile(temporary_);
+      return absl::DataLossError(absl::StrCat("failed writing ", path_));
+    }
+    return CommitTemporaryFile(temporary_, path_);
+  }
+
+ private:
+  explicit CsvOutput(const std::string& path)
+      : path_(path), temporary_(TemporaryPathFor(path)) {}
+  std::string path_;
+  std::filesystem::path temporary_;
+  std::FILE* file_ = nullptr;
+};
+
 absl::Status Export(const ParsedFlags& flags) {
+  CMAPS_RETURN_IF_ERROR(CheckExportPaths(flags));
   CMAPS_ASSIGN_OR_RETURN(const SnapshotFile file,
                          SnapshotFile::Read(*flags.Get("network")));
   CMAPS_ASSIGN_OR_RETURN(const BuiltCollection collection, FromSnapshot(file));
@@ -124,16 +177,10 @@ absl::Status Export(const ParsedFlags& flags) {
       computed ? &*computed : (collection.dense_data ? &*collection.dense_data : nullptr);
 
   const std::string out_path = *flags.Get("out");
-  const std::string temp = TemporaryPathFor(out_path).string();
-  std::FILE* out = std::fopen(temp.c_str(), "w");
-  if (out == nullptr) return FileError("write", out_path, errno);
+  CMAPS_ASSIGN_OR_RETURN(CsvOutput output, CsvOutput::Open(out_path));
+  std::FILE* out = output.file();
   std::fputs("source_shape,target_shape,source_vertex,target_vertex\n", out);
   int64_t rows = 0;
-  const auto fail = [&](absl::Status status) {
-    std::fclose(out);
-    std::remove(temp.c_str());
-    return status;
-  };
   if (dense) {
     const absl::Status status = ForEachDenseNetworkMap(
         collection, *dense_data, pairs, dense_options, progress,
@@ -147,7 +194,7 @@ absl::Status Export(const ParsedFlags& flags) {
           rows += static_cast<int64_t>(map.size());
           return absl::OkStatus();
         });
-    if (!status.ok()) return fail(status);
+    if (!status.ok()) return status;
   } else {
     for (const auto& [i, j] : pairs) {
       const Shape& source = collection.shapes[i];
@@ -162,7 +209,7 @@ absl::Status Export(const ParsedFlags& flags) {
         for (int s = 0; s < source.num_samples(); ++s) map[s] = s;
       } else {
         absl::StatusOr<PointMap> computed = collection.maps->network.MapSamples(i, j);
-        if (!computed.ok()) return fail(computed.status());
+        if (!computed.ok()) return computed.status();
         map = *std::move(computed);
       }
       for (int s = 0; s < source.num_samples(); ++s) {
@@ -173,12 +220,7 @@ absl::Status Export(const ParsedFlags& flags) {
       }
     }
   }
-  const bool ok = std::ferror(out) == 0;
-  if (std::fclose(out) != 0 || !ok) {
-    std::remove(temp.c_str());
-    return absl::DataLossError(absl::StrCat("failed writing ", out_path));
-  }
-  CMAPS_RETURN_IF_ERROR(CommitTemporaryFile(temp, out_path));
+  CMAPS_RETURN_IF_ERROR(output.Commit());
   std::printf("wrote %lld rows for %zu pairs to %s\n", static_cast<long long>(rows),
               pairs.size(), out_path.c_str());
   return absl::OkStatus();

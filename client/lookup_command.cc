@@ -1,9 +1,12 @@
 // `cmaps lookup`: point lookups phi_ij(s) with their distance and route (eq 15).
 #include <cstdio>
+#include <utility>
+#include <vector>
 
 #include "absl/strings/numbers.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_join.h"
+#include "cmaps/base/message_quote.h"
 #include "cmaps/base/status_macros.h"
 #include "cmaps/pipeline/build_pipeline.h"
 #include "cmaps/pipeline/snapshot_conversion.h"
@@ -18,7 +21,8 @@ const char kLookupHelp[] =
 
 For each source point prints its image on the target (sample id and mesh vertex), the
 network distance dist_G and the route: the shapes the correspondence passes through.
-A vertex is looked up through its nearest sample.
+A vertex is looked up through its nearest sample. Every id is checked before any row
+is printed: one bad id prints no rows.
 )";
 
 namespace {
@@ -38,35 +42,40 @@ absl::Status Lookup(const ParsedFlags& flags) {
   }
   const Shape& source = collection.shapes[i];
   const Shape& target = collection.shapes[j];
-  std::printf("source_vertex,source_sample,target_sample,target_vertex,distance,route\n");
-  const auto lookup = [&](int vertex, int sample) -> absl::Status {
-    CMAPS_ASSIGN_OR_RETURN(
-        const PointLookup found,
-        collection.maps->network.Lookup(i, sample, j, /*with_route=*/true));
-    std::vector<std::string> route;
-    for (const int shape : found.route) route.push_back(collection.shapes[shape].name);
-    std::printf("%d,%d,%d,%d,%.6g,%s\n", vertex, sample, found.image,
-                found.image == kUnmapped ? -1 : target.samples[found.image],
-                found.distance, absl::StrJoin(route, ">").c_str());
-    return absl::OkStatus();
-  };
+  // Every id is checked before the first row is printed: a bad id prints no rows.
+  std::vector<std::pair<int, int>> points;  // (vertex, sample)
   for (const std::string& text : flags.GetAll("vertex")) {
     int v = -1;
     if (!absl::SimpleAtoi(text, &v) || v < 0 || v >= source.mesh.num_vertices()) {
       return absl::InvalidArgumentError(
-          absl::StrCat("--vertex ", text, " is not a vertex of ", source.name, " (0..",
-                       source.mesh.num_vertices() - 1, ")"));
+          absl::StrCat("--vertex ", QuoteInMessage(text), " is not a vertex of ",
+                       source.name, " (0..", source.mesh.num_vertices() - 1, ")"));
     }
-    CMAPS_RETURN_IF_ERROR(lookup(v, source.vertex_to_sample[v]));
+    points.emplace_back(v, source.vertex_to_sample[v]);
   }
   for (const std::string& text : flags.GetAll("sample")) {
     int s = -1;
     if (!absl::SimpleAtoi(text, &s) || s < 0 || s >= source.num_samples()) {
       return absl::InvalidArgumentError(
-          absl::StrCat("--sample ", text, " is not a sample of ", source.name, " (0..",
-                       source.num_samples() - 1, ")"));
+          absl::StrCat("--sample ", QuoteInMessage(text), " is not a sample of ",
+                       source.name, " (0..", source.num_samples() - 1, ")"));
     }
-    CMAPS_RETURN_IF_ERROR(lookup(source.samples[s], s));
+    points.emplace_back(source.samples[s], s);
+  }
+  std::vector<PointLookup> found;
+  for (const auto& [vertex, sample] : points) {
+    CMAPS_ASSIGN_OR_RETURN(PointLookup lookup, collection.maps->network.Lookup(
+                                                   i, sample, j, /*with_route=*/true));
+    found.push_back(std::move(lookup));
+  }
+  std::printf("source_vertex,source_sample,target_sample,target_vertex,distance,route\n");
+  for (size_t p = 0; p < points.size(); ++p) {
+    std::vector<std::string> route;
+    for (const int shape : found[p].route) route.push_back(collection.shapes[shape].name);
+    std::printf("%d,%d,%d,%d,%.6g,%s\n", points[p].first, points[p].second,
+                found[p].image,
+                found[p].image == kUnmapped ? -1 : target.samples[found[p].image],
+                found[p].distance, absl::StrJoin(route, ">").c_str());
   }
   return absl::OkStatus();
 }

@@ -5,10 +5,13 @@
 #include <vector>
 
 #include "absl/strings/str_format.h"
+#include "cmaps/base/atomic_file.h"
 #include "commands.h"
 #include "remote/remote_main.h"
 
 int main(int argc, char** argv) {
+  // SIGINT / SIGTERM during a write remove the half-written temporary file.
+  cmaps::RemoveTemporaryFilesOnSignal();
   // `cmaps --server ADDR <command> ...`: the remote commands, over cmaps.v1.
   if (std::vector<std::string> all(argv + 1, argv + argc);
       cmaps::cli::remote::IsRemoteCommandLine(all)) {

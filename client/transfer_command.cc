@@ -2,8 +2,10 @@
 // the two shapes, then DenseNetworkMap, as `cmaps export --level vertices` does) and
 // gathers the attribute through it (cmaps/transfer/attributes.h).
 #include <cstdio>
+#include <vector>
 
 #include "absl/strings/str_cat.h"
+#include "cmaps/base/output_paths.h"
 #include "cmaps/base/status_macros.h"
 #include "cmaps/pipeline/build_pipeline.h"
 #include "cmaps/pipeline/dense_maps.h"
@@ -62,7 +64,16 @@ absl::StatusOr<std::vector<int>> TargetToSource(const BuiltCollection& collectio
   return DenseNetworkMap(collection, data, j, i);
 }
 
+// --out and --picture against each other and the input files, before any work.
+absl::Status CheckTransferPaths(const std::string& network, const TransferFlags& flags) {
+  std::vector<NamedPath> outputs = {{"--out", flags.outputs.out}};
+  if (flags.outputs.picture) outputs.push_back({"--picture", *flags.outputs.picture});
+  const NamedPath inputs[] = {{"--network", network}, {"--attribute", flags.attribute}};
+  return ::cmaps::CheckOutputPaths(outputs, inputs);
+}
+
 absl::Status Transfer(const std::string& network, const TransferFlags& flags) {
+  CMAPS_RETURN_IF_ERROR(CheckTransferPaths(network, flags));
   CMAPS_ASSIGN_OR_RETURN(const SnapshotFile file, SnapshotFile::Read(network));
   CMAPS_ASSIGN_OR_RETURN(const BuiltCollection collection, FromSnapshot(file));
   if (!collection.maps) {

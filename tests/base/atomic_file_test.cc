@@ -3,6 +3,9 @@
 #include "cmaps/base/atomic_file.h"
 
 #include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <filesystem>
@@ -86,6 +89,125 @@ TEST(AtomicFileTest, CommitFailureRemovesTheTemporaryAndKeepsThePath) {
   EXPECT_FALSE(fs::exists(temporary));
   EXPECT_TRUE(fs::is_directory(folder / "inside"));
   fs::remove_all(dir);
+}
+
+TEST(AtomicFileTest, SymbolicLinkIsFollowedAndItsTargetReplacedAtomically) {
+  const fs::path dir = TestDir("link");
+  fs::create_directories(dir / "real");
+  const fs::path target = dir / "real" / "net.cmaps";
+  std::ofstream(target) << "old";
+  const fs::path link = dir / "latest.cmaps";
+  fs::create_symlink("real/net.cmaps", link);
+  const fs::path chain = dir / "chain.cmaps";
+  fs::create_symlink("latest.cmaps", chain);
+  ASSERT_TRUE(WriteFileAtomically(chain, "new").ok());
+  EXPECT_TRUE(fs::is_symlink(link));
+  EXPECT_TRUE(fs::is_symlink(chain));
+  EXPECT_EQ(ReadFile(target), "new");
+  // The temporary was made next to the target, so the rename did not cross folders.
+  EXPECT_EQ(TemporaryPathFor(chain).parent_path(), dir / "real");
+  // A dangling link: its target is created.
+  const fs::path dangling = dir / "dangling.cmaps";
+  fs::create_symlink("real/created.cmaps", dangling);
+  ASSERT_TRUE(WriteFileAtomically(dangling, "made").ok());
+  EXPECT_TRUE(fs::is_symlink(dangling));
+  EXPECT_EQ(ReadFile(dir / "real" / "created.cmaps"), "made");
+  // A loop of links is refused, naming the path.
+  fs::create_symlink("loop_b", dir / "loop_a");
+  fs::create_symlink("loop_a", dir / "loop_b");
+  const absl::Status loop = WriteFileAtomically(dir / "loop_a", "x");
+  EXPECT_FALSE(loop.ok());
+  EXPECT_NE(loop.message().find("loop_a"), std::string::npos) << loop;
+  for (const auto& entry : fs::recursive_directory_iterator(dir)) {
+    EXPECT_EQ(entry.path().string().find(".tmp-"), std::string::npos) << entry.path();
+  }
+  fs::remove_all(dir);
+}
+
+TEST(AtomicFileTest, FifoAndFolderAreNeverReplaced) {
+  const fs::path dir = TestDir("special");
+  const fs::path fifo = dir / "pipe.csv";
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0644), 0);
+  const absl::Status status = WriteFileAtomically(fifo, "bytes");
+  EXPECT_EQ(status.code(), absl::StatusCode::kFailedPrecondition) << status;
+  EXPECT_EQ(fs::symlink_status(fifo).type(), fs::file_type::fifo);
+  // Through a link too.
+  fs::create_symlink("pipe.csv", dir / "link.csv");
+  EXPECT_FALSE(WriteFileAtomically(dir / "link.csv", "bytes").ok());
+  EXPECT_EQ(fs::symlink_status(fifo).type(), fs::file_type::fifo);
+  EXPECT_FALSE(fs::exists(TemporaryPathFor(fifo)));
+  fs::remove_all(dir);
+}
+
+// The pid of a process that has ended (and been reaped).
+pid_t DeadPid() {
+  const pid_t child = ::fork();
+  if (child == 0) ::_exit(0);
+  ::waitpid(child, nullptr, 0);
+  return child;
+}
+
+TEST(AtomicFileTest, NextWriteRemovesStaleTemporariesOfDeadProcessesOnly) {
+  const fs::path dir = TestDir("stale");
+  const fs::path path = dir / "net.cmaps";
+  const fs::path dead = dir / ("net.cmaps.tmp-" + std::to_string(DeadPid()));
+  const fs::path alive = dir / ("net.cmaps.tmp-" + std::to_string(::getppid()));
+  const fs::path other_file = dir / ("other.cmaps.tmp-" + std::to_string(DeadPid()));
+  const fs::path not_a_pid = dir / "net.cmaps.tmp-12ab";
+  for (const fs::path& file : {dead, alive, other_file, not_a_pid}) {
+    std::ofstream(file) << "left over";
+  }
+  ASSERT_TRUE(WriteFileAtomically(path, "new").ok());
+  EXPECT_EQ(ReadFile(path), "new");
+  EXPECT_FALSE(fs::exists(dead));
+  EXPECT_TRUE(fs::exists(alive)) << "a running process's temporary is kept";
+  EXPECT_TRUE(fs::exists(other_file)) << "another path's temporary is not ours to remove";
+  EXPECT_TRUE(fs::exists(not_a_pid));
+  fs::remove_all(dir);
+}
+
+// A child that starts a streamed write, says so on a pipe, and waits to be signalled.
+void SignalDuringStreamedWrite(int signal_number) {
+  const fs::path dir = TestDir("signal_" + std::to_string(signal_number));
+  const fs::path path = dir / "export.csv";
+  std::ofstream(path) << "old";
+  int ready[2];
+  ASSERT_EQ(::pipe(ready), 0);
+  const pid_t child = ::fork();
+  ASSERT_GE(child, 0);
+  if (child == 0) {
+    ::close(ready[0]);
+    RemoveTemporaryFilesOnSignal();
+    const fs::path temporary = TemporaryPathFor(path);
+    { std::ofstream(temporary) << "half of the rows"; }
+    const char byte = 1;
+    (void)!::write(ready[1], &byte, 1);
+    for (int i = 0; i < 100; ++i) ::usleep(100'000);  // at most 10 s
+    ::_exit(3);
+  }
+  ::close(ready[1]);
+  char byte = 0;
+  ASSERT_EQ(::read(ready[0], &byte, 1), 1);
+  ::close(ready[0]);
+  const fs::path temporary = dir / ("export.csv.tmp-" + std::to_string(child));
+  EXPECT_TRUE(fs::exists(temporary));
+  ASSERT_EQ(::kill(child, signal_number), 0);
+  int status = 0;
+  ASSERT_EQ(::waitpid(child, &status, 0), child);
+  // The signal still ends the process, as it would without the handler.
+  EXPECT_TRUE(WIFSIGNALED(status));
+  if (WIFSIGNALED(status)) {
+    EXPECT_EQ(WTERMSIG(status), signal_number);
+  }
+  EXPECT_FALSE(fs::exists(temporary));
+  EXPECT_EQ(ReadFile(path), "old");
+  fs::remove_all(dir);
+}
+
+TEST(AtomicFileTest, SigintRemovesTheTemporaryFile) { SignalDuringStreamedWrite(SIGINT); }
+
+TEST(AtomicFileTest, SigtermRemovesTheTemporaryFile) {
+  SignalDuringStreamedWrite(SIGTERM);
 }
 
 }  // namespace

@@ -2,6 +2,7 @@
 // messages, output files, and the query commands on the snapshot it writes.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <cstdio>
@@ -11,6 +12,7 @@
 #include <sstream>
 #include <string>
 
+#include "absl/strings/str_cat.h"
 #include "cmaps/collection/default_collection.h"
 
 namespace cmaps {
@@ -112,15 +114,32 @@ TEST_F(CliTest, MalformedInputFailsNamingTheFileAndWritesNothing) {
   EXPECT_FALSE(fs::exists(out));
 }
 
+// In a folder, entries named like meshes that are no regular file (a dangling link, a
+// FIFO, a link to a device, a folder) are refused as they are when given by name: the
+// build fails naming one, or --skip-invalid lists each with its reason.
 TEST_F(CliTest, SkipInvalidLeavesBadShapesOutAndListsThem) {
   const fs::path dir = WithExtraFile("broken.ply", "this is not a mesh");
+  fs::create_symlink("no_such_target.off", dir / "dangling.off");
+  ASSERT_EQ(::mkfifo((dir / "pipe.off").c_str(), 0644), 0);
+  fs::create_symlink("/dev/zero", dir / "zero.off");
+  fs::create_directories(dir / "folder.off");
   const fs::path out = dir / "out.cmaps";
-  const CommandResult run =
-      RunCmaps("build --quiet --skip-invalid --samples 32 --max-bases 1 --shapes " +
-               dir.string() + " --out " + out.string());
+  const CommandResult strict = RunCmaps("build --quiet --samples 32 --shapes " +
+                                        dir.string() + " --out " + out.string());
+  EXPECT_EQ(strict.exit_status, 1) << strict.output;
+  EXPECT_THAT(strict.output, HasSubstr("broken.ply"));  // the first by name
+  EXPECT_FALSE(fs::exists(out));
+  const fs::path summary = dir / "summary.json";
+  const CommandResult run = RunCmaps(
+      "build --quiet --skip-invalid --samples 32 --max-bases 1 --shapes " + dir.string() +
+      " --out " + out.string() + " --summary " + summary.string());
   EXPECT_EQ(run.exit_status, 0) << run.output;
-  EXPECT_THAT(run.output, HasSubstr("skipped"));
-  EXPECT_THAT(run.output, HasSubstr("broken.ply"));
+  for (const char* name :
+       {"broken.ply", "dangling.off", "pipe.off", "zero.off", "folder.off"}) {
+    EXPECT_THAT(run.output, HasSubstr(absl::StrCat("skipped ", (dir / name).string())))
+        << name;
+    EXPECT_THAT(ReadFile(summary), HasSubstr(name));
+  }
   EXPECT_THAT(run.output, HasSubstr("8 shapes"));
   EXPECT_TRUE(fs::exists(out));
 }
@@ -221,6 +240,178 @@ TEST_F(CliTest, ExportVerticesGivesEveryVertexADenseImage) {
   for (const auto& entry : fs::directory_iterator(*root_)) {
     EXPECT_EQ(entry.path().filename().string().find(".tmp-"), std::string::npos)
         << entry.path();
+  }
+}
+
+// Writes `bytes` to `path` (binary, so NUL bytes stay).
+void WriteBytes(const fs::path& path, const std::string& bytes) {
+  std::ofstream(path, std::ios::binary) << bytes;
+}
+
+// Every output is checked before any work: the build never reaches its report line.
+TEST_F(CliTest, BuildRefusesAnOutputThatIsOneOfItsInputs) {
+  const fs::path dir = WithExtraFile("maps.csv", "not read");
+  const std::string mesh_before = ReadFile(dir / "figure_00.off");
+  const std::string build = "build --quiet --samples 16 --max-bases 1 --shapes ";
+  const CommandResult mesh =
+      RunCmaps(build + dir.string() + " --out " + (dir / "figure_00.off").string());
+  EXPECT_EQ(mesh.exit_status, 1) << mesh.output;
+  EXPECT_THAT(mesh.output, HasSubstr("same file as the input"));
+  EXPECT_THAT(mesh.output, Not(HasSubstr("8 shapes")));
+  EXPECT_EQ(ReadFile(dir / "figure_00.off"), mesh_before);
+  // Through another spelling of the path, and for the initial maps.
+  const CommandResult dotted =
+      RunCmaps(build + dir.string() + " --out " + (dir / "." / "figure_01.off").string());
+  EXPECT_EQ(dotted.exit_status, 1) << dotted.output;
+  const CommandResult csv =
+      RunCmaps(build + dir.string() + " --initial-maps " + (dir / "maps.csv").string() +
+               " --out " + (dir / "maps.csv").string());
+  EXPECT_EQ(csv.exit_status, 1) << csv.output;
+  EXPECT_THAT(csv.output, HasSubstr("--initial-maps"));
+  EXPECT_EQ(ReadFile(dir / "maps.csv"), "not read");
+}
+
+TEST_F(CliTest, BuildRefusesBadOutputsBeforeAnyWork) {
+  const fs::path dir = *root_ / "bad_outputs";
+  fs::create_directories(dir / "folder.cmaps");
+  const fs::path fifo = dir / "pipe.cmaps";
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0644), 0);
+  fs::create_symlink("pipe.cmaps", dir / "link_to_pipe.cmaps");
+  const std::string build =
+      "build --quiet --samples 16 --max-bases 1 --shapes " + shapes().string();
+  const struct {
+    std::string flags;
+    const char* says;
+  } cases[] = {
+      {" --out " + (dir / "o.cmaps").string() + " --summary " +
+           (dir / "o.cmaps").string(),
+       "same file as --out"},
+      {" --out " + (dir / "folder.cmaps").string(), "a folder"},
+      {" --out " + fifo.string(), "a FIFO"},
+      {" --out " + (dir / "link_to_pipe.cmaps").string(), "a FIFO"},
+      {" --out " + (dir / "missing" / "o.cmaps").string(), "missing"},
+      {" --out " + (dir / "o.cmaps").string() + " --summary " +
+           (dir / "missing" / "s.json").string(),
+       "--summary"},
+  };
+  for (const auto& c : cases) {
+    const CommandResult run = RunCmaps(build + c.flags);
+    EXPECT_EQ(run.exit_status, 1) << c.flags << "\n" << run.output;
+    EXPECT_THAT(run.output, HasSubstr(c.says)) << c.flags;
+    EXPECT_THAT(run.output, Not(HasSubstr("8 shapes"))) << "the build ran: " << c.flags;
+    EXPECT_FALSE(fs::exists(dir / "o.cmaps")) << c.flags;
+  }
+  EXPECT_EQ(fs::symlink_status(fifo).type(), fs::file_type::fifo);
+  EXPECT_TRUE(fs::is_directory(dir / "folder.cmaps"));
+  EXPECT_TRUE(fs::is_symlink(dir / "link_to_pipe.cmaps"));
+}
+
+TEST_F(CliTest, ExportRefusesToWriteOverItsInputs) {
+  ASSERT_EQ(build_->exit_status, 0) << build_->output;
+  const fs::path dir = *root_ / "export_inputs";
+  fs::create_directories(dir);
+  const fs::path network = dir / "net.cmaps";
+  fs::copy_file(snapshot(), network);
+  const fs::path pairs = dir / "pairs.txt";
+  WriteBytes(pairs, "figure_00,figure_01\n");
+  const std::string snapshot_before = ReadFile(network);
+  const CommandResult over_network =
+      RunCmaps("export --network " + network.string() + " --level samples --out " +
+               network.string());
+  EXPECT_EQ(over_network.exit_status, 1) << over_network.output;
+  EXPECT_THAT(over_network.output, HasSubstr("--network"));
+  EXPECT_EQ(ReadFile(network), snapshot_before);
+  const CommandResult over_pairs =
+      RunCmaps("export --network " + network.string() + " --pairs " + pairs.string() +
+               " --out " + pairs.string());
+  EXPECT_EQ(over_pairs.exit_status, 1) << over_pairs.output;
+  EXPECT_THAT(over_pairs.output, HasSubstr("--pairs"));
+  EXPECT_EQ(ReadFile(pairs), "figure_00,figure_01\n");
+}
+
+TEST_F(CliTest, OutputThroughASymbolicLinkReplacesTheLinksTarget) {
+  ASSERT_EQ(build_->exit_status, 0) << build_->output;
+  const fs::path dir = *root_ / "link_output";
+  fs::create_directories(dir / "real");
+  std::ofstream(dir / "real" / "maps.csv") << "old";
+  fs::create_symlink("real/maps.csv", dir / "latest.csv");
+  const CommandResult run = RunCmaps("export --network " + snapshot().string() +
+                                     " --initial --out " + (dir / "latest.csv").string());
+  ASSERT_EQ(run.exit_status, 0) << run.output;
+  EXPECT_TRUE(fs::is_symlink(dir / "latest.csv"));
+  EXPECT_THAT(ReadFile(dir / "real" / "maps.csv"),
+              ::testing::StartsWith("source_shape,target_shape"));
+}
+
+TEST_F(CliTest, ExportWritesARepeatedPairOnce) {
+  ASSERT_EQ(build_->exit_status, 0) << build_->output;
+  const fs::path pairs = *root_ / "repeated_pairs.txt";
+  std::string text = "\xEF\xBB\xBFsource_shape,target_shape\r\n";  // a BOM and CRLF
+  for (int i = 0; i < 5000; ++i) text += "figure_00,figure_01\r\n";
+  text += "figure_01,figure_00\n";
+  WriteBytes(pairs, text);
+  const fs::path csv = *root_ / "repeated.csv";
+  const CommandResult run =
+      RunCmaps("export --network " + snapshot().string() + " --level samples --pairs " +
+               pairs.string() + " --out " + csv.string());
+  ASSERT_EQ(run.exit_status, 0) << run.output;
+  EXPECT_THAT(run.output,
+              HasSubstr("4999 repeated pair(s) exported once (first at line 3)"));
+  std::ifstream in(csv);
+  std::string line;
+  int rows = 0;
+  while (std::getline(in, line)) ++rows;
+  EXPECT_EQ(rows, 1 + 2 * 64);  // header, two distinct pairs of 64 samples
+}
+
+TEST_F(CliTest, PairsErrorsAreShortAndWhole) {
+  ASSERT_EQ(build_->exit_status, 0) << build_->output;
+  const fs::path huge = *root_ / "huge_line.txt";
+  WriteBytes(huge, "figure_00," + std::string(10'000'000, 'x') + "\n");
+  const std::string common = "export --network " + snapshot().string() + " --out " +
+                             (*root_ / "never.csv").string() + " --pairs ";
+  const CommandResult long_line = RunCmaps(common + huge.string());
+  EXPECT_EQ(long_line.exit_status, 1);
+  EXPECT_THAT(long_line.output, HasSubstr("huge_line.txt:1: longer than 4096"));
+  EXPECT_LT(long_line.output.size(), 400u);
+  const fs::path wide = *root_ / "wide_name.txt";
+  WriteBytes(wide, "figure_00," + std::string(3000, 'y') + "\n");
+  const CommandResult unknown = RunCmaps(common + wide.string());
+  EXPECT_EQ(unknown.exit_status, 1);
+  EXPECT_THAT(unknown.output, HasSubstr("wide_name.txt:1: unknown shape 'yyy"));
+  EXPECT_LT(unknown.output.size(), 400u);
+  const fs::path nul = *root_ / "nul.txt";
+  WriteBytes(nul, std::string("figure_00,figure_01\nfigure_00,fig\0ure_02\n", 41));
+  const CommandResult with_nul = RunCmaps(common + nul.string());
+  EXPECT_EQ(with_nul.exit_status, 1);
+  EXPECT_THAT(with_nul.output, HasSubstr("nul.txt:2: unknown shape 'fig\\0ure_02'"));
+  EXPECT_FALSE(fs::exists(*root_ / "never.csv"));
+}
+
+TEST_F(CliTest, LookupChecksEveryIdBeforePrintingAnyRow) {
+  ASSERT_EQ(build_->exit_status, 0) << build_->output;
+  const CommandResult run =
+      RunCmaps("lookup --network " + snapshot().string() +
+               " --source figure_00 --target figure_01 --vertex 1 2 99999");
+  EXPECT_EQ(run.exit_status, 1);
+  EXPECT_THAT(run.output, HasSubstr("99999"));
+  EXPECT_THAT(run.output, Not(HasSubstr("figure_00>"))) << run.output;
+  EXPECT_THAT(run.output, Not(HasSubstr("source_vertex"))) << run.output;
+}
+
+TEST_F(CliTest, NamesThatCsvCannotHoldAreRefused) {
+  const std::string mesh = ReadFile(shapes() / "figure_00.off");
+  int k = 0;
+  for (const std::string name : {"a,b", "line\nbreak", "ctl\x01"}) {
+    const fs::path dir = WithExtraFile("bad_name_" + std::to_string(k++) + ".txt", "");
+    WriteBytes(dir / (name + ".off"), mesh);
+    const CommandResult run =
+        RunCmaps("build --quiet --samples 16 --max-bases 1 --shapes " + dir.string() +
+                 " --out " + (dir / "o.cmaps").string());
+    EXPECT_EQ(run.exit_status, 1) << run.output;
+    EXPECT_THAT(run.output, HasSubstr("shape name '")) << name;
+    EXPECT_THAT(run.output, HasSubstr("written unquoted in CSV")) << name;
+    EXPECT_FALSE(fs::exists(dir / "o.cmaps"));
   }
 }
 

@@ -208,10 +208,20 @@ TEST(InitialMapCsvTest, EveryBadRowIsAnErrorNamingTheLineAndTheReason) {
       {h + ok + "alpha,beta,0\n", 3, "expected 4 columns, got 3"},
       {h + ok + "alpha,beta,0,0,1\n", 3, "expected 4 columns, got 5"},
       {h5 + "alpha,beta,0,0\n", 2, "expected 5 columns, got 4"},
-      {h5 + "alpha,beta,0,0,nan\n", 2, "positive and finite"},
-      {h5 + "alpha,beta,0,0,inf\n", 2, "positive and finite"},
-      {h5 + "alpha,beta,0,0,-1\n", 2, "positive and finite"},
-      {h5 + "alpha,beta,0,0,0\n", 2, "positive and finite"},
+      {h5 + "alpha,beta,0,0,nan\n", 2, "weight 'nan' outside [1e-06, 1e+06]"},
+      {h5 + "alpha,beta,0,0,inf\n", 2, "outside [1e-06, 1e+06]"},
+      {h5 + "alpha,beta,0,0,-1\n", 2, "outside [1e-06, 1e+06]"},
+      {h5 + "alpha,beta,0,0,0\n", 2, "outside [1e-06, 1e+06]"},
+      // Finite weights whose products along the diffusion's walks would overflow
+      // (1e308 did, with no line named) or vanish.
+      {h5 + "alpha,beta,0,0,1\n" + "alpha,beta,1,0,1e308\n", 3,
+       "weight '1e308' outside [1e-06, 1e+06]"},
+      {h5 + "alpha,beta,0,0,1000001\n", 2, "outside"},
+      {h5 + "alpha,beta,0,0,1e-300\n", 2, "outside"},
+      // Quoted fields stay whole (a NUL does not cut the message) and short.
+      {h + std::string("alp\0ha,beta,0,0\n", 16), 2, "unknown source shape 'alp\\0ha'"},
+      {h + "alpha," + std::string(3000, 'b') + ",0,0\n", 2,
+       "unknown target shape '" + std::string(40, 'b') + "...' (3000 bytes)"},
       {h5 + "alpha,beta,0,0,heavy\n", 2, "not a number"},
       {h + ok + ok + std::string(5000, 'x') + "\n", 4, "longer than 4096"},
       {h + std::string("alpha,beta,0,0\0garbage\n", 23), 2, "not an integer"},
@@ -338,6 +348,15 @@ TEST(InitialMapCsvTest, WriterRefusesWhatTheReaderCouldNotRead) {
   maps[0].target_vertices = {0};
   maps[0].weight = 0;
   EXPECT_FALSE(WriteInitialMapsCsv(maps, std::vector<std::string>{"a", "b"}, out).ok());
+  maps[0].weight = 1e308;
+  EXPECT_FALSE(WriteInitialMapsCsv(maps, std::vector<std::string>{"a", "b"}, out).ok());
+  maps[0].weight = 1;
+  // Names follow base/shape_name.h: no quotes or control characters either.
+  EXPECT_FALSE(
+      WriteInitialMapsCsv(maps, std::vector<std::string>{"a\"b", "c"}, out).ok());
+  EXPECT_FALSE(
+      WriteInitialMapsCsv(maps, std::vector<std::string>{"a\tb", "c"}, out).ok());
+  EXPECT_TRUE(WriteInitialMapsCsv(maps, std::vector<std::string>{"a", "b"}, out).ok());
 }
 
 TEST(InitialMapCsvTest, FileVariantsAndModelGraph) {

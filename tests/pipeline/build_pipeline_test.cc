@@ -355,6 +355,37 @@ TEST(BuildPipelineTest, BadInitialMapsFailNamingTheLine) {
   EXPECT_THAT(message, ::testing::Not(::testing::HasSubstr("line 5")));
 }
 
+// A shape gets at most one sample per vertex of its main component: each shape that
+// got fewer than asked is named in a note (the stages after preprocessing need not run:
+// the initial maps here are refused).
+TEST(BuildPipelineTest, SamplesAboveAShapesVertexCountAreNotedPerShape) {
+  const fs::path dir = fs::path(testing::TempDir()) / "pipeline_lowered_samples";
+  const TestCollection c = MakeCollection(dir);
+  const int vertices = static_cast<int>(c.perm[0].size());
+  const fs::path csv = dir / "empty.csv";
+  std::ofstream(csv) << "";
+  BuildOptions options;
+  options.preprocess.num_samples = vertices + 50;
+  options.preprocess.metric = Metric::kEuclidean;
+  options.initial_maps_csv = csv;
+  NullProgress progress;
+  BuildSummary summary;
+  ASSERT_FALSE(BuildCollection(c.files, options, progress, &summary).ok());
+  EXPECT_EQ(summary.num_samples, vertices);
+  ASSERT_EQ(summary.input_notes.size(), c.names.size());
+  for (size_t k = 0; k < c.names.size(); ++k) {
+    EXPECT_EQ(summary.input_notes[k],
+              absl::StrCat(c.names[k], ": M = ", vertices, " samples, fewer than the ",
+                           vertices + 50,
+                           " asked for (at most one per vertex of its main component)"));
+  }
+  // Asked for no more than every shape has: no note.
+  options.preprocess.num_samples = vertices;
+  BuildSummary exact;
+  ASSERT_FALSE(BuildCollection(c.files, options, progress, &exact).ok());
+  EXPECT_TRUE(exact.input_notes.empty());
+}
+
 TEST(BuildPipelineTest, FullReportHoldsTheNestedReports) {
   BuildSummary summary;
   summary.num_shapes = 3;

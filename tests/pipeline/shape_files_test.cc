@@ -3,6 +3,7 @@
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+#include <sys/stat.h>
 
 #include <fstream>
 
@@ -35,6 +36,26 @@ TEST(ShapeFilesTest, FolderGivesItsMeshesSortedAndFilesAreKept) {
   EXPECT_EQ((*files)[0].filename(), "a.ply");
   EXPECT_EQ((*files)[1].filename(), "b.OFF");
   EXPECT_EQ((*files)[2], other);
+}
+
+// Entries named like meshes that are no regular file are kept for the loader to refuse
+// (or, with skip_invalid, to list as skipped), never dropped silently.
+TEST(ShapeFilesTest, FolderKeepsEntriesThatAreNoRegularFile) {
+  const fs::path dir = MakeDir("shape_files_special");
+  Touch(dir / "a.off");
+  fs::create_symlink("missing.off", dir / "dangling.off");
+  ASSERT_EQ(::mkfifo((dir / "pipe.ply").c_str(), 0644), 0);
+  fs::create_symlink("/dev/zero", dir / "zero.stl");
+  fs::create_directories(dir / "folder.obj");
+  fs::create_directories(dir / "plain_folder");
+  const absl::StatusOr<std::vector<fs::path>> files =
+      ExpandShapePaths(std::vector<std::string>{dir.string()});
+  ASSERT_TRUE(files.ok()) << files.status();
+  std::vector<std::string> names;
+  for (const fs::path& file : *files) names.push_back(file.filename().string());
+  EXPECT_EQ(names, (std::vector<std::string>{"a.off", "dangling.off", "folder.obj",
+                                             "pipe.ply", "zero.stl"}));
+  fs::remove_all(dir);
 }
 
 TEST(ShapeFilesTest, Errors) {

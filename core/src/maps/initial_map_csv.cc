@@ -6,6 +6,7 @@
 #include <cmath>
 #include <fstream>
 #include <istream>
+#include <optional>
 #include <ostream>
 #include <system_error>
 #include <utility>
@@ -20,6 +21,8 @@
 #include "absl/strings/string_view.h"
 #include "cmaps/base/atomic_file.h"
 #include "cmaps/base/file_error.h"
+#include "cmaps/base/message_quote.h"
+#include "cmaps/base/shape_name.h"
 #include "cmaps/base/status_macros.h"
 #include "maps/internal/sample_votes.h"
 #include "maps/internal/snap_distance.h"
@@ -40,13 +43,7 @@ absl::string_view Trim(absl::string_view field) {
   return field;
 }
 
-// Shortens a field quoted in an error message, so a garbled line cannot make the
-// message huge.
-std::string Quote(absl::string_view field) {
-  constexpr size_t kMax = 40;
-  if (field.size() <= kMax) return absl::StrCat("'", field, "'");
-  return absl::StrCat("'", field.substr(0, kMax), "...'");
-}
+std::string Quote(absl::string_view field) { return QuoteInMessage(field); }
 
 absl::Status LineError(int64_t line, absl::string_view reason) {
   return absl::InvalidArgumentError(absl::StrCat("line ", line, ": ", reason));
@@ -74,6 +71,132 @@ absl::StatusOr<int> ParseHeader(absl::string_view line, int64_t line_number) {
   return static_cast<int>(fields.size());
 }
 
+// The lines of the input, one at a time, with their 1-based numbers: at most
+// max_line_length characters each, "\r\n" or "\n" ended (or by the end of input).
+class LineReader {
+ public:
+  LineReader(std::istream& in, int max_line_length)
+      : in_(in),
+        max_line_length_(max_line_length),
+        buffer_(static_cast<size_t>(max_line_length) + 2) {}
+
+  // The next line, or nullopt at the end of input.
+  absl::StatusOr<std::optional<absl::string_view>> Next() {
+    if (ended_) return std::nullopt;
+    in_.getline(buffer_.data(), static_cast<std::streamsize>(buffer_.size()));
+    const std::streamsize extracted = in_.gcount();
+    if (in_.bad()) return absl::DataLossError("read error");
+    if (in_.fail()) {
+      if (in_.eof() && extracted == 0) return std::nullopt;  // end of input
+      return TooLong(number_ + 1);
+    }
+    ++number_;
+    // gcount counts the extracted line break too, unless the input ended first.
+    ended_ = in_.eof();
+    absl::string_view line(buffer_.data(),
+                           static_cast<size_t>(ended_ ? extracted : extracted - 1));
+    if (absl::EndsWith(line, "\r")) line.remove_suffix(1);
+    if (static_cast<int64_t>(line.size()) > max_line_length_) return TooLong(number_);
+    return line;
+  }
+  int64_t number() const { return number_; }
+
+ private:
+  absl::Status TooLong(int64_t line) const {
+    return LineError(line, absl::StrCat("longer than ", max_line_length_, " characters"));
+  }
+  std::istream& in_;
+  int max_line_length_;
+  std::vector<char> buffer_;
+  int64_t number_ = 0;
+  bool ended_ = false;
+};
+
+// One data row, checked against the collection.
+struct Row {
+  int shapes[2];    // source, target: indices into the collection
+  int vertices[2];  // source_vertex, target_vertex: ids of their meshes
+  double weight = 1.0;
+};
+
+using ShapeIndex = absl::flat_hash_map<std::string, int>;
+
+absl::StatusOr<ShapeIndex> IndexShapes(std::span<const Shape> shapes) {
+  ShapeIndex index;
+  for (size_t i = 0; i < shapes.size(); ++i) {
+    if (!index.emplace(shapes[i].name, static_cast<int>(i)).second) {
+      return absl::InvalidArgumentError(
+          absl::StrCat("two shapes of the collection are named ", Quote(shapes[i].name)));
+    }
+  }
+  return index;
+}
+
+absl::Status ParseShapes(std::span<const absl::string_view> fields,
+                         const ShapeIndex& index, int64_t line, Row& row) {
+  for (int c = 0; c < 2; ++c) {
+    const absl::string_view name = Trim(fields[c]);
+    auto it = index.find(name);
+    if (it == index.end()) {
+      return LineError(line, absl::StrCat("unknown ", c == 0 ? "source" : "target",
+                                          " shape ", Quote(name)));
+    }
+    row.shapes[c] = it->second;
+  }
+  if (row.shapes[0] == row.shapes[1]) {
+    return LineError(line, absl::StrCat("source and target are the same shape ",
+                                        Quote(Trim(fields[0]))));
+  }
+  return absl::OkStatus();
+}
+
+absl::Status ParseVertices(std::span<const absl::string_view> fields,
+                           std::span<const Shape> shapes, int64_t line, Row& row) {
+  for (int c = 0; c < 2; ++c) {
+    const absl::string_view field = Trim(fields[2 + c]);
+    const char* what = c == 0 ? "source_vertex" : "target_vertex";
+    if (!absl::SimpleAtoi(field, &row.vertices[c])) {
+      return LineError(line, absl::StrCat(what, " ", Quote(field), " is not an integer"));
+    }
+    const Shape& shape = shapes[row.shapes[c]];
+    const int num_vertices = static_cast<int>(shape.vertex_to_sample.size());
+    if (row.vertices[c] < 0 || row.vertices[c] >= num_vertices) {
+      return LineError(
+          line, absl::StrCat(what, " ", row.vertices[c], " outside [0, ", num_vertices,
+                             ") of shape ", Quote(shape.name)));
+    }
+  }
+  return absl::OkStatus();
+}
+
+// An empty weight field means the default, 1.
+absl::Status ParseWeight(absl::string_view field, int64_t line, Row& row) {
+  field = Trim(field);
+  if (field.empty()) return absl::OkStatus();
+  if (!absl::SimpleAtod(field, &row.weight)) {
+    return LineError(line, absl::StrCat("weight ", Quote(field), " is not a number"));
+  }
+  if (!(row.weight >= kMinInitialMapWeight && row.weight <= kMaxInitialMapWeight)) {
+    return LineError(line, absl::StrFormat("weight %s outside [%g, %g]", Quote(field),
+                                           kMinInitialMapWeight, kMaxInitialMapWeight));
+  }
+  return absl::OkStatus();
+}
+
+absl::StatusOr<Row> ParseRow(absl::string_view line, int columns, const ShapeIndex& index,
+                             std::span<const Shape> shapes, int64_t line_number) {
+  const std::vector<absl::string_view> fields = absl::StrSplit(line, ',');
+  if (static_cast<int>(fields.size()) != columns) {
+    return LineError(line_number,
+                     absl::StrCat("expected ", columns, " columns, got ", fields.size()));
+  }
+  Row row;
+  CMAPS_RETURN_IF_ERROR(ParseShapes(fields, index, line_number, row));
+  CMAPS_RETURN_IF_ERROR(ParseVertices(fields, shapes, line_number, row));
+  if (columns == 5) CMAPS_RETURN_IF_ERROR(ParseWeight(fields[4], line_number, row));
+  return row;
+}
+
 struct PairVotes {
   explicit PairVotes(int source, int target, int num_source_samples)
       : source(source), target(target), votes(num_source_samples) {}
@@ -82,6 +205,73 @@ struct PairVotes {
   internal::SampleVotes votes;
   double weight_sum = 0.0;
   int64_t rows = 0;
+};
+
+// The rows' votes, per (source, target) pair in order of first appearance. Rows of one
+// pair usually come together, so the last pair is tried before the hash map.
+class PairTable {
+ public:
+  explicit PairTable(std::span<const Shape> shapes) : shapes_(shapes) {}
+
+  void Add(const Row& row, int64_t line, SnapSummary& snap) {
+    PairVotes& pair = PairOf(row.shapes[0], row.shapes[1]);
+    pair.weight_sum += row.weight;
+    ++pair.rows;
+    ++snap.rows;
+    const Shape& source = shapes_[row.shapes[0]];
+    const Shape& target = shapes_[row.shapes[1]];
+    const int s = source.vertex_to_sample[row.vertices[0]];
+    const int t = target.vertex_to_sample[row.vertices[1]];
+    if (s < 0 || s >= source.num_samples() || t < 0 || t >= target.num_samples()) {
+      ++snap.skipped_rows;
+      return;
+    }
+    pair.votes.Add(s, t, internal::DistanceToSample(source, row.vertices[0], s), line);
+  }
+
+  // One map per pair with a mapped sample, sorted by (source, target); pairs without
+  // one are counted in dropped_maps.
+  std::vector<InitialMap> Resolve(InitialMapCsvSummary& summary) {
+    std::sort(pairs_.begin(), pairs_.end(), [](const PairVotes& a, const PairVotes& b) {
+      return std::pair(a.source, a.target) < std::pair(b.source, b.target);
+    });
+    std::vector<InitialMap> maps;
+    maps.reserve(pairs_.size());
+    for (const PairVotes& pair : pairs_) {
+      InitialMap map;
+      map.source = pair.source;
+      map.target = pair.target;
+      map.weight = pair.weight_sum / static_cast<double>(pair.rows);
+      int64_t mapped = 0;
+      map.map = pair.votes.Resolve(&summary.snap.outvoted_rows, &mapped);
+      summary.snap.mapped_samples += mapped;
+      if (mapped == 0) {
+        // Every row of this pair was on a vertex without a sample: no information.
+        ++summary.dropped_maps;
+        continue;
+      }
+      maps.push_back(std::move(map));
+    }
+    return maps;
+  }
+
+ private:
+  PairVotes& PairOf(int source, int target) {
+    if (last_ >= 0 && pairs_[last_].source == source && pairs_[last_].target == target) {
+      return pairs_[last_];
+    }
+    const int64_t key =
+        static_cast<int64_t>(source) * static_cast<int64_t>(shapes_.size()) + target;
+    auto [it, inserted] = index_.emplace(key, static_cast<int>(pairs_.size()));
+    if (inserted) pairs_.emplace_back(source, target, shapes_[source].num_samples());
+    last_ = it->second;
+    return pairs_[last_];
+  }
+
+  std::span<const Shape> shapes_;
+  std::vector<PairVotes> pairs_;
+  absl::flat_hash_map<int64_t, int> index_;  // source * n + target -> into pairs_
+  int last_ = -1;
 };
 
 }  // namespace
@@ -102,162 +292,36 @@ absl::StatusOr<std::vector<InitialMap>> ParseInitialMapsCsv(
     std::istream& in, std::span<const Shape> shapes, const InitialMapCsvOptions& options,
     InitialMapCsvSummary* summary) {
   CMAPS_RETURN_IF_ERROR(options.Validate());
-  absl::flat_hash_map<std::string, int> shape_index;
-  for (size_t i = 0; i < shapes.size(); ++i) {
-    if (!shape_index.emplace(shapes[i].name, static_cast<int>(i)).second) {
-      return absl::InvalidArgumentError(
-          absl::StrCat("two shapes of the collection are named ", Quote(shapes[i].name)));
-    }
-  }
-
+  CMAPS_ASSIGN_OR_RETURN(const ShapeIndex index, IndexShapes(shapes));
   InitialMapCsvSummary local;
-  std::vector<char> buffer(static_cast<size_t>(options.max_line_length) + 2);
+  LineReader lines(in, options.max_line_length);
+  PairTable pairs(shapes);
   int columns = 0;  // 0 until the header is read
-  std::vector<PairVotes> pairs;
-  absl::flat_hash_map<int64_t, int> pair_index;  // source * n + target -> into pairs
-  int last_pair = -1;
   int64_t rows = 0;
-  int64_t line_number = 0;
-  std::vector<absl::string_view> fields;
   while (true) {
-    in.getline(buffer.data(), static_cast<std::streamsize>(buffer.size()));
-    const std::streamsize extracted = in.gcount();
-    if (in.bad()) return absl::DataLossError("read error");
-    if (in.fail()) {
-      if (in.eof() && extracted == 0) break;  // end of input
-      return LineError(
-          line_number + 1,
-          absl::StrCat("longer than ", options.max_line_length, " characters"));
-    }
-    ++line_number;
-    // gcount counts the extracted line break too, unless the input ended first.
-    const bool ended = in.eof();
-    absl::string_view line(buffer.data(),
-                           static_cast<size_t>(ended ? extracted : extracted - 1));
-    if (absl::EndsWith(line, "\r")) line.remove_suffix(1);
-    if (static_cast<int64_t>(line.size()) > options.max_line_length) {
-      return LineError(line_number, absl::StrCat("longer than ", options.max_line_length,
-                                                 " characters"));
-    }
-    if (Trim(line).empty()) {
-      if (ended) break;
-      continue;
-    }
+    CMAPS_ASSIGN_OR_RETURN(const std::optional<absl::string_view> line, lines.Next());
+    if (!line) break;
+    if (Trim(*line).empty()) continue;
     if (columns == 0) {
-      absl::StatusOr<int> header = ParseHeader(line, line_number);
-      if (!header.ok()) return header.status();
-      columns = *header;
+      CMAPS_ASSIGN_OR_RETURN(columns, ParseHeader(*line, lines.number()));
       local.has_weight_column = columns == 5;
-      if (ended) break;
       continue;
-    }
-
-    fields = absl::StrSplit(line, ',');
-    if (static_cast<int>(fields.size()) != columns) {
-      return LineError(line_number, absl::StrCat("expected ", columns, " columns, got ",
-                                                 fields.size()));
     }
     if (++rows > options.max_rows) {
-      return LineError(line_number,
+      return LineError(lines.number(),
                        absl::StrCat("more than max_rows = ", options.max_rows, " rows"));
     }
-    int ids[2];
-    for (int c = 0; c < 2; ++c) {
-      const absl::string_view name = Trim(fields[c]);
-      auto it = shape_index.find(name);
-      if (it == shape_index.end()) {
-        return LineError(line_number,
-                         absl::StrCat("unknown ", c == 0 ? "source" : "target", " shape ",
-                                      Quote(name)));
-      }
-      ids[c] = it->second;
-    }
-    if (ids[0] == ids[1]) {
-      return LineError(line_number, absl::StrCat("source and target are the same shape ",
-                                                 Quote(Trim(fields[0]))));
-    }
-    int vertices[2];
-    for (int c = 0; c < 2; ++c) {
-      const absl::string_view field = Trim(fields[2 + c]);
-      const char* what = c == 0 ? "source_vertex" : "target_vertex";
-      if (!absl::SimpleAtoi(field, &vertices[c])) {
-        return LineError(line_number,
-                         absl::StrCat(what, " ", Quote(field), " is not an integer"));
-      }
-      const Shape& shape = shapes[ids[c]];
-      const int num_vertices = static_cast<int>(shape.vertex_to_sample.size());
-      if (vertices[c] < 0 || vertices[c] >= num_vertices) {
-        return LineError(line_number,
-                         absl::StrCat(what, " ", vertices[c], " outside [0, ",
-                                      num_vertices, ") of shape ", Quote(shape.name)));
-      }
-    }
-    double weight = 1.0;
-    if (columns == 5) {
-      const absl::string_view field = Trim(fields[4]);
-      if (!field.empty()) {  // an empty weight field means the default, 1
-        if (!absl::SimpleAtod(field, &weight)) {
-          return LineError(line_number,
-                           absl::StrCat("weight ", Quote(field), " is not a number"));
-        }
-        if (!std::isfinite(weight) || !(weight > 0.0)) {
-          return LineError(line_number, absl::StrCat("weight ", Quote(field),
-                                                     " must be positive and finite"));
-        }
-      }
-    }
-
-    const int64_t key =
-        static_cast<int64_t>(ids[0]) * static_cast<int64_t>(shapes.size()) + ids[1];
-    if (last_pair < 0 || pairs[last_pair].source != ids[0] ||
-        pairs[last_pair].target != ids[1]) {
-      auto [it, inserted] = pair_index.emplace(key, static_cast<int>(pairs.size()));
-      if (inserted) pairs.emplace_back(ids[0], ids[1], shapes[ids[0]].num_samples());
-      last_pair = it->second;
-    }
-    PairVotes& pair = pairs[last_pair];
-    pair.weight_sum += weight;
-    ++pair.rows;
-    ++local.snap.rows;
-    const Shape& source = shapes[ids[0]];
-    const Shape& target = shapes[ids[1]];
-    const int s = source.vertex_to_sample[vertices[0]];
-    const int t = target.vertex_to_sample[vertices[1]];
-    if (s < 0 || s >= source.num_samples() || t < 0 || t >= target.num_samples()) {
-      ++local.snap.skipped_rows;
-    } else {
-      pair.votes.Add(s, t, internal::DistanceToSample(source, vertices[0], s),
-                     line_number);
-    }
-    if (ended) break;
+    CMAPS_ASSIGN_OR_RETURN(const Row row,
+                           ParseRow(*line, columns, index, shapes, lines.number()));
+    pairs.Add(row, lines.number(), local.snap);
   }
-  local.lines = line_number;
+  local.lines = lines.number();
   if (columns == 0) {
     return absl::InvalidArgumentError(absl::StrCat("empty file: expected the header '",
                                                    kInitialMapCsvHeader,
                                                    "' (weight optional)"));
   }
-
-  std::sort(pairs.begin(), pairs.end(), [](const PairVotes& a, const PairVotes& b) {
-    return std::pair(a.source, a.target) < std::pair(b.source, b.target);
-  });
-  std::vector<InitialMap> maps;
-  maps.reserve(pairs.size());
-  for (const PairVotes& pair : pairs) {
-    InitialMap map;
-    map.source = pair.source;
-    map.target = pair.target;
-    map.weight = pair.weight_sum / static_cast<double>(pair.rows);
-    int64_t mapped = 0;
-    map.map = pair.votes.Resolve(&local.snap.outvoted_rows, &mapped);
-    local.snap.mapped_samples += mapped;
-    if (mapped == 0) {
-      // Every row of this pair was on a vertex without a sample: no information.
-      ++local.dropped_maps;
-      continue;
-    }
-    maps.push_back(std::move(map));
-  }
+  std::vector<InitialMap> maps = pairs.Resolve(local);
   local.maps = static_cast<int>(maps.size());
   if (summary != nullptr) *summary = local;
   return maps;
@@ -313,10 +377,9 @@ absl::Status WriteInitialMapsCsv(std::span<const VertexMap> maps,
                                  std::span<const std::string> shape_names,
                                  std::ostream& out) {
   for (const std::string& name : shape_names) {
-    if (name.empty() || name.find_first_of(",\r\n") != std::string::npos ||
-        Trim(name) != name) {
+    if (absl::Status valid = CheckShapeName(name); !valid.ok()) {
       return absl::InvalidArgumentError(
-          absl::StrCat("shape name ", Quote(name), " cannot be written to CSV"));
+          absl::StrCat("cannot write to CSV: ", valid.message()));
     }
   }
   const int n = static_cast<int>(shape_names.size());
@@ -332,7 +395,7 @@ absl::Status WriteInitialMapsCsv(std::span<const VertexMap> maps,
           absl::StrCat("vertex map ", map.source, " -> ", map.target,
                        ": vertex lists of different lengths"));
     }
-    if (!(map.weight > 0.0) || !std::isfinite(map.weight)) {
+    if (!(map.weight >= kMinInitialMapWeight && map.weight <= kMaxInitialMapWeight)) {
       return absl::InvalidArgumentError(absl::StrCat(
           "vertex map ", map.source, " -> ", map.target, ": weight ", map.weight));
     }
@@ -375,8 +438,7 @@ absl::Status WriteInitialMapsCsv(std::span<const VertexMap> maps,
     out.close();
     if (status.ok() && !out) status = absl::DataLossError("write error on close");
     if (!status.ok()) {
-      std::error_code ignored;
-      std::filesystem::remove(temporary, ignored);
+      DiscardTemporaryFile(temporary);
       return absl::Status(status.code(),
                           absl::StrCat(path.string(), ": ", status.message()));
     }

@@ -8,6 +8,7 @@
 
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
+#include "cmaps/base/shape_name.h"
 #include "cmaps/base/status_macros.h"
 #include "cmaps/maps/initial_map_csv.h"
 #include "cmaps/mesh/mesh_validation.h"
@@ -56,6 +57,14 @@ absl::StatusOr<std::vector<TriangleMesh>> LoadAll(
     if (progress.Cancelled()) return absl::CancelledError("build cancelled");
     MeshReport report;
     absl::StatusOr<TriangleMesh> mesh = load(i, &report);
+    // The one rule for names (base/shape_name.h): a name CSV files cannot hold is a
+    // malformed input like any other.
+    if (mesh.ok()) {
+      if (absl::Status name_ok = CheckShapeName(mesh->name); !name_ok.ok()) {
+        mesh = absl::InvalidArgumentError(absl::StrCat(
+            std::filesystem::path(name(i)).filename().string(), ": ", name_ok.message()));
+      }
+    }
     if (!mesh.ok()) {
       if (!options.skip_invalid) return mesh.status();
       summary->skipped.push_back({name(i), std::string(mesh.status().message())});
@@ -97,6 +106,19 @@ absl::StatusOr<std::vector<Shape>> PreprocessAll(std::vector<TriangleMesh> meshe
     shapes.push_back(**std::move(result));
   }
   return shapes;
+}
+
+// A shape gets min(num_samples, vertices of its main component) samples; each shape
+// that got fewer than asked is named in a note. summary->num_samples is the largest M.
+void NoteLoweredSamples(std::span<const Shape> shapes, int asked, BuildSummary* summary) {
+  for (const Shape& shape : shapes) {
+    summary->num_samples = std::max(summary->num_samples, shape.num_samples());
+    if (shape.num_samples() >= asked) continue;
+    std::string note = absl::StrCat(
+        shape.name, ": M = ", shape.num_samples(), " samples, fewer than the ", asked,
+        " asked for (at most one per vertex of its main component)");
+    summary->input_notes.push_back(std::move(note));
+  }
 }
 
 // What dense maps need of the matcher's spectra, taken before they are freed.
@@ -152,9 +174,7 @@ absl::StatusOr<BuiltCollection> Build(size_t count, const MeshLoader& load_mesh,
   }
   collection.sigma = CollectionSigma(collection.shapes);
   summary->num_shapes = static_cast<int>(collection.shapes.size());
-  for (const Shape& shape : collection.shapes) {
-    summary->num_samples = std::max(summary->num_samples, shape.num_samples());
-  }
+  NoteLoweredSamples(collection.shapes, options.preprocess.num_samples, summary);
   summary->sigma = collection.sigma;
 
   ModelGraph initial;

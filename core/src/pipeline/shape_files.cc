@@ -25,10 +25,12 @@ absl::StatusOr<std::vector<std::filesystem::path>> ExpandShapePaths(
     std::error_code error;
     if (std::filesystem::is_directory(path, error)) {
       std::vector<std::filesystem::path> in_folder;
+      // Every entry named like a mesh, whatever it is: the loader refuses what is not
+      // a regular file (a folder, FIFO, device, dangling link) as it refuses such a
+      // file given by name, so it fails the build or, with skip_invalid, is listed
+      // as skipped with the reason. Nothing named *.off is left out silently.
       for (const auto& entry : std::filesystem::directory_iterator(path, error)) {
-        if (entry.is_regular_file(error) && IsMeshFile(entry.path())) {
-          in_folder.push_back(entry.path());
-        }
+        if (IsMeshFile(entry.path())) in_folder.push_back(entry.path());
       }
       if (error) {
         return absl::UnavailableError(

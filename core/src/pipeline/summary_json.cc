@@ -85,6 +85,10 @@ std::string BuildSummaryJson(const BuildSummary& summary,
                     "{\"file\": ", JsonString(summary.skipped[i].file),
                     ", \"reason\": ", JsonString(summary.skipped[i].reason), "}");
   }
+  absl::StrAppend(&json, "],\n  \"notes\": [");
+  for (size_t i = 0; i < summary.input_notes.size(); ++i) {
+    absl::StrAppend(&json, i ? ", " : "", JsonString(summary.input_notes[i]));
+  }
   absl::StrAppend(&json, "]\n}\n");
   return json;
 }

@@ -2,9 +2,13 @@
 //
 // Format: a header line, then one correspondence per line:
 //   source_shape,target_shape,source_vertex,target_vertex[,weight]
-// Shape names are the shapes' names (file stems) in the collection. Vertex ids are
-// 0-based ids of the input meshes. The optional weight (default 1) must be finite and
-// > 0; the weight w_ij^init of a map is the mean of the weights of all its rows. Rows of
+// Shape names are the shapes' names (file stems) in the collection; the writer refuses
+// names that break base/shape_name.h. Vertex ids are
+// 0-based ids of the input meshes. The optional weight (default 1) must lie in
+// [kMinInitialMapWeight, kMaxInitialMapWeight] (so that the products of weights along
+// the walks of the diffusion, at most max_steps = 20 factors, stay far from overflow
+// and underflow); the weight w_ij^init of a map is the mean of the weights of all its
+// rows. Rows of
 // one (source, target) pair need not be contiguous. Fields are trimmed of spaces and
 // tabs; no quoting (shape names must not contain commas); blank lines are skipped;
 // "\r\n" line ends are accepted. Rows are snapped to samples with the rule of
@@ -14,8 +18,10 @@
 //
 // Errors (InvalidArgument, naming the 1-based line and the reason): empty file,
 // missing or garbled header, wrong column count, unknown shape, source == target,
-// non-integer or out-of-range vertex, non-numeric, NaN, infinite or non-positive weight,
-// a line longer than max_line_length, more than max_rows rows. The file is streamed:
+// non-integer or out-of-range vertex, a weight that is no number or lies outside the
+// range, a line longer than max_line_length, more than max_rows rows. Quoted fields
+// are cut to a few dozen characters with control bytes escaped
+// (base/message_quote.h). The file is streamed:
 // memory is bounded by the distinct (map, source sample, target sample) votes, never by
 // the file's size.
 #ifndef CMAPS_MAPS_INITIAL_MAP_CSV_H_
@@ -38,6 +44,8 @@ namespace cmaps {
 
 inline constexpr char kInitialMapCsvHeader[] =
     "source_shape,target_shape,source_vertex,target_vertex,weight";
+inline constexpr double kMinInitialMapWeight = 1e-6;
+inline constexpr double kMaxInitialMapWeight = 1e6;
 
 struct InitialMapCsvOptions {
   int max_line_length = 4096;      // characters per line, line end excluded
@@ -79,9 +87,9 @@ absl::StatusOr<ModelGraph> ParseModelGraphCsv(std::istream& in, const std::strin
                                               InitialMapCsvSummary* summary = nullptr);
 
 // Writes `maps` with the 5-column header; shape_names[i] names shape index i. Fails
-// (InvalidArgument) on an out-of-range shape index, a name that is empty or contains a
-// comma, a line break or surrounding spaces, mismatched vertex lists, a negative vertex
-// id or a non-positive weight. Weights are written with 17 significant digits.
+// (InvalidArgument) on an out-of-range shape index, a name base/shape_name.h refuses,
+// mismatched vertex lists, a negative vertex id or a weight the reader would refuse.
+// Weights are written with 17 significant digits.
 absl::Status WriteInitialMapsCsv(std::span<const VertexMap> maps,
                                  std::span<const std::string> shape_names,
                                  std::ostream& out);

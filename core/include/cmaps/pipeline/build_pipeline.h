@@ -63,7 +63,10 @@ struct SkippedInput {
 struct BuildSummary {
   std::vector<std::pair<std::string, double>> stage_seconds;  // in pipeline order
   std::vector<SkippedInput> skipped;
-  std::vector<std::string> input_notes;  // non-fatal findings, one per affected file
+  // Non-fatal findings, one per affected file or shape: what loading found, and each
+  // shape that got fewer samples than asked (a shape has at most one sample per
+  // vertex of its main component).
+  std::vector<std::string> input_notes;
   int num_shapes = 0;
   int num_samples = 0;              // M actually used (the largest over shapes)
   double sigma = 0.0;               // CollectionSigma, normalised units
@@ -107,7 +110,8 @@ struct CollectionBytes {
 };
 
 // Runs the stages above. A malformed input fails the whole call naming the file, unless
-// skip_invalid (then it is listed in summary->skipped).
+// skip_invalid (then it is listed in summary->skipped). A mesh whose name (its file's
+// stem) breaks the rule of base/shape_name.h is a malformed input.
 absl::StatusOr<BuiltCollection> BuildCollection(
     std::span<const std::filesystem::path> files, const BuildOptions& options,
     ProgressSink& progress, BuildSummary* summary);

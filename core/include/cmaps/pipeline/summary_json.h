@@ -7,9 +7,12 @@
 //    "quality": {"neighbor_mean": .., "neighbor_max": .., "cycle_mean": ..,
 //                "cycle_max": .., "qual_nb": .., "qual_cycle": .., "num_bases": ..,
 //                "cycles_sampled": bool},
-//    "skipped": [{"file": .., "reason": ..}]}
-// Stages that did not run are absent from stage_seconds; quality is null before the
-// network exists. Quality figures are in units of sigma, as the paper's Table 1.
+//    "skipped": [{"file": .., "reason": ..}],
+//    "notes": ["..."]}
+// "samples" is the largest M; "notes" (BuildSummary::input_notes) names every shape
+// that got fewer samples than asked for, and what loading found in each mesh. Stages that
+// did not run are absent from stage_seconds; quality is null before the network exists.
+// Quality figures are in units of sigma, as the paper's Table 1.
 #ifndef CMAPS_PIPELINE_SUMMARY_JSON_H_
 #define CMAPS_PIPELINE_SUMMARY_JSON_H_
 
