@@ -5,7 +5,10 @@
 
 #include <cerrno>
 #include <cstdio>
+#include <optional>
+#include <span>
 #include <utility>
+#include <vector>
 
 #include "absl/strings/str_cat.h"
 #include "cmaps/base/atomic_file.h"
@@ -127,15 +130,99 @@ class CsvOutput {
   std::FILE* file_ = nullptr;
 };
 
+// The pairs to export: --pairs, else every pair with an initial map (--initial), else
+// every ordered pair of distinct shapes.
+absl::StatusOr<std::vector<std::pair<int, int>>> SelectPairs(
+    const ParsedFlags& flags, const BuiltCollection& collection, bool initial) {
+  if (const std::optional<std::string> path = flags.Get("pairs")) {
+    return ReadPairs(*path, collection);
+  }
+  std::vector<std::pair<int, int>> pairs;
+  if (initial) {
+    for (const InitialMap& map : collection.initial->maps())
+      pairs.emplace_back(map.source, map.target);
+    return pairs;
+  }
+  const int n = static_cast<int>(collection.shapes.size());
+  for (int i = 0; i < n; ++i) {
+    for (int j = 0; j < n; ++j) {
+      if (i != j) pairs.emplace_back(i, j);
+    }
+  }
+  return pairs;
+}
+
+// One row per source vertex: phi_ij made dense (pipeline/dense_maps.h). Returns the
+// rows written.
+absl::StatusOr<int64_t> WriteDenseRows(const BuiltCollection& collection,
+                                       const CollectionDenseData& dense_data,
+                                       std::span<const std::pair<int, int>> pairs,
+                                       const DenseMapsOptions& options,
+                                       ProgressSink& progress, std::FILE* out) {
+  int64_t rows = 0;
+  CMAPS_RETURN_IF_ERROR(
+      ForEachDenseNetworkMap(collection, dense_data, pairs, options, progress,
+                             [&](int p, const std::vector<int>& map) {
+                               const Shape& source = collection.shapes[pairs[p].first];
+                               const Shape& target = collection.shapes[pairs[p].second];
+                               for (size_t v = 0; v < map.size(); ++v) {
+                                 std::fprintf(out, "%s,%s,%zu,%d\n", source.name.c_str(),
+                                              target.name.c_str(), v, map[v]);
+                               }
+                               rows += static_cast<int64_t>(map.size());
+                               return absl::OkStatus();
+                             }));
+  return rows;
+}
+
+// The sample map of pair (i, j): the initial map (nullopt when the pair has none), the
+// identity for i == j, else phi_ij of the network.
+absl::StatusOr<std::optional<PointMap>> SampleMapOf(const BuiltCollection& collection,
+                                                    int i, int j, bool initial) {
+  if (initial) {
+    const InitialMap* found = collection.initial->Find(i, j);
+    if (found == nullptr) return std::nullopt;
+    return found->map;
+  }
+  if (i == j) {
+    PointMap identity(collection.shapes[i].num_samples());
+    for (size_t s = 0; s < identity.size(); ++s) identity[s] = static_cast<int>(s);
+    return identity;
+  }
+  CMAPS_ASSIGN_OR_RETURN(PointMap map, collection.maps->network.MapSamples(i, j));
+  return map;
+}
+
+// One row per mapped sample of the source. Returns the rows written.
+absl::StatusOr<int64_t> WriteSampleRows(const BuiltCollection& collection,
+                                        std::span<const std::pair<int, int>> pairs,
+                                        bool initial, std::FILE* out) {
+  int64_t rows = 0;
+  for (const auto& [i, j] : pairs) {
+    CMAPS_ASSIGN_OR_RETURN(const std::optional<PointMap> map,
+                           SampleMapOf(collection, i, j, initial));
+    if (!map) continue;  // a listed pair without an initial map
+    const Shape& source = collection.shapes[i];
+    const Shape& target = collection.shapes[j];
+    for (int s = 0; s < source.num_samples(); ++s) {
+      if ((*map)[s] == kUnmapped) continue;
+      std::fprintf(out, "%s,%s,%d,%d\n", source.name.c_str(), target.name.c_str(),
+                   source.samples[s], target.samples[(*map)[s]]);
+      ++rows;
+    }
+  }
+  return rows;
+}
+
 absl::Status Export(const ParsedFlags& flags) {
-  CMAPS_RETURN_IF_ERROR(CheckExportPaths(flags));
-  CMAPS_ASSIGN_OR_RETURN(const SnapshotFile file,
-                         SnapshotFile::Read(*flags.Get("network")));
-  CMAPS_ASSIGN_OR_RETURN(const BuiltCollection collection, FromSnapshot(file));
   const std::string level = flags.Get("level").value_or("samples");
   if (level != "samples" && level != "vertices") {
     return absl::InvalidArgumentError("--level must be samples or vertices");
   }
+  CMAPS_RETURN_IF_ERROR(CheckExportPaths(flags));
+  CMAPS_ASSIGN_OR_RETURN(const SnapshotFile file,
+                         SnapshotFile::Read(*flags.Get("network")));
+  CMAPS_ASSIGN_OR_RETURN(const BuiltCollection collection, FromSnapshot(file));
   const bool initial = flags.Has("initial");
   if (initial && !collection.initial) {
     return absl::FailedPreconditionError("the snapshot holds no initial maps");
@@ -143,20 +230,8 @@ absl::Status Export(const ParsedFlags& flags) {
   if (!initial && !collection.maps) {
     return absl::FailedPreconditionError("the snapshot holds no network section");
   }
-  const int n = static_cast<int>(collection.shapes.size());
-  std::vector<std::pair<int, int>> pairs;
-  if (const std::optional<std::string> path = flags.Get("pairs")) {
-    CMAPS_ASSIGN_OR_RETURN(pairs, ReadPairs(*path, collection));
-  } else if (initial) {
-    for (const InitialMap& map : collection.initial->maps())
-      pairs.emplace_back(map.source, map.target);
-  } else {
-    for (int i = 0; i < n; ++i) {
-      for (int j = 0; j < n; ++j) {
-        if (i != j) pairs.emplace_back(i, j);
-      }
-    }
-  }
+  using Pairs = std::vector<std::pair<int, int>>;
+  CMAPS_ASSIGN_OR_RETURN(const Pairs pairs, SelectPairs(flags, collection, initial));
 
   // Dense maps: the snapshot's per-shape data; for a snapshot written without them,
   // computed first (the slow part: one eigensolve per shape), before any file is opened.
@@ -173,55 +248,17 @@ absl::Status Export(const ParsedFlags& flags) {
         computed, ComputeCollectionDenseData(collection, ShapesOfPairs(off_diagonal),
                                              dense_options, progress));
   }
-  const CollectionDenseData* dense_data =
-      computed ? &*computed : (collection.dense_data ? &*collection.dense_data : nullptr);
 
   const std::string out_path = *flags.Get("out");
   CMAPS_ASSIGN_OR_RETURN(CsvOutput output, CsvOutput::Open(out_path));
-  std::FILE* out = output.file();
-  std::fputs("source_shape,target_shape,source_vertex,target_vertex\n", out);
-  int64_t rows = 0;
-  if (dense) {
-    const absl::Status status = ForEachDenseNetworkMap(
-        collection, *dense_data, pairs, dense_options, progress,
-        [&](int p, const std::vector<int>& map) {
-          const Shape& source = collection.shapes[pairs[p].first];
-          const Shape& target = collection.shapes[pairs[p].second];
-          for (size_t v = 0; v < map.size(); ++v) {
-            std::fprintf(out, "%s,%s,%zu,%d\n", source.name.c_str(), target.name.c_str(),
-                         v, map[v]);
-          }
-          rows += static_cast<int64_t>(map.size());
-          return absl::OkStatus();
-        });
-    if (!status.ok()) return status;
-  } else {
-    for (const auto& [i, j] : pairs) {
-      const Shape& source = collection.shapes[i];
-      const Shape& target = collection.shapes[j];
-      PointMap map;
-      if (initial) {
-        const InitialMap* found = collection.initial->Find(i, j);
-        if (found == nullptr) continue;  // a listed pair without an initial map
-        map = found->map;
-      } else if (i == j) {
-        map.resize(source.num_samples());
-        for (int s = 0; s < source.num_samples(); ++s) map[s] = s;
-      } else {
-        absl::StatusOr<PointMap> computed = collection.maps->network.MapSamples(i, j);
-        if (!computed.ok()) return computed.status();
-        map = *std::move(computed);
-      }
-      for (int s = 0; s < source.num_samples(); ++s) {
-        if (map[s] == kUnmapped) continue;
-        std::fprintf(out, "%s,%s,%d,%d\n", source.name.c_str(), target.name.c_str(),
-                     source.samples[s], target.samples[map[s]]);
-        ++rows;
-      }
-    }
-  }
+  std::fputs("source_shape,target_shape,source_vertex,target_vertex\n", output.file());
+  const absl::StatusOr<int64_t> rows =
+      dense ? WriteDenseRows(collection, computed ? *computed : *collection.dense_data,
+                             pairs, dense_options, progress, output.file())
+            : WriteSampleRows(collection, pairs, initial, output.file());
+  if (!rows.ok()) return rows.status();
   CMAPS_RETURN_IF_ERROR(output.Commit());
-  std::printf("wrote %lld rows for %zu pairs to %s\n", static_cast<long long>(rows),
+  std::printf("wrote %lld rows for %zu pairs to %s\n", static_cast<long long>(*rows),
               pairs.size(), out_path.c_str());
   return absl::OkStatus();
 }

@@ -329,6 +329,19 @@ TEST_F(CliTest, ExportRefusesToWriteOverItsInputs) {
   EXPECT_EQ(ReadFile(pairs), "figure_00,figure_01\n");
 }
 
+TEST_F(CliTest, TransferRefusesToWriteOverItsAttribute) {
+  ASSERT_EQ(build_->exit_status, 0) << build_->output;
+  const fs::path attribute = *root_ / "values.csv";
+  WriteBytes(attribute, "vertex,value\n0,1\n");
+  const CommandResult run =
+      RunCmaps("transfer --network " + snapshot().string() +
+               " --source figure_00 --target figure_01 --attribute " +
+               attribute.string() + " --out " + attribute.string());
+  EXPECT_EQ(run.exit_status, 1) << run.output;
+  EXPECT_THAT(run.output, HasSubstr("(--attribute)"));
+  EXPECT_EQ(ReadFile(attribute), "vertex,value\n0,1\n");
+}
+
 TEST_F(CliTest, OutputThroughASymbolicLinkReplacesTheLinksTarget) {
   ASSERT_EQ(build_->exit_status, 0) << build_->output;
   const fs::path dir = *root_ / "link_output";
