@@ -47,6 +47,16 @@ TEST(OutputPathsTest, NewFileAndExistingRegularFileAreAccepted) {
   fs::remove_all(dir);
 }
 
+// A temporary left by an earlier process that had this process's pid is garbage, not a
+// reason to refuse the output.
+TEST(OutputPathsTest, LeftoverTemporaryWithOurPidDoesNotBlockTheCheck) {
+  const fs::path dir = TestDir("leftover");
+  std::ofstream(dir / ("o.cmaps.tmp-" + std::to_string(::getpid()))) << "left over";
+  EXPECT_TRUE(Check({{"--out", dir / "o.cmaps"}}).ok());
+  ExpectNoTemporaries(dir);
+  fs::remove_all(dir);
+}
+
 TEST(OutputPathsTest, MissingFolderIsReportedBeforeAnyWork) {
   const fs::path dir = TestDir("missing");
   const absl::Status status = Check({{"--summary", dir / "no_such" / "s.json"}});

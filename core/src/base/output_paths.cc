@@ -57,7 +57,7 @@ struct ResolvedOutput {
 absl::Status ProbeFolder(const NamedPath& output, const std::filesystem::path& target) {
   const std::filesystem::path probe = TemporaryPathFor(target);
   const int fd =
-      ::open(probe.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC | O_NOFOLLOW, 0644);
+      ::open(probe.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC | O_NOFOLLOW, 0644);
   if (fd < 0) {
     const int error = errno;
     DiscardTemporaryFile(probe);
