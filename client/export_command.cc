@@ -1,15 +1,19 @@
 // `cmaps export`: writes maps of a built network as CSV rows
 // source_shape,target_shape,source_vertex,target_vertex.
+#include <fcntl.h>
+#include <unistd.h>
+
 #include <cerrno>
 #include <cstdio>
-#include <fstream>
-#include <sstream>
+#include <optional>
+#include <span>
+#include <utility>
+#include <vector>
 
 #include "absl/strings/str_cat.h"
-#include "absl/strings/str_split.h"
-#include "absl/strings/strip.h"
 #include "cmaps/base/atomic_file.h"
 #include "cmaps/base/file_error.h"
+#include "cmaps/base/output_paths.h"
 #include "cmaps/base/status_macros.h"
 #include "cmaps/pipeline/build_pipeline.h"
 #include "cmaps/pipeline/dense_maps.h"
@@ -17,6 +21,7 @@
 #include "cmaps/store/snapshot_file.h"
 #include "command_line.h"
 #include "commands.h"
+#include "pair_list.h"
 #include "stderr_progress.h"
 
 namespace cmaps::cli {
@@ -27,7 +32,8 @@ const char kExportHelp[] =
 
 Writes maps with the header source_shape,target_shape,source_vertex,target_vertex
 (0-based vertex ids of the input meshes) for every ordered pair of shapes, or for the
-pairs listed in --pairs (one "source,target" pair of shape names per line).
+pairs listed in --pairs (one "source,target" pair of shape names per line; a pair
+listed again is exported once).
 
   --level samples    one row per sample of the source: the sample's vertex and the
                      vertex of its image sample phi_ij(s) (eq 15)
@@ -45,44 +51,178 @@ pairs listed in --pairs (one "source,target" pair of shape names per line).
                      whatever --level says; only the pairs with an initial map, only
                      their mapped samples)
   --out CSV          written to CSV.tmp-<pid>, fsynced and renamed, so readers (and a
-                     crash) never see half a file
+                     crash) never see half a file; checked before any work (its folder
+                     exists and takes a file; not a folder, device or FIFO; not the
+                     --network or --pairs file); a symbolic link is followed and its
+                     target replaced (docs/INPUT.md, "Output files")
 )";
 
 namespace {
 
+// The output is checked before the snapshot is read: never replace the snapshot or the
+// pairs file, never compute for an hour and then fail to write.
+absl::Status CheckExportPaths(const ParsedFlags& flags) {
+  const NamedPath outputs[] = {{"--out", *flags.Get("out")}};
+  std::vector<NamedPath> inputs = {{"--network", *flags.Get("network")}};
+  if (const std::optional<std::string> pairs = flags.Get("pairs")) {
+    inputs.push_back({"--pairs", *pairs});
+  }
+  return CheckOutputPaths(outputs, inputs);
+}
+
 absl::StatusOr<std::vector<std::pair<int, int>>> ReadPairs(
     const std::string& path, const BuiltCollection& collection) {
-  std::ifstream in(path);
-  if (!in) return OpenError(path);
+  CMAPS_ASSIGN_OR_RETURN(
+      PairList list, ReadPairList(path, [&](absl::string_view name) {
+        return collection.FindShape(std::string_view(name.data(), name.size()));
+      }));
+  if (list.repeated > 0) {
+    std::printf("note: %s: %lld repeated pair(s) exported once (first at line %lld)\n",
+                path.c_str(), static_cast<long long>(list.repeated),
+                static_cast<long long>(list.first_repeated_line));
+  }
+  return std::move(list.pairs);
+}
+
+// The streamed CSV: a temporary file (removed on failure and on SIGINT / SIGTERM),
+// committed once complete.
+class CsvOutput {
+ public:
+  static absl::StatusOr<CsvOutput> Open(const std::string& path) {
+    CsvOutput output(path);
+    const int fd = ::open(output.temporary_.c_str(),
+                          O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC | O_NOFOLLOW, 0644);
+    if (fd >= 0) output.file_ = ::fdopen(fd, "w");
+    if (output.file_ == nullptr) {
+      const absl::Status error = FileError("write", path, errno);
+      if (fd >= 0) ::close(fd);
+      DiscardTemporaryFile(output.temporary_);
+      return error;
+    }
+    return output;
+  }
+  CsvOutput(CsvOutput&& other)
+      : path_(std::move(other.path_)),
+        temporary_(std::move(other.temporary_)),
+        file_(std::exchange(other.file_, nullptr)) {}
+  ~CsvOutput() {
+    if (file_ != nullptr) {
+      std::fclose(file_);
+      DiscardTemporaryFile(temporary_);
+    }
+  }
+  std::FILE* file() { return file_; }
+  absl::Status Commit() {
+    const bool ok = std::ferror(file_) == 0;
+    const bool closed = std::fclose(std::exchange(file_, nullptr)) == 0;
+    if (!ok || !closed) {
+      DiscardTemporaryFile(temporary_);
+      return absl::DataLossError(absl::StrCat("failed writing ", path_));
+    }
+    return CommitTemporaryFile(temporary_, path_);
+  }
+
+ private:
+  explicit CsvOutput(const std::string& path)
+      : path_(path), temporary_(TemporaryPathFor(path)) {}
+  std::string path_;
+  std::filesystem::path temporary_;
+  std::FILE* file_ = nullptr;
+};
+
+// The pairs to export: --pairs, else every pair with an initial map (--initial), else
+// every ordered pair of distinct shapes.
+absl::StatusOr<std::vector<std::pair<int, int>>> SelectPairs(
+    const ParsedFlags& flags, const BuiltCollection& collection, bool initial) {
+  if (const std::optional<std::string> path = flags.Get("pairs")) {
+    return ReadPairs(*path, collection);
+  }
   std::vector<std::pair<int, int>> pairs;
-  std::string line;
-  for (int number = 1; std::getline(in, line); ++number) {
-    const absl::string_view text = absl::StripAsciiWhitespace(line);
-    if (text.empty() || text == "source_shape,target_shape") continue;
-    const std::vector<absl::string_view> names = absl::StrSplit(text, ',');
-    if (names.size() != 2) {
-      return absl::InvalidArgumentError(
-          absl::StrCat(path, ":", number, ": expected source,target"));
+  if (initial) {
+    for (const InitialMap& map : collection.initial->maps())
+      pairs.emplace_back(map.source, map.target);
+    return pairs;
+  }
+  const int n = static_cast<int>(collection.shapes.size());
+  for (int i = 0; i < n; ++i) {
+    for (int j = 0; j < n; ++j) {
+      if (i != j) pairs.emplace_back(i, j);
     }
-    const int i = collection.FindShape(std::string(absl::StripAsciiWhitespace(names[0])));
-    const int j = collection.FindShape(std::string(absl::StripAsciiWhitespace(names[1])));
-    if (i < 0 || j < 0) {
-      return absl::InvalidArgumentError(absl::StrCat(
-          path, ":", number, ": unknown shape '", i < 0 ? names[0] : names[1], "'"));
-    }
-    pairs.emplace_back(i, j);
   }
   return pairs;
 }
 
+// One row per source vertex: phi_ij made dense (pipeline/dense_maps.h). Returns the
+// rows written.
+absl::StatusOr<int64_t> WriteDenseRows(const BuiltCollection& collection,
+                                       const CollectionDenseData& dense_data,
+                                       std::span<const std::pair<int, int>> pairs,
+                                       const DenseMapsOptions& options,
+                                       ProgressSink& progress, std::FILE* out) {
+  int64_t rows = 0;
+  CMAPS_RETURN_IF_ERROR(
+      ForEachDenseNetworkMap(collection, dense_data, pairs, options, progress,
+                             [&](int p, const std::vector<int>& map) {
+                               const Shape& source = collection.shapes[pairs[p].first];
+                               const Shape& target = collection.shapes[pairs[p].second];
+                               for (size_t v = 0; v < map.size(); ++v) {
+                                 std::fprintf(out, "%s,%s,%zu,%d\n", source.name.c_str(),
+                                              target.name.c_str(), v, map[v]);
+                               }
+                               rows += static_cast<int64_t>(map.size());
+                               return absl::OkStatus();
+                             }));
+  return rows;
+}
+
+// The sample map of pair (i, j): the initial map (nullopt when the pair has none), the
+// identity for i == j, else phi_ij of the network.
+absl::StatusOr<std::optional<PointMap>> SampleMapOf(const BuiltCollection& collection,
+                                                    int i, int j, bool initial) {
+  if (initial) {
+    const InitialMap* found = collection.initial->Find(i, j);
+    if (found == nullptr) return std::nullopt;
+    return found->map;
+  }
+  if (i == j) {
+    PointMap identity(collection.shapes[i].num_samples());
+    for (size_t s = 0; s < identity.size(); ++s) identity[s] = static_cast<int>(s);
+    return identity;
+  }
+  CMAPS_ASSIGN_OR_RETURN(PointMap map, collection.maps->network.MapSamples(i, j));
+  return map;
+}
+
+// One row per mapped sample of the source. Returns the rows written.
+absl::StatusOr<int64_t> WriteSampleRows(const BuiltCollection& collection,
+                                        std::span<const std::pair<int, int>> pairs,
+                                        bool initial, std::FILE* out) {
+  int64_t rows = 0;
+  for (const auto& [i, j] : pairs) {
+    CMAPS_ASSIGN_OR_RETURN(const std::optional<PointMap> map,
+                           SampleMapOf(collection, i, j, initial));
+    if (!map) continue;  // a listed pair without an initial map
+    const Shape& source = collection.shapes[i];
+    const Shape& target = collection.shapes[j];
+    for (int s = 0; s < source.num_samples(); ++s) {
+      if ((*map)[s] == kUnmapped) continue;
+      std::fprintf(out, "%s,%s,%d,%d\n", source.name.c_str(), target.name.c_str(),
+                   source.samples[s], target.samples[(*map)[s]]);
+      ++rows;
+    }
+  }
+  return rows;
+}
+
 absl::Status Export(const ParsedFlags& flags) {
-  CMAPS_ASSIGN_OR_RETURN(const SnapshotFile file,
-                         SnapshotFile::Read(*flags.Get("network")));
-  CMAPS_ASSIGN_OR_RETURN(const BuiltCollection collection, FromSnapshot(file));
   const std::string level = flags.Get("level").value_or("samples");
   if (level != "samples" && level != "vertices") {
     return absl::InvalidArgumentError("--level must be samples or vertices");
   }
+  CMAPS_RETURN_IF_ERROR(CheckExportPaths(flags));
+  CMAPS_ASSIGN_OR_RETURN(const SnapshotFile file,
+                         SnapshotFile::Read(*flags.Get("network")));
+  CMAPS_ASSIGN_OR_RETURN(const BuiltCollection collection, FromSnapshot(file));
   const bool initial = flags.Has("initial");
   if (initial && !collection.initial) {
     return absl::FailedPreconditionError("the snapshot holds no initial maps");
@@ -90,20 +230,8 @@ absl::Status Export(const ParsedFlags& flags) {
   if (!initial && !collection.maps) {
     return absl::FailedPreconditionError("the snapshot holds no network section");
   }
-  const int n = static_cast<int>(collection.shapes.size());
-  std::vector<std::pair<int, int>> pairs;
-  if (const std::optional<std::string> path = flags.Get("pairs")) {
-    CMAPS_ASSIGN_OR_RETURN(pairs, ReadPairs(*path, collection));
-  } else if (initial) {
-    for (const InitialMap& map : collection.initial->maps())
-      pairs.emplace_back(map.source, map.target);
-  } else {
-    for (int i = 0; i < n; ++i) {
-      for (int j = 0; j < n; ++j) {
-        if (i != j) pairs.emplace_back(i, j);
-      }
-    }
-  }
+  using Pairs = std::vector<std::pair<int, int>>;
+  CMAPS_ASSIGN_OR_RETURN(const Pairs pairs, SelectPairs(flags, collection, initial));
 
   // Dense maps: the snapshot's per-shape data; for a snapshot written without them,
   // computed first (the slow part: one eigensolve per shape), before any file is opened.
@@ -120,66 +248,17 @@ absl::Status Export(const ParsedFlags& flags) {
         computed, ComputeCollectionDenseData(collection, ShapesOfPairs(off_diagonal),
                                              dense_options, progress));
   }
-  const CollectionDenseData* dense_data =
-      computed ? &*computed : (collection.dense_data ? &*collection.dense_data : nullptr);
 
   const std::string out_path = *flags.Get("out");
-  const std::string temp = TemporaryPathFor(out_path).string();
-  std::FILE* out = std::fopen(temp.c_str(), "w");
-  if (out == nullptr) return FileError("write", out_path, errno);
-  std::fputs("source_shape,target_shape,source_vertex,target_vertex\n", out);
-  int64_t rows = 0;
-  const auto fail = [&](absl::Status status) {
-    std::fclose(out);
-    std::remove(temp.c_str());
-    return status;
-  };
-  if (dense) {
-    const absl::Status status = ForEachDenseNetworkMap(
-        collection, *dense_data, pairs, dense_options, progress,
-        [&](int p, const std::vector<int>& map) {
-          const Shape& source = collection.shapes[pairs[p].first];
-          const Shape& target = collection.shapes[pairs[p].second];
-          for (size_t v = 0; v < map.size(); ++v) {
-            std::fprintf(out, "%s,%s,%zu,%d\n", source.name.c_str(), target.name.c_str(),
-                         v, map[v]);
-          }
-          rows += static_cast<int64_t>(map.size());
-          return absl::OkStatus();
-        });
-    if (!status.ok()) return fail(status);
-  } else {
-    for (const auto& [i, j] : pairs) {
-      const Shape& source = collection.shapes[i];
-      const Shape& target = collection.shapes[j];
-      PointMap map;
-      if (initial) {
-        const InitialMap* found = collection.initial->Find(i, j);
-        if (found == nullptr) continue;  // a listed pair without an initial map
-        map = found->map;
-      } else if (i == j) {
-        map.resize(source.num_samples());
-        for (int s = 0; s < source.num_samples(); ++s) map[s] = s;
-      } else {
-        absl::StatusOr<PointMap> computed = collection.maps->network.MapSamples(i, j);
-        if (!computed.ok()) return fail(computed.status());
-        map = *std::move(computed);
-      }
-      for (int s = 0; s < source.num_samples(); ++s) {
-        if (map[s] == kUnmapped) continue;
-        std::fprintf(out, "%s,%s,%d,%d\n", source.name.c_str(), target.name.c_str(),
-                     source.samples[s], target.samples[map[s]]);
-        ++rows;
-      }
-    }
-  }
-  const bool ok = std::ferror(out) == 0;
-  if (std::fclose(out) != 0 || !ok) {
-    std::remove(temp.c_str());
-    return absl::DataLossError(absl::StrCat("failed writing ", out_path));
-  }
-  CMAPS_RETURN_IF_ERROR(CommitTemporaryFile(temp, out_path));
-  std::printf("wrote %lld rows for %zu pairs to %s\n", static_cast<long long>(rows),
+  CMAPS_ASSIGN_OR_RETURN(CsvOutput output, CsvOutput::Open(out_path));
+  std::fputs("source_shape,target_shape,source_vertex,target_vertex\n", output.file());
+  const absl::StatusOr<int64_t> rows =
+      dense ? WriteDenseRows(collection, computed ? *computed : *collection.dense_data,
+                             pairs, dense_options, progress, output.file())
+            : WriteSampleRows(collection, pairs, initial, output.file());
+  if (!rows.ok()) return rows.status();
+  CMAPS_RETURN_IF_ERROR(output.Commit());
+  std::printf("wrote %lld rows for %zu pairs to %s\n", static_cast<long long>(*rows),
               pairs.size(), out_path.c_str());
   return absl::OkStatus();
 }
