@@ -76,11 +76,7 @@ absl::StatusOr<std::vector<std::pair<int, int>>> ReadPairs(
       PairList list, ReadPairList(path, [&](absl::string_view name) {
         return collection.FindShape(std::string_view(name.data(), name.size()));
       }));
-  if (list.repeated > 0) {
-    std::printf("note: %s: %lld repeated pair(s) exported once (first at line %lld)\n",
-                path.c_str(), static_cast<long long>(list.repeated),
-                static_cast<long long>(list.first_repeated_line));
-  }
+  if (list.repeated > 0) std::printf("%s\n", RepeatedPairsNote(list, path).c_str());
   return std::move(list.pairs);
 }
 

@@ -97,4 +97,11 @@ absl::StatusOr<PairList> ReadPairList(
   return ParsePairList(in, path, find_shape);
 }
 
+std::string RepeatedPairsNote(const PairList& list, const std::string& path) {
+  if (list.repeated == 0) return "";
+  return absl::StrCat("note: ", path, ": ", list.repeated,
+                      " repeated pair(s) exported once (first at line ",
+                      list.first_repeated_line, ")");
+}
+
 }  // namespace cmaps::cli

@@ -39,6 +39,10 @@ absl::StatusOr<PairList> ParsePairList(
 absl::StatusOr<PairList> ReadPairList(
     const std::string& path, const std::function<int(absl::string_view)>& find_shape);
 
+// "note: PATH: N repeated pair(s) exported once (first at line L)", what both exports
+// print; empty when nothing was repeated.
+std::string RepeatedPairsNote(const PairList& list, const std::string& path);
+
 }  // namespace cmaps::cli
 
 #endif  // CMAPS_CLIENT_PAIR_LIST_H_

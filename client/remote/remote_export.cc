@@ -7,10 +7,10 @@
 #include <set>
 
 #include "absl/strings/str_cat.h"
-#include "absl/strings/str_split.h"
-#include "absl/strings/strip.h"
 #include "cmaps/base/atomic_file.h"
 #include "cmaps/base/file_error.h"
+#include "cmaps/base/status_macros.h"
+#include "pair_list.h"
 #include "remote/remote_command.h"
 #include "stderr_progress.h"
 
@@ -33,34 +33,21 @@ does. --out is written to CSV.tmp-<pid>, fsynced and renamed.
 
 using Pair = std::pair<std::string, std::string>;
 
-// The pairs of --pairs, as `cmaps export` reads them (shape names checked against the
-// collection, with the same messages).
+// The pairs of --pairs, as `cmaps export` reads them (client/pair_list.h: the same
+// checks, messages and collapsed repeats).
 absl::StatusOr<std::vector<Pair>> ReadPairs(const std::string& path,
                                             const v1::CollectionInfo& info) {
-  std::ifstream in(path);
-  if (!in) return OpenError(path);
-  std::set<std::string> names;
-  for (const v1::ShapeInfo& shape : info.shapes()) names.insert(shape.name());
+  const auto find_shape = [&](absl::string_view name) {
+    for (int k = 0; k < info.shapes_size(); ++k) {
+      if (info.shapes(k).name() == name) return k;
+    }
+    return -1;
+  };
+  CMAPS_ASSIGN_OR_RETURN(PairList list, ReadPairList(path, find_shape));
+  if (list.repeated > 0) std::printf("%s\n", RepeatedPairsNote(list, path).c_str());
   std::vector<Pair> pairs;
-  std::string line;
-  for (int number = 1; std::getline(in, line); ++number) {
-    const absl::string_view text = absl::StripAsciiWhitespace(line);
-    if (text.empty() || text == "source_shape,target_shape") continue;
-    const std::vector<absl::string_view> fields = absl::StrSplit(text, ',');
-    if (fields.size() != 2) {
-      return absl::InvalidArgumentError(
-          absl::StrCat(path, ":", number, ": expected source,target"));
-    }
-    Pair pair(absl::StripAsciiWhitespace(fields[0]),
-              absl::StripAsciiWhitespace(fields[1]));
-    for (const std::string* name : {&pair.first, &pair.second}) {
-      if (names.count(*name) == 0) {
-        return absl::InvalidArgumentError(
-            absl::StrCat(path, ":", number, ": unknown shape '",
-                         name == &pair.first ? fields[0] : fields[1], "'"));
-      }
-    }
-    pairs.push_back(std::move(pair));
+  for (const auto& [i, j] : list.pairs) {
+    pairs.emplace_back(info.shapes(i).name(), info.shapes(j).name());
   }
   return pairs;
 }
