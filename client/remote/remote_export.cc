@@ -9,6 +9,7 @@
 #include "absl/strings/str_cat.h"
 #include "cmaps/base/atomic_file.h"
 #include "cmaps/base/file_error.h"
+#include "cmaps/base/output_paths.h"
 #include "cmaps/base/status_macros.h"
 #include "pair_list.h"
 #include "remote/remote_command.h"
@@ -153,6 +154,13 @@ absl::Status Export(RemoteClient& client, const ParsedFlags& flags) {
   if (level != "samples" && level != "vertices") {
     return absl::InvalidArgumentError("--level must be samples or vertices");
   }
+  // As `cmaps export`: --out is checked before anything is asked of the server.
+  const NamedPath outputs[] = {{"--out", *flags.Get("out")}};
+  std::vector<NamedPath> inputs;
+  if (const std::optional<std::string> pairs = flags.Get("pairs")) {
+    inputs.push_back({"--pairs", *pairs});
+  }
+  CMAPS_RETURN_IF_ERROR(::cmaps::CheckOutputPaths(outputs, inputs));
   absl::StatusOr<v1::CollectionRef> ref = CollectionRefFromFlags(flags);
   if (!ref.ok()) return ref.status();
   absl::StatusOr<v1::CollectionInfo> info = client.GetCollection(*ref);

@@ -8,6 +8,8 @@
 
 #include "absl/strings/ascii.h"
 #include "absl/strings/str_cat.h"
+#include "cmaps/base/output_paths.h"
+#include "cmaps/base/status_macros.h"
 #include "cmaps/mesh/mesh_io.h"
 #include "remote/remote_command.h"
 #include "transfer/attribute_readers.h"
@@ -43,8 +45,24 @@ absl::StatusOr<std::optional<TriangleMesh>> LoadOptionalMesh(const ParsedFlags& 
   return std::optional<TriangleMesh>(*std::move(mesh));
 }
 
+// As `cmaps transfer`: the outputs against each other and the local inputs, before
+// anything is asked of the server.
+absl::Status CheckTransferPaths(const ParsedFlags& flags, const TransferFlags& transfer) {
+  std::vector<NamedPath> outputs = {{"--out", transfer.outputs.out}};
+  if (transfer.outputs.picture)
+    outputs.push_back({"--picture", *transfer.outputs.picture});
+  std::vector<NamedPath> inputs = {{"--attribute", transfer.attribute}};
+  for (const char* mesh : {"source-mesh", "target-mesh"}) {
+    if (const std::optional<std::string> path = flags.Get(mesh)) {
+      inputs.push_back({absl::StrCat("--", mesh), *path});
+    }
+  }
+  return ::cmaps::CheckOutputPaths(outputs, inputs);
+}
+
 absl::Status Transfer(RemoteClient& client, const ParsedFlags& flags,
                       const TransferFlags& transfer) {
+  CMAPS_RETURN_IF_ERROR(CheckTransferPaths(flags, transfer));
   absl::StatusOr<v1::CollectionRef> ref = CollectionRefFromFlags(flags);
   if (!ref.ok()) return ref.status();
   absl::StatusOr<v1::CollectionInfo> info = client.GetCollection(*ref);

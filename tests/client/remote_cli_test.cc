@@ -228,6 +228,27 @@ TEST_F(RemoteCliTest, ExportEqualsLocalExportByteForByte) {
     EXPECT_EQ(entry.path().string().find(".tmp-"), std::string::npos) << entry.path();
 }
 
+// As the local commands: an output that is one of the inputs is refused before anything
+// is asked of the server (the address below has no server), and the input is kept.
+TEST_F(RemoteCliTest, OutputsThatAreInputsAreRefusedBeforeTheServerIsAsked) {
+  std::ofstream(path("keep.txt")) << "figure_00,figure_01\n";
+  const std::string keep = path("keep.txt").string();
+  const CommandResult exported = RunCmaps(
+      "--server 127.0.0.1:1 export --collection tiny --pairs " + keep + " --out " + keep);
+  EXPECT_EQ(exported.exit_status, 1) << exported.output;
+  EXPECT_THAT(exported.output, HasSubstr("is the same file as the input"));
+  std::ofstream(path("colour.csv")) << "vertex,value\n0,1\n";
+  const std::string colour = path("colour.csv").string();
+  const CommandResult transferred = RunCmaps(
+      "--server 127.0.0.1:1 transfer --collection tiny --source figure_00 "
+      "--target figure_01 --attribute " +
+      colour + " --kind scalar --out " + colour);
+  EXPECT_NE(transferred.exit_status, 0) << transferred.output;
+  EXPECT_THAT(transferred.output, HasSubstr("is the same file as the input"));
+  EXPECT_EQ(ReadFile(path("keep.txt")), "figure_00,figure_01\n");
+  EXPECT_EQ(ReadFile(path("colour.csv")), "vertex,value\n0,1\n");
+}
+
 // --initial: the initial maps the version was built from, all of them or the listed
 // pairs (one without an initial map, one repeated), the bytes `cmaps export --initial`
 // writes from the snapshot.
