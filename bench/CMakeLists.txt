@@ -59,4 +59,4 @@ endif()
 # Issue 16: one SHREC'07 class (different bodies), randomly moved, from meshes alone:
 # initial / consistent feature-point errors (plain and flip-tolerant), Table 1 stats.
 cmaps_cc_bench(NAME shrec_bench SRCS shrec_bench.cc
-  DEPS cmaps::pipeline cmaps::eval cmaps::mesh)
+  DEPS cmaps::pipeline cmaps::eval cmaps::mesh cmaps::command_line)

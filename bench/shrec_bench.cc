@@ -28,6 +28,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 #include <random>
 #include <sstream>
 #include <string>
@@ -37,6 +38,7 @@
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_split.h"
 #include "absl/strings/string_view.h"
+#include "bench_flags.h"
 #include "cmaps/base/progress.h"
 #include "cmaps/eval/ground_truth.h"
 #include "cmaps/mesh/mesh_io.h"
@@ -149,6 +151,23 @@ bool ParseFlag(absl::string_view flag, absl::string_view value, cmaps::BuildOpti
   return false;
 }
 
+// Every flag of the usage above; read with the CLI's parser (bench_flags.h).
+const std::vector<cmaps::cli::FlagSpec> kFlags = {{"data", true},
+                                                  {"first", true},
+                                                  {"shapes", true},
+                                                  {"samples", true},
+                                                  {"seed", true},
+                                                  {"dense", true},
+                                                  {"max-bases", true},
+                                                  {"zoomout-final", true},
+                                                  {"basis", true},
+                                                  {"orientation-weight", true},
+                                                  {"reversed", true},
+                                                  {"weight-scale", true},
+                                                  {"extra-basis", true},
+                                                  {"selection", true},
+                                                  {"multi-start-above", true}};
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -159,8 +178,14 @@ int main(int argc, char** argv) {
   cmaps::CollectionEvaluationOptions evaluation;
   cmaps::BuildOptions options;
   options.preprocess.num_samples = 512;
-  for (int a = 1; a + 1 < argc; a += 2) {
-    const absl::string_view flag = argv[a], value = argv[a + 1];
+  const std::optional<cmaps::cli::ParsedFlags> flags =
+      cmaps::bench::ParseBenchFlags("shrec_bench", argc, argv, kFlags);
+  if (!flags) return 2;
+  for (const cmaps::cli::FlagSpec& spec : kFlags) {
+    const std::optional<std::string> given = flags->Get(spec.name);
+    if (!given) continue;
+    const std::string flag = "--" + spec.name;
+    const absl::string_view value = *given;
     bool ok = true;
     if (flag == "--data") {
       data = std::string(value);
@@ -177,7 +202,8 @@ int main(int argc, char** argv) {
       ok = ParseFlag(flag, value, options);
     }
     if (!ok) {
-      std::fprintf(stderr, "shrec_bench: bad flag %s %s\n", argv[a], argv[a + 1]);
+      std::fprintf(stderr, "shrec_bench: bad value for %s: %s\n", flag.c_str(),
+                   given->c_str());
       return 2;
     }
   }
