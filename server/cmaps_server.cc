@@ -13,6 +13,7 @@
 #include "absl/strings/str_cat.h"
 #include "auth.h"
 #include "build_jobs.h"
+#include "cmaps/base/status_macros.h"
 #include "collection_registry.h"
 #include "collection_store.h"
 #include "collections_service.h"
@@ -105,7 +106,7 @@ CmapsServer::CmapsServer(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
 CmapsServer::~CmapsServer() { Shutdown(std::chrono::milliseconds(0)); }
 
 absl::StatusOr<std::unique_ptr<CmapsServer>> CmapsServer::Start(ServerOptions options) {
-  if (absl::Status status = options.Validate(); !status.ok()) return status;
+  CMAPS_RETURN_IF_ERROR(options.Validate());
   absl::StatusOr<TokenAuth> auth =
       TokenAuth::FromFiles(options.write_token_file, options.read_token_file);
   if (!auth.ok()) return auth.status();
@@ -125,8 +126,8 @@ absl::StatusOr<std::unique_ptr<CmapsServer>> CmapsServer::Start(ServerOptions op
   auto impl = std::make_unique<Impl>(std::move(options));
   impl->auth = *std::move(auth);
   const ServerOptions& o = impl->options;
-  if (absl::Status status = impl->store.Prepare(); !status.ok()) return status;
-  if (absl::Status status = impl->jobs.RecoverRecords(); !status.ok()) return status;
+  CMAPS_RETURN_IF_ERROR(impl->store.Prepare());
+  CMAPS_RETURN_IF_ERROR(impl->jobs.RecoverRecords());
 
   grpc::EnableDefaultHealthCheckService(true);
   grpc::reflection::InitProtoReflectionServerBuilderPlugin();

@@ -6,6 +6,7 @@
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
 #include "absl/strings/string_view.h"
+#include "cmaps/base/status_macros.h"
 
 namespace cmaps::server {
 namespace {
@@ -83,7 +84,7 @@ absl::Status CollectionStore::Prepare() const {
     std::error_code error;
     fs::create_directories(dir, error);
     if (error) return IoError("create", dir, error);
-    if (absl::Status status = RemoveTemporaries(dir); !status.ok()) return status;
+    CMAPS_RETURN_IF_ERROR(RemoveTemporaries(dir));
   }
   return absl::OkStatus();
 }

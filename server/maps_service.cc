@@ -3,6 +3,7 @@
 #include <set>
 
 #include "absl/strings/str_cat.h"
+#include "cmaps/base/status_macros.h"
 #include "cmaps/network/cycle_errors.h"
 #include "grpc_status.h"
 #include "map_stream.h"
@@ -98,7 +99,7 @@ absl::StatusOr<VersionPtr> MapsService::OpenMapRequest(
   if (grpc::Status s = service_.auth->Check(context, Access::kRead); !s.ok()) {
     return absl::Status(static_cast<absl::StatusCode>(s.error_code()), s.error_message());
   }
-  if (absl::Status s = CheckLevel(level); !s.ok()) return s;
+  CMAPS_RETURN_IF_ERROR(CheckLevel(level));
   return service_.registry->Resolve(ref);
 }
 

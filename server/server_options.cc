@@ -1,6 +1,7 @@
 #include "server_options.h"
 
 #include "absl/strings/str_cat.h"
+#include "cmaps/base/status_macros.h"
 
 namespace cmaps::server {
 namespace {
@@ -24,7 +25,7 @@ absl::Status ServerLimits::Validate() const {
            {max_lookup_points, "max_lookup_points"},
            {dense_cache_bytes, "dense_cache_bytes"},
        }) {
-    if (absl::Status status = Positive(value, name); !status.ok()) return status;
+    CMAPS_RETURN_IF_ERROR(Positive(value, name));
   }
   if (max_map_chunk_bytes < 256 || max_map_chunk_bytes > (int64_t{1} << 20)) {
     return absl::InvalidArgumentError(absl::StrCat(
