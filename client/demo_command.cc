@@ -32,7 +32,8 @@ vertices` writes), without snapping: about a minute more for the 12 default figu
 
 int RunDemo(const Command& command, const ParsedFlags& flags) {
   DefaultCollectionOptions generator;
-  const absl::StatusOr<int> shapes = flags.GetInt("shapes", generator.num_shapes, 8, 20);
+  const absl::StatusOr<int> shapes =
+      flags.GetInt("shapes", generator.num_shapes, 8, 1000);
   const absl::StatusOr<int> seed = flags.GetInt("seed", 2012, 0, 1 << 30);
   const absl::StatusOr<int> samples = flags.GetInt("samples", 512, 16, 8192);
   for (const absl::Status& status : {shapes.status(), seed.status(), samples.status()}) {

@@ -117,6 +117,18 @@ const GeneratedCollection& Animals() {
 
 std::vector<const GeneratedCollection*> Both() { return {&Humans(), &Animals()}; }
 
+TEST(DefaultCollectionTest, FigureNamesSortInGenerationOrder) {
+  EXPECT_EQ(FigureName(7, 12), "figure_07");
+  EXPECT_EQ(FigureName(99, 100), "figure_99");
+  EXPECT_EQ(FigureName(7, 101), "figure_007");
+  EXPECT_EQ(FigureName(999, 1000), "figure_999");
+  for (const int n : {8, 100, 101, 1000}) {
+    std::vector<std::string> names;
+    for (int i = 0; i < n; ++i) names.push_back(FigureName(i, n));
+    EXPECT_TRUE(std::is_sorted(names.begin(), names.end())) << n;
+  }
+}
+
 TEST(DefaultCollectionOptionsTest, DefaultsValidateAndBadValuesDoNot) {
   EXPECT_TRUE(DefaultCollectionOptions{}.Validate().ok());
   auto with = [](auto change) {
@@ -125,8 +137,8 @@ TEST(DefaultCollectionOptionsTest, DefaultsValidateAndBadValuesDoNot) {
     return options.Validate().ok();
   };
   EXPECT_FALSE(with([](auto& o) { o.num_shapes = 7; }));
-  EXPECT_FALSE(with([](auto& o) { o.num_shapes = 21; }));
-  EXPECT_TRUE(with([](auto& o) { o.num_shapes = 20; }));
+  EXPECT_FALSE(with([](auto& o) { o.num_shapes = 1001; }));
+  EXPECT_TRUE(with([](auto& o) { o.num_shapes = 1000; }));
   EXPECT_FALSE(with([](auto& o) { o.num_template_points = 0; }));
   EXPECT_FALSE(with([](auto& o) { o.min_vertices = 3000, o.max_vertices = 2000; }));
   EXPECT_FALSE(with([](auto& o) { o.min_vertices = 10; }));

@@ -28,7 +28,7 @@ int main(int argc, char** argv) {
     return 2;
   }
   cmaps::DefaultCollectionOptions options;
-  options.num_shapes = std::max(keep, 8);  // the generator makes 8..20 shapes
+  options.num_shapes = std::max(keep, 8);  // the generator makes at least 8 shapes
   options.min_vertices = 400;
   options.max_vertices = 600;
   options.num_template_points = 300;

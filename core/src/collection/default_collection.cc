@@ -185,7 +185,7 @@ ShapeResult MakeShape(const Figure& figure, const Icosphere& start, double rest_
     for (int i = n - 1; i > 0; --i)
       std::swap(new_id[i], new_id[random.UniformInt(i + 1)]);
   }
-  result.mesh.name = absl::StrFormat("figure_%02d", index);
+  result.mesh.name = FigureName(index, options.num_shapes);
   result.mesh.vertices.resize(n, 3);
   for (int v = 0; v < n; ++v) result.mesh.vertices.row(new_id[v]) = positions.row(v);
   result.mesh.faces.resize(sphere.faces.rows(), 3);
@@ -204,10 +204,15 @@ ShapeResult MakeShape(const Figure& figure, const Icosphere& start, double rest_
 
 }  // namespace
 
+std::string FigureName(int index, int num_shapes) {
+  const int digits = static_cast<int>(std::to_string(std::max(num_shapes - 1, 0)).size());
+  return absl::StrFormat("figure_%0*d", std::max(digits, 2), index);
+}
+
 absl::Status DefaultCollectionOptions::Validate() const {
-  if (num_shapes < 8 || num_shapes > 20) {
+  if (num_shapes < 8 || num_shapes > 1000) {
     return absl::InvalidArgumentError(
-        absl::StrCat("num_shapes must be within 8..20, got ", num_shapes));
+        absl::StrCat("num_shapes must be within 8..1000, got ", num_shapes));
   }
   if (num_template_points < 1 || num_template_points > 100000) {
     return absl::InvalidArgumentError(absl::StrCat(

@@ -19,6 +19,7 @@
 #include <Eigen/Core>
 #include <cstdint>
 #include <filesystem>
+#include <string>
 #include <vector>
 
 #include "absl/status/status.h"
@@ -34,7 +35,7 @@ enum class FigureKind {
 };
 
 struct DefaultCollectionOptions {
-  int num_shapes = 12;             // 8..20 shapes
+  int num_shapes = 12;             // 8..1000 shapes
   uint64_t seed = 2012;            // same options, same collection (per platform libm)
   int num_template_points = 1000;  // ground-truth template points K, 1..100000
   FigureKind figure = FigureKind::kHumanoid;
@@ -64,6 +65,11 @@ struct GeneratedCollection {
   std::vector<int> template_mirror;
   std::vector<bool> symmetric_pose;  // per shape: pose mirror-symmetric (every 4th)
 };
+
+// The name of figure `index` of `num_shapes`: "figure_07", zero-padded to at least two
+// digits and to as many as the largest index has ("figure_007" of 1000), so that the
+// names sort in generation order (the order every tool reads a folder in).
+std::string FigureName(int index, int num_shapes);
 
 // Generates the collection. Fails (InvalidArgument) on invalid options only.
 absl::StatusOr<GeneratedCollection> GenerateDefaultCollection(
