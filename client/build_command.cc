@@ -170,7 +170,7 @@ int RunBuild(const Command& command, const ParsedFlags& flags) {
   }
   std::printf("%s\n", summary.BriefReport().c_str());
   std::printf("%s\n", summary.maps.BriefReport().c_str());
-  std::printf("wrote %s\n", out.c_str());
+  std::printf("wrote %s\n", flags.Get("out")->c_str());
   return kExitOk;
 }
 
