@@ -5,6 +5,7 @@
 #ifndef CMAPS_BENCH_BENCH_FLAGS_H_
 #define CMAPS_BENCH_BENCH_FLAGS_H_
 
+#include <cstdint>
 #include <cstdio>
 #include <optional>
 #include <string>
@@ -12,6 +13,9 @@
 
 #include "absl/status/status.h"
 #include "absl/status/statusor.h"
+#include "absl/strings/match.h"
+#include "absl/strings/numbers.h"
+#include "absl/strings/string_view.h"
 #include "command_line.h"
 
 namespace cmaps::bench {
@@ -55,6 +59,28 @@ inline bool ReadDouble(const char* program, const cli::ParsedFlags& flags,
   }
   *out = *value;
   return true;
+}
+
+// One word of a --pairs flag: "all" is 0 (every ordered pair), "knn:K" is K >= 1 (a
+// graph of valence about K); nullopt for anything else.
+inline std::optional<int> ParseGraphDegree(absl::string_view word) {
+  if (word == "all") return 0;
+  int degree = 0;
+  if (absl::StartsWith(word, "knn:") && absl::SimpleAtoi(word.substr(4), &degree) &&
+      degree >= 1) {
+    return degree;
+  }
+  return std::nullopt;
+}
+
+// Stores --seed (when given) in `*seed`; false (after printing why) when it is not an
+// unsigned integer.
+inline bool ReadSeed(const char* program, const cli::ParsedFlags& flags, uint64_t* seed) {
+  const std::optional<std::string> text = flags.Get("seed");
+  if (!text || absl::SimpleAtoi(*text, seed)) return true;
+  std::fprintf(stderr, "%s: --seed must be an unsigned integer, got '%s'\n", program,
+               text->c_str());
+  return false;
 }
 
 // Appends `more` to `specs` (a driver's own flags plus a shared group such as the

@@ -16,6 +16,7 @@
 #include "absl/strings/numbers.h"
 #include "absl/strings/str_split.h"
 #include "absl/strings/string_view.h"
+#include "bench_flags.h"
 #include "cmaps/base/status_macros.h"
 #include "cmaps/maps/initial_map_csv.h"
 #include "cmaps/maps/synthetic_initial_maps.h"
@@ -66,16 +67,10 @@ absl::Status ReadPairs(const cmaps::cli::ParsedFlags& flags,
                        cmaps::SyntheticMapsOptions& options) {
   const std::optional<std::string> value = flags.Get("pairs");
   if (!value) return absl::OkStatus();
-  if (*value == "all") {
-    options.pairs.degree = 0;
-    return absl::OkStatus();
-  }
-  if (value->size() > 4 && value->substr(0, 4) == "knn:" &&
-      absl::SimpleAtoi(value->substr(4), &options.pairs.degree) &&
-      options.pairs.degree >= 1) {
-    return absl::OkStatus();
-  }
-  return Bad("pairs", *value);
+  const std::optional<int> degree = cmaps::bench::ParseGraphDegree(*value);
+  if (!degree) return Bad("pairs", *value);
+  options.pairs.degree = *degree;
+  return absl::OkStatus();
 }
 
 // A number flag parsed with absl::SimpleAtod / SimpleAtoi into `*out` when given.

@@ -52,22 +52,12 @@ int Usage(const std::string& message = "") {
 bool ReadPairs(const cmaps::cli::ParsedFlags& flags, int* degree) {
   const std::optional<std::string> pairs = flags.Get("pairs");
   if (!pairs) return true;
-  *degree = 0;
-  if (*pairs == "all" ||
-      (absl::StartsWith(*pairs, "knn:") &&
-       absl::SimpleAtoi(absl::string_view(*pairs).substr(4), degree) && *degree >= 1)) {
+  if (const std::optional<int> parsed = cmaps::bench::ParseGraphDegree(*pairs)) {
+    *degree = *parsed;
     return true;
   }
   std::fprintf(stderr, "%s: --pairs must be all or knn:K, got '%s'\n", kProgram,
                pairs->c_str());
-  return false;
-}
-
-bool ReadSeed(const cmaps::cli::ParsedFlags& flags, uint64_t* seed) {
-  const std::optional<std::string> text = flags.Get("seed");
-  if (!text || absl::SimpleAtoi(*text, seed)) return true;
-  std::fprintf(stderr, "%s: --seed must be an unsigned integer, got '%s'\n", kProgram,
-               text->c_str());
   return false;
 }
 
@@ -118,7 +108,8 @@ int main(int argc, char** argv) {
                                &options.random_fraction) &&
       cmaps::bench::ReadDouble(kProgram, *flags, "flip", 0.0, 1.0,
                                &options.flip_fraction) &&
-      ReadPairs(*flags, &options.degree) && ReadSeed(*flags, &options.seed);
+      ReadPairs(*flags, &options.degree) &&
+      cmaps::bench::ReadSeed(kProgram, *flags, &options.seed);
   if (!ok) return Usage();
   if (collection.empty() || out.empty())
     return Usage("--collection and --out are required");

@@ -126,12 +126,10 @@ bool ReadPairs(const cmaps::cli::ParsedFlags& flags, std::vector<int>* degrees) 
   if (!value) return true;
   degrees->clear();
   for (absl::string_view part : absl::StrSplit(*value, ',')) {
-    int degree = 0;
-    if (part != "all" && !(absl::StartsWith(part, "knn:") &&
-                           absl::SimpleAtoi(part.substr(4), &degree) && degree >= 1)) {
+    const std::optional<int> degree = cmaps::bench::ParseGraphDegree(part);
+    if (!degree)
       return BadList("pairs", *value, "all or knn:K (K >= 1) separated by commas");
-    }
-    degrees->push_back(degree);
+    degrees->push_back(*degree);
   }
   return true;
 }
@@ -153,14 +151,6 @@ bool ReadMethods(const cmaps::cli::ParsedFlags& flags,
   return true;
 }
 
-bool ReadSeed(const cmaps::cli::ParsedFlags& flags, uint64_t* seed) {
-  const std::optional<std::string> text = flags.Get("seed");
-  if (!text || absl::SimpleAtoi(*text, seed)) return true;
-  std::fprintf(stderr, "%s: --seed must be an unsigned integer, got '%s'\n", kProgram,
-               text->c_str());
-  return false;
-}
-
 // Fills `f` from the command line; false (after printing why) on a bad flag or value.
 bool ReadFlags(const cmaps::cli::ParsedFlags& flags, Flags& f) {
   if (flags.Has("collection")) f.collection = *flags.Get("collection");
@@ -171,7 +161,8 @@ bool ReadFlags(const cmaps::cli::ParsedFlags& flags, Flags& f) {
          cmaps::bench::ReadInt(kProgram, flags, "keypoints", 2, kMaxInt, &f.keypoints) &&
          cmaps::bench::ReadDouble(kProgram, flags, "flip", 0.0, 1.0, &f.flip) &&
          ReadRandom(flags, &f.random) && ReadPairs(flags, &f.degrees) &&
-         ReadMethods(flags, &f.methods) && ReadSeed(flags, &f.seed);
+         ReadMethods(flags, &f.methods) &&
+         cmaps::bench::ReadSeed(kProgram, flags, &f.seed);
 }
 
 std::vector<std::filesystem::path> SelectFiles(const Flags& f) {
