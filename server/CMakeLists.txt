@@ -3,12 +3,12 @@
 cmaps_cc_library(
   NAME server
   INCLUDE_DIR ${CMAKE_CURRENT_SOURCE_DIR}
-  HDRS auth.h build_job.h build_jobs.h build_upload.h build_watch.h cmaps_server.h
+  HDRS auth.h bounded_summary.h build_job.h build_jobs.h build_upload.h build_watch.h cmaps_server.h
        collection_registry.h collection_store.h collections_service.h dense_map_cache.h
        grpc_status.h loaded_version.h map_stream.h maps_service.h point_lookup.h
        refused.h server_options.h service_context.h stream_writer.h transfer_service.h
        worker_pool.h
-  SRCS auth.cc build_job.cc build_jobs.cc build_upload.cc build_watch.cc cmaps_server.cc
+  SRCS auth.cc bounded_summary.cc build_job.cc build_jobs.cc build_upload.cc build_watch.cc cmaps_server.cc
        collection_registry.cc collection_store.cc collections_service.cc
        dense_map_cache.cc grpc_status.cc loaded_version.cc map_stream.cc maps_service.cc
        point_lookup.cc server_options.cc transfer_service.cc worker_pool.cc

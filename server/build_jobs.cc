@@ -8,8 +8,8 @@
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
 #include "absl/strings/str_split.h"
+#include "bounded_summary.h"
 #include "cmaps/base/atomic_file.h"
-#include "cmaps/pipeline/summary_json.h"
 
 namespace cmaps::server {
 namespace {
@@ -91,8 +91,12 @@ void BuildJobs::Run(const std::shared_ptr<BuildJob>& job, BuildRequest& request)
       BuildCollectionFromBytes(request.input, request.options, *job, &summary);
   request.input = {};  // the uploaded bytes are no longer needed
   // The summary describes the collection, which Commit hands to the registry.
+  // A quarter of the message bound is left to the event's other fields.
+  const size_t summary_bytes =
+      static_cast<size_t>(options_.limits.max_stream_message_bytes) * 3 / 4;
   const std::string summary_json =
-      built.ok() ? BuildSummaryJson(summary, *built) : std::string();
+      built.ok() ? BoundedSummaryJson(std::move(summary), *built, summary_bytes)
+                 : std::string();
   const absl::StatusOr<uint64_t> version =
       built.ok() ? Commit(job->collection(), *std::move(built)) : built.status();
   release();

@@ -130,7 +130,8 @@ Produced MapStream::Next(v1::MapChunk* out) {
   out->set_initial(initial_);
   out->set_first_row(static_cast<uint32_t>(next_row_));
   out->set_total_rows(static_cast<uint32_t>(targets.size()));
-  next_row_ = FillMapChunk(rows_, next_row_, service_.limits().max_map_chunk_bytes, out);
+  next_row_ =
+      FillMapChunk(rows_, next_row_, service_.limits().max_stream_message_bytes, out);
   if (next_row_ == targets.size()) {
     out->set_last(true);
     ++pair_;

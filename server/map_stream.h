@@ -1,7 +1,7 @@
 // GetMap and GetMaps: the rows of phi_ij for one or many pairs of one version, one
 // pair after the other, in chunks of at most kMapChunkRows rows and at most
-// ServerLimits::max_map_chunk_bytes (1 MiB) serialized: the bytes are counted, since a
-// row costs 1 to 15 bytes as packed varints (a negative int32 takes 10).
+// ServerLimits::max_stream_message_bytes (1 MiB) serialized: the bytes are counted, since
+// a row costs 1 to 15 bytes as packed varints (a negative int32 takes 10).
 #ifndef CMAPS_SERVER_MAP_STREAM_H_
 #define CMAPS_SERVER_MAP_STREAM_H_
 
@@ -17,7 +17,6 @@
 namespace cmaps::server {
 
 inline constexpr int kMapChunkRows = 65536;
-inline constexpr size_t kMaxMapChunkBytes = size_t{1} << 20;
 
 // The rows of one map: source_vertices empty at the vertex level (row r is vertex r).
 struct MapRows {

@@ -39,17 +39,17 @@ void FillStats(const QualityStats& stats, v1::StatPair* out) {
   out->set_max(stats.max);
 }
 
-// StreamCycleErrors: computes the cycles on the pool, then streams them in chunks.
+// StreamCycleErrors: computes the cycles on the pool, then streams them in chunks of at
+// most max_stream_message_bytes (a cycle costs up to 3 names of 64 bytes).
 class CycleErrorStream final : public StreamWriter<v1::CycleErrorChunk> {
  public:
-  static constexpr int kCyclesPerChunk = 4096;
-
   CycleErrorStream(grpc::CallbackServerContext* context, const ServiceContext& service,
                    VersionPtr version, int shape, int max_cycles)
       : StreamWriter(context, service.pool),
         version_(std::move(version)),
         shape_(shape),
-        max_cycles_(max_cycles) {
+        max_cycles_(max_cycles),
+        max_bytes_(static_cast<size_t>(service.limits().max_stream_message_bytes)) {
     Start();
   }
 
@@ -69,13 +69,19 @@ class CycleErrorStream final : public StreamWriter<v1::CycleErrorChunk> {
     if (sent_all_) return Produced::kEnd;
     out->Clear();
     out->set_version(version_->version());
-    const size_t end = std::min(errors_.size(), next_ + kCyclesPerChunk);
-    for (; next_ < end; ++next_) {
+    // Room for `last` (2 bytes); each cycle adds its size, a tag and a length (<= 3).
+    size_t bytes = out->ByteSizeLong() + 2;
+    for (; next_ < errors_.size(); ++next_) {
       v1::CycleError* cycle = out->add_cycles();
       for (const int s : errors_[next_].shapes)
         cycle->add_shapes(version_->shape(s).name);
       cycle->set_mean_error(errors_[next_].mean);
       cycle->set_max_error(errors_[next_].max);
+      bytes += cycle->ByteSizeLong() + 3;
+      if (bytes > max_bytes_ && out->cycles_size() > 1) {
+        out->mutable_cycles()->RemoveLast();
+        break;
+      }
     }
     sent_all_ = next_ == errors_.size();
     out->set_last(sent_all_);
@@ -85,6 +91,7 @@ class CycleErrorStream final : public StreamWriter<v1::CycleErrorChunk> {
   const VersionPtr version_;
   const int shape_;
   const int max_cycles_;
+  const size_t max_bytes_;
   bool computed_ = false;
   bool sent_all_ = false;
   std::vector<CycleError> errors_;
@@ -169,10 +176,19 @@ grpc::ServerUnaryReactor* MapsService::LookupPoints(
   }
   absl::StatusOr<VersionPtr> version = service_.registry->Resolve(request->ref());
   if (!version.ok()) return FinishUnary(context, ToGrpcStatus(version.status()));
-  // Microseconds per point: answered in the reaction.
-  return FinishUnary(context,
-                     server::LookupPoints(**version, *request,
-                                          service_.limits().max_lookup_points, response));
+  // The answer must reach a stock client, whose receive limit is 4 MiB.
+  const LookupBounds bounds{service_.limits().max_lookup_points,
+                            GRPC_DEFAULT_MAX_RECV_MESSAGE_LENGTH};
+  const auto answer = [request, response, bounds, version = *std::move(version)] {
+    return server::LookupPoints(*version, *request, bounds, response);
+  };
+  if (PointCount(*request) <= kInlineLookupPoints) return FinishUnary(context, answer());
+  grpc::ServerUnaryReactor* reactor = context->DefaultReactor();
+  if (!service_.pool->TrySubmit([reactor, answer] { reactor->Finish(answer()); })) {
+    reactor->Finish(grpc::Status(grpc::StatusCode::RESOURCE_EXHAUSTED,
+                                 "the server is busy; retry later"));
+  }
+  return reactor;
 }
 
 grpc::ServerBidiReactor<v1::LookupPointsRequest, v1::StreamLookupResponse>*

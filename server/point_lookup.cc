@@ -21,20 +21,33 @@ grpc::Status CheckIds(const google::protobuf::RepeatedField<int32_t>& ids,
   return grpc::Status::OK;
 }
 
+grpc::Status AnswerTooBig(size_t max_bytes, int answered, int64_t points) {
+  return grpc::Status(grpc::StatusCode::RESOURCE_EXHAUSTED,
+                      absl::StrCat("vertices and samples: the answer outgrows ",
+                                   max_bytes, " bytes after ", answered, " of ", points,
+                                   " points; ask for fewer points per request"));
+}
+
 }  // namespace
 
+int64_t PointCount(const v1::LookupPointsRequest& request) {
+  return int64_t{request.vertices_size()} + request.samples_size();
+}
+
 grpc::Status LookupPoints(const LoadedVersion& version,
-                          const v1::LookupPointsRequest& request, int max_points,
+                          const v1::LookupPointsRequest& request,
+                          const LookupBounds& bounds,
                           v1::LookupPointsResponse* response) {
   const absl::StatusOr<int> i = version.FindShape(request.source(), "source");
   if (!i.ok()) return ToGrpcStatus(i.status());
   const absl::StatusOr<int> j = version.FindShape(request.target(), "target");
   if (!j.ok()) return ToGrpcStatus(j.status());
-  const int64_t points = int64_t{request.vertices_size()} + request.samples_size();
-  if (points > max_points) {
-    return grpc::Status(grpc::StatusCode::RESOURCE_EXHAUSTED,
-                        absl::StrCat("vertices and samples: ", points,
-                                     " points, more than the limit of ", max_points));
+  const int64_t points = PointCount(request);
+  if (points > bounds.max_points) {
+    return grpc::Status(
+        grpc::StatusCode::RESOURCE_EXHAUSTED,
+        absl::StrCat("vertices and samples: ", points, " points, more than the limit of ",
+                     bounds.max_points));
   }
   const Shape& source = version.shape(*i);
   const Shape& target = version.shape(*j);
@@ -50,6 +63,8 @@ grpc::Status LookupPoints(const LoadedVersion& version,
   }
   response->set_version(version.version());
   response->mutable_images()->Reserve(static_cast<int>(points));
+  // Each image adds its size, a tag and a length (<= 3 bytes).
+  size_t bytes = response->ByteSizeLong();
   // A vertex goes through its nearest sample; a sample is its own vertex's image.
   const auto look_up = [&](int vertex, int sample) -> grpc::Status {
     absl::StatusOr<PointLookup> found = PointLookup{};
@@ -69,6 +84,10 @@ grpc::Status LookupPoints(const LoadedVersion& version,
                                                        : target.samples[found->image]);
     image->set_distance(found->distance);
     for (const int shape : found->route) image->add_route(version.shape(shape).name);
+    bytes += image->ByteSizeLong() + 3;
+    if (bytes > bounds.max_bytes) {
+      return AnswerTooBig(bounds.max_bytes, response->images_size() - 1, points);
+    }
     return grpc::Status::OK;
   };
   for (const int v : request.vertices()) {
@@ -105,8 +124,13 @@ v1::StreamLookupResponse LookupStream::Answer(const v1::LookupPointsRequest& req
     pinned_.try_emplace(request.ref().collection(), version);
   }
   answer.set_version(version->version());
-  const grpc::Status status = LookupPoints(
-      *version, request, service_.limits().max_lookup_points, answer.mutable_response());
+  // Room for the answer's own request_id, version and the response's tag and length.
+  const size_t envelope = 32;
+  const LookupBounds bounds{
+      service_.limits().max_lookup_points,
+      static_cast<size_t>(service_.limits().max_stream_message_bytes) - envelope};
+  const grpc::Status status =
+      LookupPoints(*version, request, bounds, answer.mutable_response());
   if (!status.ok()) {
     answer.clear_response();
     ToItemStatus(status, answer.mutable_status());
@@ -115,18 +139,33 @@ v1::StreamLookupResponse LookupStream::Answer(const v1::LookupPointsRequest& req
 }
 
 void LookupStream::OnReadDone(bool ok) {
-  // Lookups take microseconds per point: answered here, in the reaction.
-  std::optional<v1::StreamLookupResponse> answer;
-  if (ok) answer = Answer(request_);
-  std::unique_lock lock(mutex_);
-  reading_ = false;
-  if (!ok) {
-    reads_done_ = true;
-  } else {
-    pending_sizes_.push_back(answer->ByteSizeLong());
-    pending_bytes_ += pending_sizes_.back();
-    pending_.push_back(*std::move(answer));
+  {
+    std::lock_guard lock(mutex_);
+    reading_ = false;
+    reads_done_ = !ok;
+    answering_ = ok;  // request_ is in use: no read and no Finish until it is answered
   }
+  if (!ok) {
+    std::unique_lock lock(mutex_);
+    Continue(lock);
+  } else if (PointCount(request_) <= kInlineLookupPoints) {
+    Answered(Answer(request_));  // small: here, in the reaction
+  } else if (!service_.pool->TrySubmit([this] { Answered(Answer(request_)); })) {
+    v1::StreamLookupResponse busy;
+    busy.set_request_id(request_.request_id());
+    ToItemStatus(grpc::Status(grpc::StatusCode::RESOURCE_EXHAUSTED,
+                              "the server is busy; retry later"),
+                 busy.mutable_status());
+    Answered(std::move(busy));
+  }
+}
+
+void LookupStream::Answered(v1::StreamLookupResponse answer) {
+  std::unique_lock lock(mutex_);
+  answering_ = false;
+  pending_sizes_.push_back(answer.ByteSizeLong());
+  pending_bytes_ += pending_sizes_.back();
+  pending_.push_back(std::move(answer));
   Continue(lock);
 }
 
@@ -143,7 +182,8 @@ void LookupStream::OnWriteDone(bool ok) {
 void LookupStream::Continue(std::unique_lock<std::mutex>& lock) {
   if (finished_) return;
   if (failed_ || context_->IsCancelled()) {
-    if (reading_ || writing_) return;  // finish once the operation in flight ends
+    // Finish once the operation in flight ends.
+    if (reading_ || writing_ || answering_) return;
     finished_ = true;
     lock.unlock();
     Finish(grpc::Status(grpc::StatusCode::CANCELLED, "the stream was cancelled"));
@@ -153,12 +193,12 @@ void LookupStream::Continue(std::unique_lock<std::mutex>& lock) {
     writing_ = true;
     StartWrite(&pending_.front());
   }
-  if (!reading_ && !reads_done_ && pending_.size() < kMaxPending &&
+  if (!reading_ && !answering_ && !reads_done_ && pending_.size() < kMaxPending &&
       pending_bytes_ < kMaxPendingBytes) {
     reading_ = true;
     StartRead(&request_);
   }
-  if (reads_done_ && !reading_ && !writing_ && pending_.empty()) {
+  if (reads_done_ && !reading_ && !answering_ && !writing_ && pending_.empty()) {
     finished_ = true;
     lock.unlock();
     Finish(grpc::Status::OK);

@@ -27,9 +27,11 @@ absl::Status ServerLimits::Validate() const {
        }) {
     CMAPS_RETURN_IF_ERROR(Positive(value, name));
   }
-  if (max_map_chunk_bytes < 256 || max_map_chunk_bytes > (int64_t{1} << 20)) {
-    return absl::InvalidArgumentError(absl::StrCat(
-        "max_map_chunk_bytes must be in [256, 1048576], got ", max_map_chunk_bytes));
+  if (max_stream_message_bytes < 256 ||
+      max_stream_message_bytes > kMaxStreamMessageBytes) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("max_stream_message_bytes must be in [256, ", kMaxStreamMessageBytes,
+                     "], got ", max_stream_message_bytes));
   }
   if (max_queued_builds < max_concurrent_builds) {
     return absl::InvalidArgumentError(

@@ -11,6 +11,10 @@
 
 namespace cmaps::server {
 
+// The contract's bound on one streamed message (proto/cmaps/v1): 1 MiB, a quarter of a
+// stock client's 4 MiB receive limit.
+inline constexpr int64_t kMaxStreamMessageBytes = int64_t{1} << 20;
+
 struct ServerLimits {
   int64_t max_upload_bytes = int64_t{1} << 30;  // one build's uploaded files, in all
   int max_shapes = 1000;                        // meshes per build
@@ -20,12 +24,14 @@ struct ServerLimits {
   int max_concurrent_streams = 256;             // per connection (HTTP/2 streams)
   int max_message_bytes = 4 << 20;              // largest request message
   // Points in one lookup request: 100k images are 2.2 MB, under a stock client's
-  // 4 MiB receive limit (and about 7 MB in the server's memory).
+  // 4 MiB receive limit (and about 7 MB in the server's memory). A StreamLookup answer
+  // must also fit one streamed message (max_stream_message_bytes): about 40k points.
   int max_lookup_points = 100'000;
   int64_t dense_cache_bytes = int64_t{256} << 20;  // dense maps kept for reuse
-  // Largest streamed MapChunk, in [256, 1 MiB] (the contract's bound; tests lower it
-  // to see maps span many chunks).
-  int64_t max_map_chunk_bytes = int64_t{1} << 20;
+  // Largest message of every server stream (map chunks, cycle-error chunks, lookup
+  // answers, transfer chunks), in [256, 1 MiB]: the contract's bound. Tests lower it to
+  // see answers span many chunks.
+  int64_t max_stream_message_bytes = kMaxStreamMessageBytes;
   absl::Status Validate() const;
 };
 

@@ -58,18 +58,18 @@ MapRows ExpensiveRows(size_t count, bool with_sources) {
 
 TEST(MapChunkTest, VertexMapLargerThanOneChunkComesInChunksOfAtMostOneMiB) {
   const MapRows rows = ExpensiveRows(300'000, /*with_sources=*/false);
-  const Cut cut = CutIntoChunks(rows, kMaxMapChunkBytes);
+  const Cut cut = CutIntoChunks(rows, kMaxStreamMessageBytes);
   EXPECT_GT(cut.chunk_bytes.size(), 4u);
-  for (const size_t bytes : cut.chunk_bytes) EXPECT_LE(bytes, kMaxMapChunkBytes);
+  for (const size_t bytes : cut.chunk_bytes) EXPECT_LE(bytes, kMaxStreamMessageBytes);
   EXPECT_EQ(cut.targets, *rows.target_vertices);
   EXPECT_TRUE(cut.sources.empty());
 }
 
 TEST(MapChunkTest, SampleMapWithTheCostliestIdsStaysWithinOneMiB) {
   const MapRows rows = ExpensiveRows(200'000, /*with_sources=*/true);
-  const Cut cut = CutIntoChunks(rows, kMaxMapChunkBytes);
+  const Cut cut = CutIntoChunks(rows, kMaxStreamMessageBytes);
   EXPECT_GT(cut.chunk_bytes.size(), 1u);
-  for (const size_t bytes : cut.chunk_bytes) EXPECT_LE(bytes, kMaxMapChunkBytes);
+  for (const size_t bytes : cut.chunk_bytes) EXPECT_LE(bytes, kMaxStreamMessageBytes);
   EXPECT_EQ(cut.sources, rows.source_vertices);
   EXPECT_EQ(cut.targets, *rows.target_vertices);
 }

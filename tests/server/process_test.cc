@@ -18,6 +18,15 @@
 namespace cmaps::testing_server {
 namespace {
 
+// What slow readers may add to the server's RSS: 64 MiB (issue 9). Under ASan, freed
+// blocks wait in its quarantine (256 MiB by default) before their pages are reused,
+// so RSS counts up to that much memory that is no longer held.
+#if defined(__SANITIZE_ADDRESS__)
+constexpr int64_t kAllowedGrowth = int64_t{(64 + 256)} << 20;
+#else
+constexpr int64_t kAllowedGrowth = int64_t{64} << 20;
+#endif
+
 namespace fs = std::filesystem;
 using ::testing::HasSubstr;
 
@@ -140,7 +149,7 @@ TEST_F(ServerProcessTest, SigtermLetsARunningStreamFinishThenExitsZero) {
 }
 
 // Slow readers (one message a second) of every streaming kind the server writes big
-// answers on: whole-map streams of dense maps, and StreamLookup fed requests of 100k
+// answers on: whole-map streams of dense maps, and StreamLookup fed requests of 30k
 // points as fast as the transport takes them. One write in flight per stream, a
 // bounded answer queue and HTTP/2 flow control keep the server's resident set within
 // 64 MiB of where it started, whatever the client has not read yet.
@@ -151,7 +160,7 @@ TEST_F(ServerProcessTest, SlowReadersDoNotGrowTheServersMemory) {
   ASSERT_EQ(BuildOverRpc(stubs, "c", collection_.files).final.state(),
             v1::JOB_STATE_SUCCEEDED);
   grpc::ChannelArguments arguments;
-  arguments.SetMaxReceiveMessageSize(-1);  // the lookup answers are over 4 MiB
+  arguments.SetMaxReceiveMessageSize(-1);  // no limit of the client's own in the way
   auto channel = grpc::CreateCustomChannel(server.address(),
                                            grpc::InsecureChannelCredentials(), arguments);
   auto maps = v1::Maps::NewStub(channel);
@@ -163,7 +172,8 @@ TEST_F(ServerProcessTest, SlowReadersDoNotGrowTheServersMemory) {
   lookup.set_source("figure_00");
   lookup.set_target("figure_01");
   std::mt19937 random(3);
-  for (int k = 0; k < 100'000; ++k) lookup.add_vertices(static_cast<int>(random() % 400));
+  // 30k points: about 0.7 MB an answer, near the 1 MiB bound of a streamed message.
+  for (int k = 0; k < 30'000; ++k) lookup.add_vertices(static_cast<int>(random() % 400));
   {  // warm up: the dense maps cached, one lookup answered, then the baseline
     auto context = Context();
     auto reader = maps->GetMaps(context.get(), all_dense);
@@ -203,7 +213,7 @@ TEST_F(ServerProcessTest, SlowReadersDoNotGrowTheServersMemory) {
     v1::StreamLookupResponse answer;
     if (lookups->Read(&answer)) {
       EXPECT_EQ(answer.request_id(), static_cast<uint64_t>(read));
-      EXPECT_EQ(answer.response().images_size(), 100'000);
+      EXPECT_EQ(answer.response().images_size(), 30'000) << answer.status().message();
       ++read;
     }
     v1::MapChunk chunk;
@@ -220,7 +230,7 @@ TEST_F(ServerProcessTest, SlowReadersDoNotGrowTheServersMemory) {
                "slow readers: %d lookup requests written, %d answers read; "
                "server RSS %.1f MiB at the start, at most %.1f MiB\n",
                written.load(), read, baseline / 1048576.0, largest / 1048576.0);
-  EXPECT_LT(largest - baseline, int64_t{64} << 20);
+  EXPECT_LT(largest - baseline, kAllowedGrowth);
   server.Signal(SIGTERM);
   EXPECT_EQ(server.Wait(), 0);
 }

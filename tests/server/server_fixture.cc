@@ -3,9 +3,21 @@
 #include <gtest/gtest.h>
 
 namespace cmaps::testing_server {
+namespace {
+
+// The client refuses any message over the contract's 1 MiB bound with
+// RESOURCE_EXHAUSTED: every test that reads a stream checks the bound on each message.
+std::shared_ptr<grpc::Channel> BoundedChannel(const std::string& address) {
+  grpc::ChannelArguments arguments;
+  arguments.SetMaxReceiveMessageSize(static_cast<int>(server::kMaxStreamMessageBytes));
+  return grpc::CreateCustomChannel(address, grpc::InsecureChannelCredentials(),
+                                   arguments);
+}
+
+}  // namespace
 
 Stubs::Stubs(const std::string& address)
-    : channel(grpc::CreateChannel(address, grpc::InsecureChannelCredentials())),
+    : channel(BoundedChannel(address)),
       collections(v1::Collections::NewStub(channel)),
       maps(v1::Maps::NewStub(channel)),
       transfer(v1::Transfer::NewStub(channel)) {}

@@ -18,6 +18,7 @@
 
 namespace cmaps::testing_server {
 
+// Stubs on a channel that receives messages of at most kMaxStreamMessageBytes.
 struct Stubs {
   explicit Stubs(const std::string& address);
   std::shared_ptr<grpc::Channel> channel;

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <fstream>
 #include <random>
 #include <set>
@@ -15,6 +16,7 @@
 #include "cmaps/pipeline/dense_maps.h"
 #include "cmaps/store/snapshot_file.h"
 #include "grpc/health/v1/health.grpc.pb.h"
+#include "point_lookup.h"
 #include "server_fixture.h"
 
 namespace cmaps::testing_server {
@@ -74,6 +76,40 @@ class ServerTest : public ::testing::Test {
     absl::StatusOr<std::vector<int>> map = DenseNetworkMap(*built_, *spectra, i, j);
     EXPECT_TRUE(map.ok()) << map.status();
     return *map;
+  }
+
+  struct CycleErrors {
+    grpc::Status status;
+    std::vector<v1::CycleError> cycles;
+    int chunks = 0;
+    size_t largest_chunk_bytes = 0;
+  };
+  static CycleErrors ReadCycleErrors(Stubs& stubs, const std::string& shape_name) {
+    v1::StreamCycleErrorsRequest request;
+    *request.mutable_ref() = Ref("demo");
+    request.set_shape(shape_name);
+    auto context = Context();
+    auto reader = stubs.maps->StreamCycleErrors(context.get(), request);
+    CycleErrors read;
+    v1::CycleErrorChunk chunk;
+    while (reader->Read(&chunk)) {
+      read.cycles.insert(read.cycles.end(), chunk.cycles().begin(), chunk.cycles().end());
+      read.largest_chunk_bytes = std::max(read.largest_chunk_bytes, chunk.ByteSizeLong());
+      ++read.chunks;
+    }
+    read.status = reader->Finish();
+    return read;
+  }
+  // `points` vertices of shape 0 (k % vertices for k = 0, 1, ...) looked up on shape 1.
+  static v1::LookupPointsRequest LookupRequest(int points, uint64_t id) {
+    v1::LookupPointsRequest request;
+    *request.mutable_ref() = Ref("demo");
+    request.set_request_id(id);
+    request.set_source(shape(0).name);
+    request.set_target(shape(1).name);
+    for (int k = 0; k < points; ++k)
+      request.add_vertices(k % shape(0).mesh.num_vertices());
+    return request;
   }
 
   static inline fs::path* root_ = nullptr;
@@ -150,15 +186,17 @@ TEST_F(ServerTest, VertexMapEqualsTheLibrarysDenseMap) {
   EXPECT_EQ(second.target_vertices, first.target_vertices);
 }
 
-// A server whose chunk limit is lowered to 512 bytes serves the same collection: a dense
-// map spans many chunks, each within the limit (counted in bytes), and reassembles.
-TEST_F(ServerTest, MapsLargerThanOneChunkComeInChunksWithinTheByteLimit) {
+// A server whose stream message bound is lowered to 512 bytes serves the same
+// collection: a dense map and the cycle errors span many chunks, each within the bound
+// (counted in bytes), and reassemble to what the default server sends; a StreamLookup
+// answer that would outgrow it is refused on its own, and the stream goes on.
+TEST_F(ServerTest, StreamsKeepEveryMessageWithinALoweredBound) {
   const fs::path data = *root_ / "small_chunks";
   fs::create_directories(data / "collections");
   fs::copy(*root_ / "data/collections/demo", data / "collections/demo",
            fs::copy_options::recursive);
   server::ServerOptions options;
-  options.limits.max_map_chunk_bytes = 512;
+  options.limits.max_stream_message_bytes = 512;
   auto server = StartServer(data, options);
   ASSERT_NE(server, nullptr);
   Stubs stubs("127.0.0.1:" + std::to_string(server->port()));
@@ -172,6 +210,33 @@ TEST_F(ServerTest, MapsLargerThanOneChunkComeInChunksWithinTheByteLimit) {
   EXPECT_LE(samples.largest_chunk_bytes, 512u);
   EXPECT_EQ(samples.target_vertices,
             ReadMap(*stubs_, MapRequest(0, 3, v1::MAP_LEVEL_SAMPLES)).target_vertices);
+
+  const CycleErrors cycles = ReadCycleErrors(stubs, shape(2).name);
+  ASSERT_TRUE(cycles.status.ok()) << cycles.status.error_message();
+  EXPECT_GT(cycles.chunks, 2);
+  EXPECT_LE(cycles.largest_chunk_bytes, 512u);
+  const CycleErrors whole = ReadCycleErrors(*stubs_, shape(2).name);
+  ASSERT_EQ(cycles.cycles.size(), whole.cycles.size());
+  for (size_t k = 0; k < whole.cycles.size(); ++k) {
+    EXPECT_EQ(cycles.cycles[k].SerializeAsString(), whole.cycles[k].SerializeAsString());
+  }
+
+  auto context = Context();
+  auto stream = stubs.maps->StreamLookup(context.get());
+  ASSERT_TRUE(stream->Write(LookupRequest(200, 1)));  // about 4 kB of images
+  ASSERT_TRUE(stream->Write(LookupRequest(5, 2)));
+  stream->WritesDone();
+  v1::StreamLookupResponse response;
+  ASSERT_TRUE(stream->Read(&response));
+  EXPECT_EQ(response.request_id(), 1u);
+  EXPECT_EQ(response.status().code(), grpc::StatusCode::RESOURCE_EXHAUSTED);
+  EXPECT_THAT(response.status().message(), HasSubstr("outgrows"));
+  ASSERT_TRUE(stream->Read(&response));
+  EXPECT_EQ(response.request_id(), 2u);
+  EXPECT_EQ(response.response().images_size(), 5);
+  EXPECT_LE(response.ByteSizeLong(), 512u);
+  EXPECT_FALSE(stream->Read(&response));
+  EXPECT_TRUE(stream->Finish().ok());
 }
 
 TEST_F(ServerTest, DeadlinesAndCancellationEndTheCallNotTheServer) {
@@ -363,6 +428,35 @@ TEST_F(ServerTest, StreamLookupAnswersEachRequestWithItsOwnStatus) {
   EXPECT_EQ(ids, (std::vector<uint64_t>{100, 101, 102, 103, 104, 105}));
 }
 
+// Requests over kInlineLookupPoints are answered on the worker pool, in request order
+// with the small ones around them, and equal the unary answers.
+TEST_F(ServerTest, BigStreamLookupsAnswerInOrderFromThePool) {
+  const int big = server::kInlineLookupPoints + 500;
+  ASSERT_LE(big, 5000);  // the suite's max_lookup_points
+  v1::LookupPointsResponse expected;
+  ASSERT_TRUE(
+      stubs_->maps->LookupPoints(Context().get(), LookupRequest(big, 0), &expected).ok());
+  auto context = Context();
+  auto stream = stubs_->maps->StreamLookup(context.get());
+  for (uint64_t id = 0; id < 6; ++id) {
+    ASSERT_TRUE(stream->Write(LookupRequest(id % 2 == 0 ? big : 3, id)));
+  }
+  stream->WritesDone();
+  v1::StreamLookupResponse response;
+  for (uint64_t id = 0; id < 6; ++id) {
+    ASSERT_TRUE(stream->Read(&response));
+    EXPECT_EQ(response.request_id(), id);
+    ASSERT_TRUE(response.has_response()) << response.status().message();
+    if (id % 2 == 0) {
+      EXPECT_EQ(response.response().SerializeAsString(), expected.SerializeAsString());
+    } else {
+      EXPECT_EQ(response.response().images_size(), 3);
+    }
+  }
+  EXPECT_FALSE(stream->Read(&response));
+  EXPECT_TRUE(stream->Finish().ok());
+}
+
 TEST_F(ServerTest, CycleStatsEqualTheLibrarysQualityReport) {
   v1::GetCycleStatsRequest request;
   *request.mutable_ref() = Ref("demo");
@@ -378,16 +472,10 @@ TEST_F(ServerTest, CycleStatsEqualTheLibrarysQualityReport) {
 }
 
 TEST_F(ServerTest, CycleErrorsAreThoseOfComposedMaps) {
-  v1::StreamCycleErrorsRequest request;
-  *request.mutable_ref() = Ref("demo");
-  request.set_shape(shape(0).name);
-  auto context = Context();
-  auto reader = stubs_->maps->StreamCycleErrors(context.get(), request);
-  v1::CycleErrorChunk chunk;
-  std::vector<v1::CycleError> cycles;
-  while (reader->Read(&chunk))
-    cycles.insert(cycles.end(), chunk.cycles().begin(), chunk.cycles().end());
-  ASSERT_TRUE(reader->Finish().ok());
+  const CycleErrors read = ReadCycleErrors(*stubs_, shape(0).name);
+  ASSERT_TRUE(read.status.ok()) << read.status.error_message();
+  EXPECT_EQ(read.chunks, 1);
+  const std::vector<v1::CycleError>& cycles = read.cycles;
   ASSERT_EQ(cycles.size(), 5u + 5u * 4u);  // 2-cycles, then 3-cycles, from shape 0
   // Brute force: compose the sample maps by hand for one 2-cycle and one 3-cycle.
   const Network& network = built_->maps->network;
