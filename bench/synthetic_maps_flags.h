@@ -10,8 +10,6 @@
 #include <string>
 #include <vector>
 
-#include "absl/strings/match.h"
-#include "absl/strings/numbers.h"
 #include "bench_flags.h"
 #include "cmaps/maps/synthetic_initial_maps.h"
 #include "command_line.h"
@@ -29,22 +27,17 @@ inline bool ReadSyntheticMapsFlags(const char* program, const cli::ParsedFlags& 
                                    SyntheticMapsOptions& options) {
   CorruptionOptions& corruption = options.corruption;
   if (const std::optional<std::string> pairs = flags.Get("pairs")) {
-    options.pairs.degree = 0;  // all ordered pairs
-    if (*pairs != "all" && !(absl::StartsWith(*pairs, "knn:") &&
-                             absl::SimpleAtoi(pairs->substr(4), &options.pairs.degree))) {
-      std::fprintf(stderr, "%s: --pairs must be all or knn:K, got '%s'\n", program,
-                   pairs->c_str());
+    const std::optional<int> degree = ParseGraphDegree(*pairs);
+    if (!degree) {
+      std::fprintf(stderr, "%s: --pairs must be all or knn:K (K >= 1), got '%s'\n",
+                   program, pairs->c_str());
       return false;
     }
+    options.pairs.degree = *degree;
   }
-  if (const std::optional<std::string> seed = flags.Get("seed")) {
-    uint64_t value = 0;
-    if (!absl::SimpleAtoi(*seed, &value)) {
-      std::fprintf(stderr, "%s: --seed must be an unsigned integer, got '%s'\n", program,
-                   seed->c_str());
-      return false;
-    }
-    options.pairs.seed = corruption.seed = value;
+  if (flags.Get("seed")) {  // one seed for both the pairs and the corruption
+    if (!ReadSeed(program, flags, &options.pairs.seed)) return false;
+    corruption.seed = options.pairs.seed;
   }
   constexpr int kMaxInt = std::numeric_limits<int>::max();
   return ReadDouble(program, flags, "wrong", 0.0, 1.0, &corruption.wrong_fraction) &&
