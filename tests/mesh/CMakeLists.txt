@@ -5,3 +5,4 @@ foreach(test triangle_mesh off_writer mesh_io mesh_validation off_reader ply_rea
   cmaps_cc_test(NAME mesh_${test}_test SRCS ${test}_test.cc
     DEPS cmaps::mesh cmaps::testing OpenMeshCore)
 endforeach()
+target_link_libraries(mesh_mesh_io_test PRIVATE cmaps::largest_allocation)

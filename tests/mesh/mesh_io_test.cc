@@ -10,7 +10,6 @@
 #include <OpenMesh/Core/IO/MeshIO.hh>
 #include <OpenMesh/Core/Mesh/TriMesh_ArrayKernelT.hh>
 #include <algorithm>
-#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdint>
@@ -18,36 +17,12 @@
 #include <filesystem>
 #include <fstream>
 #include <iterator>
-#include <new>
 #include <random>
 #include <string>
 #include <vector>
 
+#include "testing/largest_allocation.h"
 #include "testing/mesh_files.h"
-
-// The largest single request to operator new while armed (Eigen uses malloc, but cmaps
-// only builds Eigen matrices after every count is checked).
-namespace {
-std::atomic<bool> g_armed{false};
-std::atomic<size_t> g_largest{0};
-}  // namespace
-
-void* operator new(size_t size) {
-  if (g_armed.load(std::memory_order_relaxed)) {
-    size_t seen = g_largest.load(std::memory_order_relaxed);
-    while (size > seen && !g_largest.compare_exchange_weak(seen, size)) {
-    }
-  }
-  void* p = std::malloc(size == 0 ? 1 : size);
-  if (p == nullptr) throw std::bad_alloc();
-  return p;
-}
-// GCC cannot see that operator new above is malloc.
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, size_t) noexcept { std::free(p); }
-#pragma GCC diagnostic pop
 
 namespace cmaps {
 namespace {
@@ -157,17 +132,14 @@ TEST(MeshIoTest, LimitsAreResourceExhausted) {
       absl::StatusCode::kResourceExhausted, "f.ply: header declares 12 faces");
 }
 
-// Runs `load` with the allocation tracker armed; returns the largest allocation.
+// Runs `load`; returns its largest allocation, and its time in *seconds.
 template <typename Load>
 size_t LargestAllocation(Load load, double* seconds) {
-  g_largest = 0;
   const auto start = std::chrono::steady_clock::now();
-  g_armed = true;
-  load();
-  g_armed = false;
+  const size_t largest = test::LargestAllocationDuring(load);
   *seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  return g_largest;
+  return largest;
 }
 
 TEST(MeshIoTest, HugeDeclaredCountsFailFastWithoutBigAllocations) {
@@ -256,7 +228,7 @@ TEST(MeshIoTest, CorruptedFilesNeverCrash) {
           default:
             bytes[position(random)] = "9\n -"[trial % 4];
         }
-        if (bytes.empty()) bytes = "x";
+        if (bytes.empty()) bytes.push_back('x');  // not = "x": GCC 12's -Wrestrict
       }
       absl::StatusOr<TriangleMesh> result = absl::InternalError("unset");
       double seconds = 0;

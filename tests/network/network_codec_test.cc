@@ -4,51 +4,13 @@
 
 #include <gtest/gtest.h>
 
-#include <atomic>
 #include <cmath>
 #include <cstdlib>
 #include <iostream>
-#include <new>
 
 #include "cmaps/store/byte_io.h"
+#include "testing/largest_allocation.h"
 #include "testing/network_collections.h"
-
-// The largest single allocation while `g_watch_allocations` is set (this binary
-// replaces the global operator new and its array and nothrow forms; the aligned forms
-// are left to the runtime, new and delete alike).
-namespace {
-std::atomic<bool> g_watch_allocations{false};
-std::atomic<size_t> g_largest_allocation{0};
-}  // namespace
-
-void* operator new(size_t size) {
-  if (g_watch_allocations.load(std::memory_order_relaxed)) {
-    size_t seen = g_largest_allocation.load(std::memory_order_relaxed);
-    while (size > seen && !g_largest_allocation.compare_exchange_weak(seen, size)) {
-    }
-  }
-  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
-  throw std::bad_alloc();
-}
-void* operator new(size_t size, const std::nothrow_t&) noexcept {
-  try {
-    return operator new(size);
-  } catch (const std::bad_alloc&) {
-    return nullptr;
-  }
-}
-void* operator new[](size_t size) { return operator new(size); }
-void* operator new[](size_t size, const std::nothrow_t& tag) noexcept {
-  return operator new(size, tag);
-}
-// Every form that frees what the forms above return (under ASan, one left to the
-// sanitizer's runtime frees malloc'ed memory as `new`'ed: alloc-dealloc-mismatch).
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, size_t) noexcept { std::free(p); }
-void operator delete(void* p, const std::nothrow_t&) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete[](void* p, size_t) noexcept { std::free(p); }
-void operator delete[](void* p, const std::nothrow_t&) noexcept { std::free(p); }
 
 namespace cmaps {
 namespace {
@@ -121,12 +83,11 @@ TEST(NetworkCodecTest, APairCountIsNotTrustedForAllocation) {
   w.Put<uint32_t>(0);
   w.Put<uint32_t>(padding / 17);                                 // pairs
   std::string bytes = w.Release() + std::string(padding, '\0');  // pair (0, 0): invalid
-  g_largest_allocation = 0;
-  g_watch_allocations = true;
-  const absl::StatusOr<Network> decoded = DecodeNetwork(bytes, shapes);
-  g_watch_allocations = false;
+  absl::StatusOr<Network> decoded;
+  const size_t largest =
+      test::LargestAllocationDuring([&] { decoded = DecodeNetwork(bytes, shapes); });
   EXPECT_EQ(decoded.status().code(), absl::StatusCode::kDataLoss) << decoded.status();
-  EXPECT_LE(g_largest_allocation.load(), bytes.size());
+  EXPECT_LE(largest, bytes.size());
 }
 
 TEST(NetworkCodecTest, CorruptBytesNeverCrash) {

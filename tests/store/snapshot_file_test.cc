@@ -14,7 +14,7 @@
 #include <fstream>
 
 #include "cmaps/store/byte_io.h"
-#include "store/largest_allocation.h"
+#include "testing/largest_allocation.h"
 
 namespace cmaps {
 namespace {

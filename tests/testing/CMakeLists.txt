@@ -21,3 +21,11 @@ cmaps_cc_library(
   SRCS mesh_files.cc
   DEPS cmaps::mesh cmaps::shape Eigen3::Eigen absl::status absl::statusor absl::strings
        GTest::gmock GTest::gtest)
+
+# The largest single allocation of a piece of code (largest_allocation.h): it replaces
+# the global operator new, so only the tests that ask for it link it.
+cmaps_cc_library(
+  NAME largest_allocation
+  INCLUDE_DIR ${PROJECT_SOURCE_DIR}/tests
+  HDRS testing/largest_allocation.h
+  SRCS largest_allocation.cc)

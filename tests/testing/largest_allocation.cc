@@ -1,4 +1,4 @@
-#include "store/largest_allocation.h"
+#include "testing/largest_allocation.h"
 
 #include <atomic>
 #include <cstdlib>
