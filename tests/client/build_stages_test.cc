@@ -19,6 +19,7 @@
 #include <thread>
 
 #include "client/tiny_collection.h"
+#include "testing/command_runner.h"
 
 namespace cmaps {
 namespace {
@@ -26,28 +27,12 @@ namespace {
 namespace fs = std::filesystem;
 using ::testing::HasSubstr;
 
-struct CommandResult {
-  int exit_status;
-  std::string output;  // stdout and stderr together
-};
+using test::CommandResult;
 
-// `env` is prepended to the command line (e.g. "JOB_COMPLETION_INDEX=1").
+// `env` ("NAME=value ...") is set for the command (e.g. "JOB_COMPLETION_INDEX=1").
 CommandResult RunCmaps(const std::string& args, const std::string& env = "") {
-  const std::string command = env + " " + CMAPS_BINARY + " " + args + " 2>&1";
-  FILE* pipe = popen(command.c_str(), "r");
-  std::string output;
-  char buffer[4096];
-  while (pipe != nullptr && fgets(buffer, sizeof buffer, pipe) != nullptr)
-    output += buffer;
-  const int status = pipe == nullptr ? -1 : pclose(pipe);
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, output};
-}
-
-std::string ReadBytes(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream bytes;
-  bytes << in.rdbuf();
-  return bytes.str();
+  return test::RunCommand((env.empty() ? "" : "env " + env + " ") + CMAPS_BINARY + " " +
+                          args);
 }
 
 class BuildStagesTest : public ::testing::Test {
@@ -80,7 +65,7 @@ class BuildStagesTest : public ::testing::Test {
       const CommandResult built =
           RunCmaps("build " + Inputs(matcher) + " --out " + out.string());
       EXPECT_EQ(built.exit_status, 0) << built.output;
-      bytes = ReadBytes(out);
+      bytes = test::ReadFileBytes(out);
     }
     return bytes;
   }
@@ -135,7 +120,7 @@ TEST_F(BuildStagesTest, ShardedProcessesGiveTheOneProcessSnapshot) {
   EXPECT_THAT(assembled.output, HasSubstr("wrote " + out.string()));
   const std::string reference = Reference(true);
   ASSERT_FALSE(reference.empty());
-  EXPECT_TRUE(ReadBytes(out) == reference) << "sharded snapshot differs";
+  EXPECT_TRUE(test::ReadFileBytes(out) == reference) << "sharded snapshot differs";
 }
 
 TEST_F(BuildStagesTest, LaterStageRefusesWhileAShardOfAnEarlierOneIsMissing) {
@@ -157,14 +142,14 @@ TEST_F(BuildStagesTest, ResumedBuildGivesTheSameSnapshot) {
   ASSERT_EQ(resumed.exit_status, 0) << resumed.output;
   EXPECT_THAT(resumed.output, HasSubstr("preprocess: 6 of 6 unit(s) in this shard, "
                                         "3 computed, 3 resumed"));
-  EXPECT_TRUE(ReadBytes(out) == Reference(false));
+  EXPECT_TRUE(test::ReadFileBytes(out) == Reference(false));
 
   // Run again: every stage is complete and skipped; assemble writes the same file.
   const CommandResult again = Stage(false, dir, "--out " + out.string());
   ASSERT_EQ(again.exit_status, 0) << again.output;
   EXPECT_THAT(again.output, HasSubstr("preprocess: complete, skipped"));
   EXPECT_THAT(again.output, HasSubstr("maps: complete, skipped"));
-  EXPECT_TRUE(ReadBytes(out) == Reference(false));
+  EXPECT_TRUE(test::ReadFileBytes(out) == Reference(false));
 }
 
 TEST_F(BuildStagesTest, DamagedRecordIsComputedAgain) {
@@ -179,7 +164,7 @@ TEST_F(BuildStagesTest, DamagedRecordIsComputedAgain) {
   ASSERT_EQ(repaired.exit_status, 0) << repaired.output;
   EXPECT_THAT(repaired.output, HasSubstr("preprocess: 6 of 6 unit(s) in this shard, "
                                          "1 computed, 5 resumed"));
-  EXPECT_TRUE(ReadBytes(out) == Reference(false));
+  EXPECT_TRUE(test::ReadFileBytes(out) == Reference(false));
 }
 
 // kill -9 in the middle of the build (once the first stage is complete), then resume.
@@ -209,7 +194,7 @@ TEST_F(BuildStagesTest, BuildKilledWithSigkillResumes) {
   const CommandResult resumed = Stage(true, dir, "--out " + out.string());
   ASSERT_EQ(resumed.exit_status, 0) << resumed.output;
   EXPECT_THAT(resumed.output, HasSubstr("preprocess: complete, skipped"));
-  EXPECT_TRUE(ReadBytes(out) == Reference(true));
+  EXPECT_TRUE(test::ReadFileBytes(out) == Reference(true));
 }
 
 TEST_F(BuildStagesTest, WorkDirOfAnotherBuildIsRefused) {

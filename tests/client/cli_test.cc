@@ -14,6 +14,7 @@
 
 #include "absl/strings/str_cat.h"
 #include "cmaps/collection/default_collection.h"
+#include "testing/command_runner.h"
 
 namespace cmaps {
 namespace {
@@ -22,27 +23,10 @@ namespace fs = std::filesystem;
 using ::testing::HasSubstr;
 using ::testing::Not;
 
-struct CommandResult {
-  int exit_status;
-  std::string output;  // stdout and stderr together
-};
+using test::CommandResult;
 
 CommandResult RunCmaps(const std::string& args) {
-  const std::string command = std::string(CMAPS_BINARY) + " " + args + " 2>&1";
-  FILE* pipe = popen(command.c_str(), "r");
-  std::string output;
-  char buffer[4096];
-  while (pipe != nullptr && fgets(buffer, sizeof buffer, pipe) != nullptr)
-    output += buffer;
-  const int status = pipe == nullptr ? -1 : pclose(pipe);
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, output};
-}
-
-std::string ReadFile(const fs::path& path) {
-  std::ifstream in(path);
-  std::stringstream text;
-  text << in.rdbuf();
-  return text.str();
+  return test::RunCommand(std::string(CMAPS_BINARY) + " " + args);
 }
 
 // One small collection and one build, shared by the suite.
@@ -95,7 +79,7 @@ TEST_F(CliTest, BuildRunsThePipelineAndWritesSnapshotAndSummary) {
   EXPECT_EQ(build_->exit_status, 0) << build_->output;
   EXPECT_THAT(build_->output, HasSubstr("8 shapes"));
   EXPECT_TRUE(fs::exists(snapshot()));
-  const std::string summary = ReadFile(*root_ / "summary.json");
+  const std::string summary = test::ReadFileBytes(*root_ / "summary.json");
   for (const char* key :
        {"\"load\"", "\"preprocess\"", "\"initial_maps\"", "\"soft_maps\"",
         "\"joint_maps\"", "\"network\"", "\"index\"", "\"base_shapes\"", "\"quality\"",
@@ -138,7 +122,7 @@ TEST_F(CliTest, SkipInvalidLeavesBadShapesOutAndListsThem) {
        {"broken.ply", "dangling.off", "pipe.off", "zero.off", "folder.off"}) {
     EXPECT_THAT(run.output, HasSubstr(absl::StrCat("skipped ", (dir / name).string())))
         << name;
-    EXPECT_THAT(ReadFile(summary), HasSubstr(name));
+    EXPECT_THAT(test::ReadFileBytes(summary), HasSubstr(name));
   }
   EXPECT_THAT(run.output, HasSubstr("8 shapes"));
   EXPECT_TRUE(fs::exists(out));
@@ -251,14 +235,14 @@ void WriteBytes(const fs::path& path, const std::string& bytes) {
 // Every output is checked before any work: the build never reaches its report line.
 TEST_F(CliTest, BuildRefusesAnOutputThatIsOneOfItsInputs) {
   const fs::path dir = WithExtraFile("maps.csv", "not read");
-  const std::string mesh_before = ReadFile(dir / "figure_00.off");
+  const std::string mesh_before = test::ReadFileBytes(dir / "figure_00.off");
   const std::string build = "build --quiet --samples 16 --max-bases 1 --shapes ";
   const CommandResult mesh =
       RunCmaps(build + dir.string() + " --out " + (dir / "figure_00.off").string());
   EXPECT_EQ(mesh.exit_status, 1) << mesh.output;
   EXPECT_THAT(mesh.output, HasSubstr("same file as the input"));
   EXPECT_THAT(mesh.output, Not(HasSubstr("8 shapes")));
-  EXPECT_EQ(ReadFile(dir / "figure_00.off"), mesh_before);
+  EXPECT_EQ(test::ReadFileBytes(dir / "figure_00.off"), mesh_before);
   // Through another spelling of the path, and for the initial maps.
   const CommandResult dotted =
       RunCmaps(build + dir.string() + " --out " + (dir / "." / "figure_01.off").string());
@@ -268,7 +252,7 @@ TEST_F(CliTest, BuildRefusesAnOutputThatIsOneOfItsInputs) {
                " --out " + (dir / "maps.csv").string());
   EXPECT_EQ(csv.exit_status, 1) << csv.output;
   EXPECT_THAT(csv.output, HasSubstr("--initial-maps"));
-  EXPECT_EQ(ReadFile(dir / "maps.csv"), "not read");
+  EXPECT_EQ(test::ReadFileBytes(dir / "maps.csv"), "not read");
 }
 
 TEST_F(CliTest, BuildRefusesBadOutputsBeforeAnyWork) {
@@ -314,19 +298,19 @@ TEST_F(CliTest, ExportRefusesToWriteOverItsInputs) {
   fs::copy_file(snapshot(), network);
   const fs::path pairs = dir / "pairs.txt";
   WriteBytes(pairs, "figure_00,figure_01\n");
-  const std::string snapshot_before = ReadFile(network);
+  const std::string snapshot_before = test::ReadFileBytes(network);
   const CommandResult over_network =
       RunCmaps("export --network " + network.string() + " --level samples --out " +
                network.string());
   EXPECT_EQ(over_network.exit_status, 1) << over_network.output;
   EXPECT_THAT(over_network.output, HasSubstr("--network"));
-  EXPECT_EQ(ReadFile(network), snapshot_before);
+  EXPECT_EQ(test::ReadFileBytes(network), snapshot_before);
   const CommandResult over_pairs =
       RunCmaps("export --network " + network.string() + " --pairs " + pairs.string() +
                " --out " + pairs.string());
   EXPECT_EQ(over_pairs.exit_status, 1) << over_pairs.output;
   EXPECT_THAT(over_pairs.output, HasSubstr("--pairs"));
-  EXPECT_EQ(ReadFile(pairs), "figure_00,figure_01\n");
+  EXPECT_EQ(test::ReadFileBytes(pairs), "figure_00,figure_01\n");
 }
 
 TEST_F(CliTest, TransferRefusesToWriteOverItsAttribute) {
@@ -339,7 +323,7 @@ TEST_F(CliTest, TransferRefusesToWriteOverItsAttribute) {
                attribute.string() + " --out " + attribute.string());
   EXPECT_EQ(run.exit_status, 1) << run.output;
   EXPECT_THAT(run.output, HasSubstr("(--attribute)"));
-  EXPECT_EQ(ReadFile(attribute), "vertex,value\n0,1\n");
+  EXPECT_EQ(test::ReadFileBytes(attribute), "vertex,value\n0,1\n");
 }
 
 TEST_F(CliTest, OutputThroughASymbolicLinkReplacesTheLinksTarget) {
@@ -352,7 +336,7 @@ TEST_F(CliTest, OutputThroughASymbolicLinkReplacesTheLinksTarget) {
                                      " --initial --out " + (dir / "latest.csv").string());
   ASSERT_EQ(run.exit_status, 0) << run.output;
   EXPECT_TRUE(fs::is_symlink(dir / "latest.csv"));
-  EXPECT_THAT(ReadFile(dir / "real" / "maps.csv"),
+  EXPECT_THAT(test::ReadFileBytes(dir / "real" / "maps.csv"),
               ::testing::StartsWith("source_shape,target_shape"));
 }
 
@@ -413,7 +397,7 @@ TEST_F(CliTest, LookupChecksEveryIdBeforePrintingAnyRow) {
 }
 
 TEST_F(CliTest, NamesThatCsvCannotHoldAreRefused) {
-  const std::string mesh = ReadFile(shapes() / "figure_00.off");
+  const std::string mesh = test::ReadFileBytes(shapes() / "figure_00.off");
   int k = 0;
   for (const std::string name : {"a,b", "line\nbreak", "ctl\x01"}) {
     const fs::path dir = WithExtraFile("bad_name_" + std::to_string(k++) + ".txt", "");
@@ -450,7 +434,7 @@ TEST_F(CliTest, StatsAndLookup) {
 TEST_F(CliTest, CorruptSnapshotIsRefusedClearly) {
   ASSERT_EQ(build_->exit_status, 0) << build_->output;
   const fs::path corrupt = *root_ / "corrupt.cmaps";
-  std::string bytes = ReadFile(snapshot());
+  std::string bytes = test::ReadFileBytes(snapshot());
   bytes.resize(bytes.size() / 2);
   std::ofstream(corrupt, std::ios::binary) << bytes;
   const CommandResult run = RunCmaps("stats --network " + corrupt.string());

@@ -26,6 +26,7 @@
 #include "client/server_process.h"
 #include "client/tiny_collection.h"
 #include "cmaps/v1/collections.grpc.pb.h"
+#include "testing/command_runner.h"
 
 namespace cmaps {
 namespace {
@@ -34,24 +35,9 @@ namespace fs = std::filesystem;
 using ::testing::HasSubstr;
 using testing_client::ServerProcess;
 
-struct CommandResult {
-  int exit_status;
-  std::string output;  // stdout, then stderr
-};
+using test::CommandResult;
+using test::RunCommand;
 
-// Runs a shell command line, bounded by coreutils' timeout.
-CommandResult RunCommand(const std::string& command_line) {
-  const std::string command = "timeout 300 " + command_line + " 2>&1";
-  FILE* pipe = popen(command.c_str(), "r");
-  std::string output;
-  char buffer[4096];
-  while (pipe != nullptr && fgets(buffer, sizeof buffer, pipe) != nullptr)
-    output += buffer;
-  const int status = pipe == nullptr ? -1 : pclose(pipe);
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, output};
-}
-
-// Runs the cmaps binary.
 CommandResult RunCmaps(const std::string& args) {
   return RunCommand(std::string(CMAPS_BINARY) + " " + args);
 }
@@ -122,13 +108,6 @@ class CmapsProcess {
   std::string output_;
 };
 
-std::string ReadFile(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
-
 // One tiny collection, one server and one remote build per test process (ctest runs
 // every test in a process of its own).
 class RemoteCliTest : public ::testing::Test {
@@ -181,7 +160,7 @@ CommandResult* RemoteCliTest::build_ = nullptr;
 TEST_F(RemoteCliTest, BuildUploadsWatchesAndWritesTheSummary) {
   ExpectBuilt();
   EXPECT_THAT(build_->output, HasSubstr("built tiny version 1: 6 shapes"));
-  const std::string summary = ReadFile(path("summary.json"));
+  const std::string summary = test::ReadFileBytes(path("summary.json"));
   for (const char* key : {"\"load\"", "\"joint_maps\"", "\"base_shapes\"", "\"quality\""})
     EXPECT_THAT(summary, HasSubstr(key));
   EXPECT_FALSE(snapshot().empty());
@@ -205,9 +184,9 @@ TEST_F(RemoteCliTest, ExportEqualsLocalExportByteForByte) {
       "export --collection tiny --level samples --out " + path("remote.csv").string()));
   ASSERT_EQ(remote.exit_status, 0) << remote.output;
   EXPECT_THAT(remote.output, HasSubstr("for 30 pairs"));
-  const std::string local = ReadFile(path("local.csv"));
+  const std::string local = test::ReadFileBytes(path("local.csv"));
   EXPECT_GT(local.size(), 1000u);
-  EXPECT_TRUE(local == ReadFile(path("remote.csv"))) << "sample maps differ";
+  EXPECT_TRUE(local == test::ReadFileBytes(path("remote.csv"))) << "sample maps differ";
 
   // Dense maps of listed pairs, a repeated pair and a shape to itself included.
   std::ofstream(path("pairs.txt"))
@@ -221,9 +200,10 @@ TEST_F(RemoteCliTest, ExportEqualsLocalExportByteForByte) {
       RunCmaps(Remote("export --collection tiny" + pairs + " --out " +
                       path("remote_dense.csv").string()));
   ASSERT_EQ(dense_remote.exit_status, 0) << dense_remote.output;
-  const std::string dense = ReadFile(path("local_dense.csv"));
+  const std::string dense = test::ReadFileBytes(path("local_dense.csv"));
   EXPECT_GT(dense.size(), 10000u);
-  EXPECT_TRUE(dense == ReadFile(path("remote_dense.csv"))) << "dense maps differ";
+  EXPECT_TRUE(dense == test::ReadFileBytes(path("remote_dense.csv")))
+      << "dense maps differ";
   for (const auto& entry : fs::directory_iterator(*root_))
     EXPECT_EQ(entry.path().string().find(".tmp-"), std::string::npos) << entry.path();
 }
@@ -245,8 +225,8 @@ TEST_F(RemoteCliTest, OutputsThatAreInputsAreRefusedBeforeTheServerIsAsked) {
       colour + " --kind scalar --out " + colour);
   EXPECT_NE(transferred.exit_status, 0) << transferred.output;
   EXPECT_THAT(transferred.output, HasSubstr("is the same file as the input"));
-  EXPECT_EQ(ReadFile(path("keep.txt")), "figure_00,figure_01\n");
-  EXPECT_EQ(ReadFile(path("colour.csv")), "vertex,value\n0,1\n");
+  EXPECT_EQ(test::ReadFileBytes(path("keep.txt")), "figure_00,figure_01\n");
+  EXPECT_EQ(test::ReadFileBytes(path("colour.csv")), "vertex,value\n0,1\n");
 }
 
 // --initial: the initial maps the version was built from, all of them or the listed
@@ -262,9 +242,10 @@ TEST_F(RemoteCliTest, ExportInitialEqualsLocalExportByteForByte) {
       RunCmaps(Remote("export --collection tiny --initial --level vertices --out " +
                       path("remote_initial.csv").string()));
   ASSERT_EQ(remote.exit_status, 0) << remote.output;
-  const std::string expected = ReadFile(path("local_initial.csv"));
+  const std::string expected = test::ReadFileBytes(path("local_initial.csv"));
   EXPECT_GT(expected.size(), 1000u);
-  EXPECT_TRUE(expected == ReadFile(path("remote_initial.csv"))) << "initial maps differ";
+  EXPECT_TRUE(expected == test::ReadFileBytes(path("remote_initial.csv")))
+      << "initial maps differ";
   EXPECT_EQ(remote.output.substr(0, remote.output.find(" to ")),
             local.output.substr(0, local.output.find(" to ")));  // rows and pairs
   // They are not the consistent maps.
@@ -272,7 +253,7 @@ TEST_F(RemoteCliTest, ExportInitialEqualsLocalExportByteForByte) {
                      network)
                 .exit_status,
             0);
-  EXPECT_FALSE(expected == ReadFile(path("consistent.csv")));
+  EXPECT_FALSE(expected == test::ReadFileBytes(path("consistent.csv")));
 
   std::ofstream(path("initial_pairs.txt"))
       << "figure_00,figure_01\nfigure_02,figure_02\nfigure_00,figure_01\n"
@@ -284,8 +265,9 @@ TEST_F(RemoteCliTest, ExportInitialEqualsLocalExportByteForByte) {
   const CommandResult listed_remote = RunCmaps(Remote(
       "export --collection tiny" + pairs + " --out " + path("remote_ip.csv").string()));
   ASSERT_EQ(listed_remote.exit_status, 0) << listed_remote.output;
-  EXPECT_GT(ReadFile(path("local_ip.csv")).size(), 100u);
-  EXPECT_TRUE(ReadFile(path("local_ip.csv")) == ReadFile(path("remote_ip.csv")));
+  EXPECT_GT(test::ReadFileBytes(path("local_ip.csv")).size(), 100u);
+  EXPECT_TRUE(test::ReadFileBytes(path("local_ip.csv")) ==
+              test::ReadFileBytes(path("remote_ip.csv")));
 }
 
 TEST_F(RemoteCliTest, LookupOfSamplesPrintsWhatTheLocalCommandPrints) {
@@ -343,11 +325,12 @@ TEST_F(RemoteCliTest, TransferEqualsLocalTransfer) {
              (shapes() / "figure_01.off").string() + " --out " +
              path("remote.ply").string() + " --picture " + path("remote.png").string()));
   ASSERT_EQ(remote.exit_status, 0) << remote.output;
-  const std::string ply = ReadFile(path("local.ply"));
+  const std::string ply = test::ReadFileBytes(path("local.ply"));
   EXPECT_THAT(ply, HasSubstr("property uchar red"));
-  EXPECT_TRUE(ply == ReadFile(path("remote.ply"))) << "transferred meshes differ";
-  EXPECT_THAT(ReadFile(path("local.svg")), HasSubstr("<polygon"));
-  EXPECT_EQ(ReadFile(path("remote.png")).substr(1, 3), "PNG");
+  EXPECT_TRUE(ply == test::ReadFileBytes(path("remote.ply")))
+      << "transferred meshes differ";
+  EXPECT_THAT(test::ReadFileBytes(path("local.svg")), HasSubstr("<polygon"));
+  EXPECT_EQ(test::ReadFileBytes(path("remote.png")).substr(1, 3), "PNG");
 
   // Labels through a CSV: the target's values are the source's, gathered through the
   // dense map phi_ji that `cmaps export --level vertices` writes.
@@ -367,15 +350,15 @@ TEST_F(RemoteCliTest, TransferEqualsLocalTransfer) {
                      path("local_labels.csv").string())
                 .exit_status,
             0);
-  const std::string carried = ReadFile(path("remote_labels.csv"));
-  EXPECT_EQ(carried, ReadFile(path("local_labels.csv")));
+  const std::string carried = test::ReadFileBytes(path("remote_labels.csv"));
+  EXPECT_EQ(carried, test::ReadFileBytes(path("local_labels.csv")));
   std::ofstream(path("back.txt")) << "figure_01,figure_00\n";
   ASSERT_EQ(
       RunCmaps("export --network " + snapshot().string() + " --level vertices --pairs " +
                path("back.txt").string() + " --out " + path("back.csv").string())
           .exit_status,
       0);
-  std::istringstream map(ReadFile(path("back.csv"))), values(carried);
+  std::istringstream map(test::ReadFileBytes(path("back.csv"))), values(carried);
   std::string row, value;
   std::getline(map, row);
   std::getline(values, value);
