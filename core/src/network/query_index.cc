@@ -88,15 +88,13 @@ absl::StatusOr<QueryIndex> QueryIndex::Build(VertexLayout layout,
   // Out-edges of non-base vertices, CSR.
   for (int v = 0; v < nv; ++v) out_count[v + 1] += out_count[v];
   index.out_begin_ = out_count;
-  index.out_base_point_.resize(out_count[nv]);
-  index.out_weight_.resize(out_count[nv]);
+  index.out_edges_.resize(out_count[nv]);
   {
     std::vector<int> fill(out_count.begin(), out_count.end() - 1);
     for (const GraphEdge& e : edges) {
       if (layout.base_point(e.from) >= 0) continue;
       const int at = fill[e.from]++;
-      index.out_base_point_[at] = layout.base_point(e.to);
-      index.out_weight_[at] = e.weight;
+      index.out_edges_[at] = {e.weight, layout.base_point(e.to)};
     }
   }
   const int nb = layout.num_base_points();
@@ -119,8 +117,7 @@ absl::StatusOr<QueryIndex> QueryIndex::Build(VertexLayout layout,
 
 size_t QueryIndex::MemoryBytes() const {
   return table_.capacity() * sizeof(Entry) + out_begin_.capacity() * sizeof(int) +
-         out_base_point_.capacity() * sizeof(int) +
-         out_weight_.capacity() * sizeof(float);
+         out_edges_.capacity() * sizeof(OutEdge);
 }
 
 absl::Status QueryIndex::CheckIds(int i, int s, int j) const {
@@ -142,10 +139,11 @@ int QueryIndex::BestOutEdge(int v, int j, float* distance) const {
   const size_t nb = layout_.num_base_points();
   const Entry* row = table_.data() + static_cast<size_t>(j) * nb;
   for (int e = out_begin_[v]; e < out_begin_[v + 1]; ++e) {
-    const float d = out_weight_[e] + row[out_base_point_[e]].distance;
+    const OutEdge& edge = out_edges_[e];
+    const float d = edge.weight + row[edge.base_point].distance;
     if (d < best) {
       best = d;
-      best_u = out_base_point_[e];
+      best_u = edge.base_point;
     }
   }
   *distance = best;
@@ -193,7 +191,7 @@ absl::StatusOr<PointLookup> QueryIndex::Lookup(int i, int s, int j,
     return result;
   }
   float distance;
-  result.image = Resolve(layout_.vertex(i, s), j, &distance);
+  result.image = Resolve(i, s, j, &distance);
   result.distance = distance;
   if (result.image == kUnmapped) {
     result.distance = std::numeric_limits<double>::infinity();
@@ -208,19 +206,18 @@ absl::StatusOr<PointLookup> QueryIndex::Lookup(int i, int s, int j,
   return result;
 }
 
-int QueryIndex::Resolve(int v, int j, float* distance) const {
-  const int u = layout_.base_point(v);
-  if (u >= 0) {
-    const Entry& e = At(j, u);
+int QueryIndex::Resolve(int i, int s, int j, float* distance) const {
+  if (const int rank = layout_.base_rank(i); rank >= 0) {
+    const Entry& e = At(j, layout_.base_point_of(rank, s));
     *distance = e.distance;
     return e.image;
   }
-  const int best = BestOutEdge(v, j, distance);
+  const int best = BestOutEdge(layout_.vertex(i, s), j, distance);
   return best >= 0 && std::isfinite(*distance) ? At(j, best).image : kUnmapped;
 }
 
 int QueryIndex::Image(int i, int s, int j, float* distance) const {
-  if (i != j) return Resolve(layout_.vertex(i, s), j, distance);
+  if (i != j) return Resolve(i, s, j, distance);
   *distance = 0.0f;
   return s;
 }

@@ -51,9 +51,11 @@ class VertexLayout {
   // Base-point number of a global vertex, or -1 for a non-base vertex.
   int base_point(int vertex) const {
     const int r = base_rank_[vertex_shape_[vertex]];
-    return r < 0 ? -1 : base_offsets_[r] + (vertex - offsets_[vertex_shape_[vertex]]);
+    return r < 0 ? -1 : base_point_of(r, vertex - offsets_[vertex_shape_[vertex]]);
   }
   int base_point_vertex(int base_point) const { return base_point_vertex_[base_point]; }
+  // Base-point number of sample s of the base shape of rank `rank`.
+  int base_point_of(int rank, int sample) const { return base_offsets_[rank] + sample; }
   const std::vector<int>& sample_counts() const { return counts_; }
   const std::vector<int>& base_shapes() const { return bases_; }
 
@@ -117,16 +119,21 @@ class QueryIndex {
     return table_[static_cast<size_t>(target) * layout_.num_base_points() + base_point];
   }
   absl::Status CheckIds(int i, int s, int j) const;
-  // phi_ij of global vertex v of S_i != S_j (eq 15) and its distance.
-  int Resolve(int v, int j, float* distance) const;
+  // phi_ij(s) for S_i != S_j (eq 15) and its distance.
+  int Resolve(int i, int s, int j, float* distance) const;
   // Lightest out-edge of non-base vertex v towards S_j: its base point, or -1.
   int BestOutEdge(int v, int j, float* distance) const;
 
   VertexLayout layout_;
-  std::vector<Entry> table_;         // num_shapes rows (targets) x num_base_points
-  std::vector<int> out_begin_;       // num_vertices + 1 (CSR over non-base vertices)
-  std::vector<int> out_base_point_;  // head of each out-edge, as a base point
-  std::vector<float> out_weight_;
+  std::vector<Entry> table_;  // num_shapes rows (targets) x num_base_points
+  // An out-edge of a non-base vertex: weight and head side by side, so that a lookup
+  // reads one cache line per vertex, not one per array.
+  struct OutEdge {
+    float weight;
+    int32_t base_point;  // the head, as a base point
+  };
+  std::vector<int> out_begin_;  // num_vertices + 1 (CSR over non-base vertices)
+  std::vector<OutEdge> out_edges_;
 };
 
 }  // namespace cmaps
