@@ -70,15 +70,31 @@ void GatherLocalDistances(std::span<const int> ids_s, const Eigen::MatrixXf& dis
   }
 }
 
+// ThreadSanitizer instruments the ifunc resolver that picks a target_clones version,
+// and the dynamic loader runs that resolver before TSan's runtime exists: every binary
+// linking this file crashed at load. Under TSan only the default version is built.
+#if defined(__SANITIZE_THREAD__)
+#define CMAPS_AVX2_CLONES
+#elif defined(__has_feature)
+#if __has_feature(thread_sanitizer)
+#define CMAPS_AVX2_CLONES
+#endif
+#endif
+#ifndef CMAPS_AVX2_CLONES
+#define CMAPS_AVX2_CLONES __attribute__((target_clones("avx2", "default")))
+#endif
+
 // One undirected edge {s, u} with weight w: the kernel block K(i, j) = K(s,u,t_i,t'_j)
 // over supp(s) x supp(u) from the gathered distances, then accumulator_s += w K c_u and
 // out_upper = w K^T c_s. Compiled for AVX2 as well, chosen at run time; both versions
 // perform the same operations in the same order, so they give the same numbers.
-__attribute__((target_clones("avx2", "default"))) void ProcessEdge(
-    size_t rows, const double* __restrict values_s, std::span<const int> positions,
-    const double* __restrict values_u, double weight, float d_source,
-    float inverse_two_sigma_sq, const float* __restrict local, float* __restrict block,
-    double* __restrict accumulator_s, double* __restrict out_upper) {
+CMAPS_AVX2_CLONES void ProcessEdge(size_t rows, const double* __restrict values_s,
+                                   std::span<const int> positions,
+                                   const double* __restrict values_u, double weight,
+                                   float d_source, float inverse_two_sigma_sq,
+                                   const float* __restrict local, float* __restrict block,
+                                   double* __restrict accumulator_s,
+                                   double* __restrict out_upper) {
   const size_t cols = positions.size();
   for (size_t j = 0; j < cols; ++j) {
     const float* __restrict d = local + static_cast<size_t>(positions[j]) * rows;
