@@ -12,6 +12,8 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <thread>
+#include <vector>
 
 namespace cmaps {
 namespace {
@@ -208,6 +210,38 @@ TEST(AtomicFileTest, SigintRemovesTheTemporaryFile) { SignalDuringStreamedWrite(
 
 TEST(AtomicFileTest, SigtermRemovesTheTemporaryFile) {
   SignalDuringStreamedWrite(SIGTERM);
+}
+
+// Threads writing different files at once share the registry of temporaries (one slot
+// each, reused as soon as a write ends): every file lands whole, no temporary is left,
+// and under ThreadSanitizer (docs/SANITIZERS.md) the slots' paths are never read while
+// another thread fills them.
+TEST(AtomicFileTest, ThreadsWritingDifferentFilesAtOnceAllLand) {
+  const fs::path dir = TestDir("threads");
+  constexpr int kThreads = 4;
+  constexpr int kWrites = 200;
+  std::vector<std::thread> threads;
+  for (int t = 0; t < kThreads; ++t) {
+    threads.emplace_back([&dir, t] {
+      for (int k = 0; k < kWrites; ++k) {
+        const fs::path path = dir / ("file" + std::to_string(t));
+        const std::string text = std::to_string(t) + ":" + std::to_string(k);
+        EXPECT_TRUE(WriteFileAtomically(path, text).ok());
+      }
+    });
+  }
+  for (std::thread& thread : threads) thread.join();
+  for (int t = 0; t < kThreads; ++t) {
+    EXPECT_EQ(ReadFile(dir / ("file" + std::to_string(t))),
+              std::to_string(t) + ":" + std::to_string(kWrites - 1));
+  }
+  int files = 0;
+  for (const auto& entry : fs::directory_iterator(dir)) {
+    EXPECT_EQ(entry.path().filename().string().find(".tmp-"), std::string::npos)
+        << entry.path();
+    ++files;
+  }
+  EXPECT_EQ(files, kThreads);
 }
 
 }  // namespace

@@ -9,6 +9,7 @@
 #include <atomic>
 #include <cerrno>
 #include <cstring>
+#include <mutex>
 #include <string>
 #include <system_error>
 
@@ -31,6 +32,11 @@ struct Slot {
 
 Slot g_slots[kMaxRegisteredTemporaries];
 
+// Serialises Register and Unregister between threads: both read the paths of ready
+// slots, which a thread claiming a freed slot overwrites (a data race ThreadSanitizer
+// reported with threads writing files at once). The signal handler takes no lock.
+std::mutex g_registry_mutex;
+
 extern "C" void RemoveRegisteredAndReraise(int signal_number) {
   const int saved_errno = errno;
   for (Slot& slot : g_slots) {
@@ -50,6 +56,7 @@ void RegisterTemporary(const std::filesystem::path& temporary) {
   std::error_code error;
   const std::string path = std::filesystem::absolute(temporary, error).string();
   if (error || path.size() >= PATH_MAX) return;
+  std::lock_guard lock(g_registry_mutex);
   for (Slot& slot : g_slots) {
     if (slot.state.load(std::memory_order_acquire) == kReady &&
         path == absl::string_view(slot.path)) {
@@ -70,6 +77,7 @@ void UnregisterTemporary(const std::filesystem::path& temporary) {
   std::error_code error;
   const std::string path = std::filesystem::absolute(temporary, error).string();
   if (error) return;
+  std::lock_guard lock(g_registry_mutex);
   for (Slot& slot : g_slots) {
     int expected = kReady;
     if (slot.state.load(std::memory_order_acquire) == kReady &&
