@@ -140,6 +140,7 @@ absl::StatusOr<uint64_t> BuildJobs::Commit(const std::string& collection,
 
 // A record is a few "key value" lines; the error message is the rest of its line.
 void BuildJobs::WriteRecord(const BuildJob& job) const {
+  std::lock_guard lock(records_mutex_);
   const v1::BuildEvent event = job.Event(job.num_notes(), nullptr);
   std::string message = event.error().message();
   for (char& c : message) {

@@ -48,6 +48,10 @@ class BuildJobs {
   CollectionRegistry& registry_;
   const ServerOptions& options_;
   mutable std::mutex mutex_;
+  // Held across a record's read of the job and its write: Start (gRPC thread) and Run
+  // (pool thread) write the same jobs/<id>.job, through the same temporary name, and
+  // the last rename must carry the newest state.
+  mutable std::mutex records_mutex_;
   absl::flat_hash_map<std::string, std::shared_ptr<BuildJob>> jobs_;
   absl::flat_hash_set<std::string> building_;  // collections with an unfinished job
   int unfinished_ = 0;
