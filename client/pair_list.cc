@@ -1,12 +1,11 @@
 #include "pair_list.h"
 
-#include <fstream>
-
 #include "absl/container/flat_hash_set.h"
 #include "absl/strings/match.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_split.h"
 #include "cmaps/base/file_error.h"
+#include "cmaps/base/input_file.h"
 #include "cmaps/base/message_quote.h"
 
 namespace cmaps::cli {
@@ -92,9 +91,9 @@ absl::StatusOr<PairList> ParsePairList(
 
 absl::StatusOr<PairList> ReadPairList(
     const std::string& path, const std::function<int(absl::string_view)>& find_shape) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return OpenError(path);
-  return ParsePairList(in, path, find_shape);
+  absl::StatusOr<InputFile> file = InputFile::Open(path);
+  if (!file.ok()) return file.status();
+  return ParsePairList(*file->Stream(), path, find_shape);
 }
 
 std::string RepeatedPairsNote(const PairList& list, const std::string& path) {

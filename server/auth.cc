@@ -1,25 +1,25 @@
 #include "auth.h"
 
-#include <fstream>
-#include <sstream>
+#include <cstdint>
 
 #include "absl/strings/ascii.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/string_view.h"
+#include "cmaps/base/input_file.h"
 
 namespace cmaps::server {
 namespace {
 
 constexpr absl::string_view kBearer = "Bearer ";
+constexpr uint64_t kMaxTokenFileBytes = 64 << 10;
 
 absl::StatusOr<std::string> ReadToken(const std::filesystem::path& path) {
   if (path.empty()) return std::string();
-  std::ifstream in(path, std::ios::binary);
-  if (!in)
-    return absl::NotFoundError(absl::StrCat("cannot open token file ", path.string()));
-  std::ostringstream text;
-  text << in.rdbuf();
-  const std::string token(absl::StripAsciiWhitespace(text.str()));
+  // A FIFO or a device is refused by the open itself, not waited on at start.
+  absl::StatusOr<std::string> text =
+      ReadInputFile(path, absl::StrCat("token file ", path.string()), kMaxTokenFileBytes);
+  if (!text.ok()) return text.status();
+  const std::string token(absl::StripAsciiWhitespace(*text));
   if (token.empty() || token.find_first_of("\r\n") != std::string::npos) {
     return absl::InvalidArgumentError(
         absl::StrCat("token file ", path.string(), " must hold one non-empty line"));

@@ -6,13 +6,12 @@
 
 #include <condition_variable>
 #include <cstdio>
-#include <fstream>
 #include <mutex>
-#include <sstream>
 
 #include "absl/strings/str_cat.h"
 #include "auth.h"
 #include "build_jobs.h"
+#include "cmaps/base/input_file.h"
 #include "cmaps/base/status_macros.h"
 #include "collection_registry.h"
 #include "collection_store.h"
@@ -114,12 +113,18 @@ absl::StatusOr<std::unique_ptr<CmapsServer>> CmapsServer::Start(ServerOptions op
       grpc::InsecureServerCredentials();
   if (!options.tls_cert_file.empty()) {
     grpc::SslServerCredentialsOptions ssl;
-    std::ifstream cert(options.tls_cert_file), key(options.tls_key_file);
-    if (!cert || !key) return absl::NotFoundError("cannot read --tls-cert or --tls-key");
-    std::stringstream cert_text, key_text;
-    cert_text << cert.rdbuf();
-    key_text << key.rdbuf();
-    ssl.pem_key_cert_pairs.push_back({key_text.str(), cert_text.str()});
+    constexpr uint64_t kMaxPemBytes = 1 << 20;
+    CMAPS_ASSIGN_OR_RETURN(
+        std::string cert_text,
+        ReadInputFile(options.tls_cert_file,
+                      absl::StrCat("--tls-cert ", options.tls_cert_file.string()),
+                      kMaxPemBytes));
+    CMAPS_ASSIGN_OR_RETURN(
+        std::string key_text,
+        ReadInputFile(options.tls_key_file,
+                      absl::StrCat("--tls-key ", options.tls_key_file.string()),
+                      kMaxPemBytes));
+    ssl.pem_key_cert_pairs.push_back({std::move(key_text), std::move(cert_text)});
     credentials = grpc::SslServerCredentials(ssl);
   }
 

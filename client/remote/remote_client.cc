@@ -1,10 +1,10 @@
 #include "remote/remote_client.h"
 
 #include <algorithm>
-#include <fstream>
 
 #include "absl/strings/str_cat.h"
 #include "cmaps/base/file_error.h"
+#include "cmaps/base/input_file.h"
 #include "convert/attribute_kind.h"
 #include "remote/grpc_errors.h"
 
@@ -53,12 +53,15 @@ absl::StatusOr<v1::BuildJob> RemoteClient::UploadBuild(
   bool writing = writer->Write(message);
   std::string buffer(kUploadChunkBytes, '\0');
   for (size_t f = 0; writing && f < files.size(); ++f) {
-    std::ifstream in(files[f], std::ios::binary);
-    if (!in) {
+    // A FIFO or a device is refused by the open itself (base/input_file.h).
+    absl::StatusOr<InputFile> file = InputFile::Open(files[f]);
+    if (!file.ok()) {
       context->TryCancel();
       writer->Finish();
-      return OpenError(files[f]);
+      return file.status();
     }
+    const std::unique_ptr<std::istream> stream = file->Stream();
+    std::istream& in = *stream;
     uint64_t offset = 0;
     while (writing && in) {
       in.read(buffer.data(), static_cast<std::streamsize>(buffer.size()));

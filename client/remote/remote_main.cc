@@ -1,16 +1,19 @@
 #include "remote/remote_main.h"
 
+#include <cstdint>
 #include <cstdio>
-#include <fstream>
-#include <sstream>
 
 #include "absl/strings/ascii.h"
 #include "absl/strings/str_cat.h"
 #include "cmaps/base/file_error.h"
+#include "cmaps/base/input_file.h"
 #include "remote/remote_command.h"
 
 namespace cmaps::cli::remote {
 namespace {
+
+constexpr uint64_t kMaxTokenFileBytes = 64 << 10;
+constexpr uint64_t kMaxPemBytes = 1 << 20;
 
 constexpr char kRemoteUsage[] =
     R"(usage: cmaps --server HOST:PORT [--token-file FILE] [--tls-ca FILE | --tls]
@@ -108,29 +111,25 @@ absl::StatusOr<std::shared_ptr<grpc::ChannelCredentials>> Credentials(
   if (!global.tls) return grpc::InsecureChannelCredentials();
   grpc::SslCredentialsOptions ssl;
   if (!global.tls_ca_file.empty()) {
-    std::ifstream in(global.tls_ca_file);
-    if (!in) {
-      return absl::NotFoundError(
-          absl::StrCat("cannot open --tls-ca ", global.tls_ca_file));
-    }
-    std::stringstream pem;
-    pem << in.rdbuf();
-    if (pem.str().find("-----BEGIN CERTIFICATE-----") == std::string::npos) {
+    absl::StatusOr<std::string> pem = ReadInputFile(
+        global.tls_ca_file, absl::StrCat("--tls-ca ", global.tls_ca_file), kMaxPemBytes);
+    if (!pem.ok()) return pem.status();
+    if (pem->find("-----BEGIN CERTIFICATE-----") == std::string::npos) {
       return absl::InvalidArgumentError(
           absl::StrCat("--tls-ca ", global.tls_ca_file, " holds no PEM certificate"));
     }
-    ssl.pem_root_certs = pem.str();
+    ssl.pem_root_certs = *std::move(pem);
   }
   return grpc::SslCredentials(ssl);
 }
 
 absl::StatusOr<std::string> ReadToken(const std::string& path) {
   if (path.empty()) return std::string();
-  std::ifstream in(path);
-  if (!in) return OpenError(path, absl::StrCat("--token-file ", path));
-  std::stringstream text;
-  text << in.rdbuf();
-  const std::string token(absl::StripAsciiWhitespace(text.str()));
+  // A FIFO or a device is refused by the open itself (base/input_file.h).
+  absl::StatusOr<std::string> text =
+      ReadInputFile(path, absl::StrCat("--token-file ", path), kMaxTokenFileBytes);
+  if (!text.ok()) return text.status();
+  const std::string token(absl::StripAsciiWhitespace(*text));
   if (token.empty())
     return absl::InvalidArgumentError(absl::StrCat("--token-file ", path, " is empty"));
   return token;

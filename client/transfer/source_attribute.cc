@@ -1,9 +1,9 @@
 // The source attribute by file type, and the names of the attribute kinds.
-#include <fstream>
-#include <sstream>
+#include <cstdint>
 
 #include "absl/strings/ascii.h"
 #include "absl/strings/str_cat.h"
+#include "cmaps/base/input_file.h"
 #include "cmaps/mesh/mesh_io.h"
 #include "transfer/attribute_readers.h"
 
@@ -20,12 +20,9 @@ constexpr struct {
               {"label", AttributeKind::kLabel}};
 
 absl::StatusOr<std::string> ReadBytes(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return absl::NotFoundError(absl::StrCat("cannot open ", path.string()));
-  std::ostringstream bytes;
-  bytes << in.rdbuf();
-  if (in.bad()) return absl::DataLossError(absl::StrCat("cannot read ", path.string()));
-  return bytes.str();
+  // A FIFO or a device is refused by the open itself (base/input_file.h).
+  constexpr uint64_t kMaxAttributeFileBytes = uint64_t{1} << 30;
+  return ReadInputFile(path, path.string(), kMaxAttributeFileBytes);
 }
 
 }  // namespace

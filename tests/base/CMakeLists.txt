@@ -4,3 +4,4 @@ cmaps_cc_test(NAME base_file_error_test SRCS file_error_test.cc DEPS cmaps::base
 cmaps_cc_test(NAME base_message_quote_test SRCS message_quote_test.cc DEPS cmaps::base)
 cmaps_cc_test(NAME base_output_paths_test SRCS output_paths_test.cc DEPS cmaps::base)
 cmaps_cc_test(NAME base_shape_name_test SRCS shape_name_test.cc DEPS cmaps::base)
+cmaps_cc_test(NAME base_input_file_test SRCS input_file_test.cc DEPS cmaps::base cmaps::testing)

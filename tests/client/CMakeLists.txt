@@ -1,5 +1,7 @@
 cmaps_cc_test(NAME client_command_line_test SRCS command_line_test.cc DEPS cmaps::command_line)
 cmaps_cc_test(NAME client_commands_test SRCS commands_test.cc DEPS cmaps::cli)
+cmaps_cc_test(NAME client_pair_list_test SRCS pair_list_test.cc
+  DEPS cmaps::cli cmaps::testing)
 cmaps_cc_test(NAME client_cli_test SRCS cli_test.cc DEPS cmaps::mesh cmaps::collection)
 target_compile_definitions(client_cli_test PRIVATE CMAPS_BINARY="$<TARGET_FILE:cmaps>")
 add_dependencies(client_cli_test cmaps)

@@ -8,6 +8,8 @@
 #include <fstream>
 #include <string>
 
+#include "testing/fifo.h"
+
 namespace cmaps {
 namespace {
 
@@ -180,6 +182,13 @@ TEST(FaustGroundTruthTest, ReadsFaust5kTemplateFiles) {
   }
   // Only points on the symmetry plane coincide with their mirror.
   EXPECT_GT(differing, 4000);
+}
+
+TEST_F(GroundTruthTest, AFifoIsRefusedWithoutBlocking) {
+  const absl::Status status = test::ReadFromFifo(
+      dir_ / "fifo.vts", [](const auto& path) { return ReadVts(path, 4).status(); });
+  EXPECT_EQ(status.code(), absl::StatusCode::kInvalidArgument) << status;
+  EXPECT_THAT(std::string(status.message()), HasSubstr("not a regular file (a FIFO)"));
 }
 
 }  // namespace

@@ -13,6 +13,8 @@
 
 #include "absl/strings/str_cat.h"
 #include "cmaps/maps/vertex_map.h"
+#include "testing/fifo.h"
+#include "testing/mesh_files.h"
 
 namespace cmaps {
 namespace {
@@ -420,6 +422,20 @@ TEST(SnapToSamplesTest, RejectsInconsistentMaps) {
   map.weight = 1;
   map.target = 0;
   EXPECT_FALSE(SnapToSamples(map, shapes[0], shapes[0]).ok());
+}
+
+TEST(InitialMapCsvTest, AFifoIsRefusedWithoutBlocking) {
+  const std::vector<Shape> no_shapes;
+  absl::Status status = test::ReadFromFifo(
+      test::TestDir() / "maps.csv",
+      [&](const auto& path) { return ReadInitialMapsCsv(path, no_shapes).status(); });
+  EXPECT_EQ(status.code(), absl::StatusCode::kInvalidArgument) << status;
+  EXPECT_THAT(std::string(status.message()), HasSubstr("not a regular file (a FIFO)"));
+  status = test::ReadFromFifo(test::TestDir() / "graph.csv", [&](const auto& path) {
+    return ReadModelGraphCsv(path, no_shapes).status();
+  });
+  EXPECT_EQ(status.code(), absl::StatusCode::kInvalidArgument) << status;
+  EXPECT_THAT(std::string(status.message()), HasSubstr("not a regular file (a FIFO)"));
 }
 
 }  // namespace

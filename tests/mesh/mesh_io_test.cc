@@ -23,6 +23,7 @@
 #include <string>
 #include <vector>
 
+#include "testing/fifo.h"
 #include "testing/mesh_files.h"
 
 // The largest single request to operator new while armed (Eigen uses malloc, but cmaps
@@ -373,6 +374,14 @@ TEST(MeshIoTest, LoadsFaust5kOff) {
 
 TEST(MeshIoTest, LoadsFaust10BinaryPly) {
   CheckSharedMesh("faust10/tr_reg_000.ply", 6890, 13776, "ply binary_little_endian");
+}
+
+TEST(MeshIoTest, AFifoIsRefusedWithoutBlocking) {
+  const absl::Status status =
+      test::ReadFromFifo(test::TestDir() / "fifo.off",
+                         [](const auto& path) { return LoadMesh(path).status(); });
+  EXPECT_EQ(status.code(), absl::StatusCode::kInvalidArgument) << status;
+  EXPECT_THAT(std::string(status.message()), HasSubstr("not a regular file (a FIFO)"));
 }
 
 }  // namespace

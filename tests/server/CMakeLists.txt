@@ -25,3 +25,4 @@ set_tests_properties(server_process_test PROPERTIES TIMEOUT 600)
 cmaps_cc_test(NAME attribute_kind_test SRCS attribute_kind_test.cc
   DEPS cmaps::proto_convert)
 cmaps_cc_test(NAME map_chunk_test SRCS map_chunk_test.cc DEPS cmaps::server)
+cmaps_cc_test(NAME server_auth_test SRCS auth_test.cc DEPS cmaps::server cmaps::testing)

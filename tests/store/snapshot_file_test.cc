@@ -15,6 +15,8 @@
 
 #include "cmaps/store/byte_io.h"
 #include "store/largest_allocation.h"
+#include "testing/fifo.h"
+#include "testing/mesh_files.h"
 
 namespace cmaps {
 namespace {
@@ -314,6 +316,15 @@ TEST(SnapshotFileTest, AHugeSparseFileIsRefusedFromItsHeaderWithBoundedMemory) {
 TEST(SnapshotFileTest, ReadRefusesWhatIsNotARegularFile) {
   EXPECT_EQ(SnapshotFile::Read(testing::TempDir()).status().code(),
             absl::StatusCode::kInvalidArgument);
+}
+
+// A FIFO given as the snapshot must be refused before open() waits for a writer.
+TEST(SnapshotFileTest, AFifoIsRefusedWithoutBlocking) {
+  const absl::Status status = test::ReadFromFifo(
+      test::TestDir() / "fifo.cmaps",
+      [](const auto& path) { return SnapshotFile::Read(path).status(); });
+  EXPECT_EQ(status.code(), absl::StatusCode::kInvalidArgument) << status;
+  EXPECT_THAT(std::string(status.message()), HasSubstr("not a regular file (a FIFO)"));
 }
 
 }  // namespace

@@ -7,6 +7,7 @@
 #   initial_shapes.h      the symmetric blob and its moved copies (initial/ tests)
 #   network_collections.h synthetic collections and base maps (network/ tests)
 #   joint_instances.h     random joint-optimisation instances and brute force (sync/)
+#   fifo.h                ReadFromFifo: a reader given a FIFO must refuse it promptly
 # The last three are header-only and need the library of their area, which the tests
 # that include them link anyway.
 cmaps_cc_library(
@@ -18,6 +19,7 @@ cmaps_cc_library(
     testing/initial_shapes.h
     testing/network_collections.h
     testing/joint_instances.h
-  SRCS mesh_files.cc
+    testing/fifo.h
+  SRCS mesh_files.cc fifo.cc
   DEPS cmaps::mesh cmaps::shape Eigen3::Eigen absl::status absl::statusor absl::strings
        GTest::gmock GTest::gtest)

@@ -21,6 +21,7 @@
 #include "absl/strings/string_view.h"
 #include "cmaps/base/atomic_file.h"
 #include "cmaps/base/file_error.h"
+#include "cmaps/base/input_file.h"
 #include "cmaps/base/message_quote.h"
 #include "cmaps/base/shape_name.h"
 #include "cmaps/base/status_macros.h"
@@ -330,10 +331,9 @@ absl::StatusOr<std::vector<InitialMap>> ParseInitialMapsCsv(
 absl::StatusOr<std::vector<InitialMap>> ReadInitialMapsCsv(
     const std::filesystem::path& path, std::span<const Shape> shapes,
     const InitialMapCsvOptions& options, InitialMapCsvSummary* summary) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return OpenError(path);
+  CMAPS_ASSIGN_OR_RETURN(const InputFile file, InputFile::Open(path));
   absl::StatusOr<std::vector<InitialMap>> maps =
-      ParseInitialMapsCsv(in, shapes, options, summary);
+      ParseInitialMapsCsv(*file.Stream(), shapes, options, summary);
   if (!maps.ok()) {
     return absl::Status(maps.status().code(),
                         absl::StrCat(path.string(), ": ", maps.status().message()));
@@ -368,9 +368,8 @@ absl::StatusOr<ModelGraph> ReadModelGraphCsv(const std::filesystem::path& path,
                                              std::span<const Shape> shapes,
                                              const InitialMapCsvOptions& options,
                                              InitialMapCsvSummary* summary) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return OpenError(path);
-  return ParseModelGraphCsv(in, path.string(), shapes, options, summary);
+  CMAPS_ASSIGN_OR_RETURN(const InputFile file, InputFile::Open(path));
+  return ParseModelGraphCsv(*file.Stream(), path.string(), shapes, options, summary);
 }
 
 absl::Status WriteInitialMapsCsv(std::span<const VertexMap> maps,

@@ -9,6 +9,7 @@
 #include "absl/strings/ascii.h"
 #include "absl/strings/str_cat.h"
 #include "cmaps/base/file_error.h"
+#include "cmaps/base/input_file.h"
 #include "cmaps/base/status_macros.h"
 #include "mesh/internal/mesh_builder.h"
 #include "mesh/internal/obj_reader.h"
@@ -110,30 +111,17 @@ absl::StatusOr<TriangleMesh> LoadMesh(const std::filesystem::path& path,
   const std::string file = path.filename().string();
   // The extension first: never read a large file cmaps cannot parse anyway.
   if (ReaderFor(path.filename()) == nullptr) return UnknownExtension(file);
-  std::error_code error;
-  const std::filesystem::file_status status = std::filesystem::status(path, error);
-  if (status.type() == std::filesystem::file_type::not_found) {
+  // A FIFO, a device or a folder is refused by the open itself (base/input_file.h).
+  absl::StatusOr<InputFile> input = InputFile::Open(path, file);
+  if (absl::IsNotFound(input.status())) {
     return absl::NotFoundError(absl::StrCat(file, ": no such file"));
   }
-  if (error) {
-    return FileError("access", file, error);
-  }
-  if (status.type() != std::filesystem::file_type::regular) {
-    return absl::InvalidArgumentError(absl::StrCat(file, ": not a regular file"));
-  }
-  const uintmax_t size = std::filesystem::file_size(path, error);
-  if (error) {
-    return FileError("read the size", file, error);
-  }
-  CMAPS_RETURN_IF_ERROR(CheckSize(file, size, options));
-
-  std::string bytes(size, '\0');
-  std::FILE* stream = std::fopen(path.c_str(), "rb");
-  if (stream == nullptr) return OpenError(path, file);
-  const size_t got = std::fread(bytes.data(), 1, bytes.size(), stream);
-  std::fclose(stream);
-  if (got != bytes.size()) {
-    return absl::InvalidArgumentError(absl::StrCat(file, ": read ", got, " of ", size,
+  if (!input.ok()) return input.status();
+  CMAPS_RETURN_IF_ERROR(CheckSize(file, input->size(), options));
+  CMAPS_ASSIGN_OR_RETURN(const std::string bytes, input->ReadAll(input->size()));
+  if (bytes.size() != input->size()) {
+    return absl::InvalidArgumentError(absl::StrCat(file, ": read ", bytes.size(), " of ",
+                                                   input->size(),
                                                    " bytes (changed while reading?)"));
   }
   return ParseMesh(bytes, path.filename().string(), options, report);

@@ -15,6 +15,7 @@
 #include "absl/strings/str_cat.h"
 #include "cmaps/base/atomic_file.h"
 #include "cmaps/base/file_error.h"
+#include "cmaps/base/input_file.h"
 #include "cmaps/base/status_macros.h"
 #include "cmaps/store/byte_io.h"
 
@@ -75,25 +76,16 @@ class FileSource : public ByteSource {
  public:
   static absl::StatusOr<std::unique_ptr<FileSource>> Open(
       const std::filesystem::path& path) {
-    const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
-    if (fd < 0) return OpenError(path);
-    auto source = std::unique_ptr<FileSource>(new FileSource(fd, path.string()));
-    struct stat info {};
-    if (::fstat(fd, &info) != 0) return FileError("stat", source->name_, errno);
-    if (!S_ISREG(info.st_mode)) {
-      return absl::InvalidArgumentError(
-          absl::StrCat(source->name_, ": not a regular file"));
-    }
-    source->size_ = static_cast<uint64_t>(info.st_size);
-    return source;
+    // A FIFO or a device is refused here, before anything waits on it.
+    CMAPS_ASSIGN_OR_RETURN(InputFile file, InputFile::Open(path));
+    return std::unique_ptr<FileSource>(new FileSource(std::move(file)));
   }
-  ~FileSource() override { ::close(fd_); }
-  uint64_t size() const override { return size_; }
+  uint64_t size() const override { return file_.size(); }
   absl::Status ReadAt(uint64_t offset, size_t n, char* out) const override {
     while (n > 0) {
-      const ssize_t got = ::pread(fd_, out, n, static_cast<off_t>(offset));
+      const ssize_t got = ::pread(file_.fd(), out, n, static_cast<off_t>(offset));
       if (got < 0 && errno == EINTR) continue;
-      if (got < 0) return FileError("read", name_, errno);
+      if (got < 0) return FileError("read", file_.name(), errno);
       if (got == 0) return absl::DataLossError("the file shrank while it was read");
       out += got;
       n -= static_cast<size_t>(got);
@@ -103,10 +95,8 @@ class FileSource : public ByteSource {
   }
 
  private:
-  FileSource(int fd, std::string name) : fd_(fd), name_(std::move(name)) {}
-  int fd_;
-  std::string name_;
-  uint64_t size_ = 0;
+  explicit FileSource(InputFile file) : file_(std::move(file)) {}
+  InputFile file_;
 };
 
 // Where a section lies in the file, as its header or table entry claims (checked

@@ -10,30 +10,13 @@
 #include "absl/strings/str_cat.h"
 #include "cmaps/base/atomic_file.h"
 #include "cmaps/base/file_error.h"
+#include "cmaps/base/input_file.h"
 
 namespace cmaps::eval_internal {
 
 absl::StatusOr<std::string> ReadTextFile(const std::filesystem::path& path) {
-  std::error_code error;
-  if (!std::filesystem::is_regular_file(path, error)) {
-    return absl::NotFoundError(absl::StrCat("no such file: ", path.string()));
-  }
-  const std::uintmax_t size = std::filesystem::file_size(path, error);
-  if (error) {
-    return FileError("stat", path.string(), error);
-  }
-  if (size > kMaxTextFileBytes) {
-    return absl::ResourceExhaustedError(absl::StrCat(
-        path.string(), " is ", size, " bytes, over the limit of ", kMaxTextFileBytes));
-  }
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return OpenError(path);
-  std::string text(static_cast<size_t>(size), '\0');
-  in.read(text.data(), static_cast<std::streamsize>(size));
-  text.resize(static_cast<size_t>(in.gcount()));
-  if (in.bad())
-    return absl::DataLossError(absl::StrCat("failed reading ", path.string()));
-  return text;
+  // A FIFO or a device is refused by the open itself (base/input_file.h).
+  return ReadInputFile(path, path.string(), kMaxTextFileBytes);
 }
 
 absl::StatusOr<std::vector<long long>> ParseIntegerLines(
