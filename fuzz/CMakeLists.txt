@@ -11,16 +11,26 @@ cmaps_cc_library(
   INCLUDE_DIR ${CMAKE_CURRENT_SOURCE_DIR}
   HDRS fuzz_shapes.h with_valid_checksums.h
   SRCS fuzz_shapes.cc with_valid_checksums.cc
-  DEPS cmaps::shape cmaps::store)
+  DEPS cmaps::shape cmaps::store cmaps::maps)
+
+# The served version of the request fuzzer (fuzz_version.h).
+cmaps_cc_library(
+  NAME fuzz_server_support
+  INCLUDE_DIR ${CMAKE_CURRENT_SOURCE_DIR}
+  HDRS fuzz_version.h
+  SRCS fuzz_version.cc
+  DEPS cmaps::fuzz_support cmaps::server cmaps::pipeline)
 
 # name -> sources and libraries; the four mesh targets share mesh_fuzzer.cc.
 set(cmaps_fuzz_targets mesh_off mesh_obj mesh_ply mesh_stl initial_map_csv snapshot
-    snapshot_sections shape_codec model_graph_codec network_codec)
+    snapshot_sections shape_codec model_graph_codec network_codec pair_list
+    server_requests)
 set(seeds_dir ${CMAKE_CURRENT_BINARY_DIR}/seeds)
 
 add_executable(cmaps_fuzz_seeds make_seeds.cc)
-target_link_libraries(cmaps_fuzz_seeds PRIVATE cmaps::fuzz_support cmaps::testing
-                      cmaps::pipeline cmaps::maps cmaps::mesh)
+target_link_libraries(cmaps_fuzz_seeds PRIVATE cmaps::fuzz_support
+                      cmaps::fuzz_server_support cmaps::testing cmaps::pipeline
+                      cmaps::maps cmaps::mesh cmaps::cli)
 cmaps_target_defaults(cmaps_fuzz_seeds)
 set_target_properties(cmaps_fuzz_seeds PROPERTIES RUNTIME_OUTPUT_DIRECTORY
                       ${CMAKE_CURRENT_BINARY_DIR})
@@ -43,6 +53,10 @@ foreach(name ${cmaps_fuzz_targets})
       set(deps cmaps::fuzz_support cmaps::store)
     elseif(name STREQUAL "network_codec")
       set(deps cmaps::fuzz_support cmaps::network)
+    elseif(name STREQUAL "pair_list")
+      set(deps cmaps::cli)
+    elseif(name STREQUAL "server_requests")
+      set(deps cmaps::fuzz_server_support)
     else()  # the snapshot's sections are decoded by FromSnapshot
       set(deps cmaps::fuzz_support cmaps::pipeline)
     endif()

@@ -1,7 +1,10 @@
 #include "fuzz_shapes.h"
 
 #include <cmath>
+#include <sstream>
 #include <string>
+
+#include "cmaps/maps/initial_map_csv.h"
 
 namespace cmaps::fuzz {
 namespace {
@@ -40,6 +43,25 @@ const std::vector<Shape>& FuzzShapes() {
   static const std::vector<Shape>* shapes =
       new std::vector<Shape>{CubeShape("a"), CubeShape("b"), CubeShape("c")};
   return *shapes;
+}
+
+std::string FuzzInitialMapsCsv(bool with_weight) {
+  std::ostringstream csv;
+  csv << (with_weight ? kInitialMapCsvHeader
+                      : "source_shape,target_shape,source_vertex,target_vertex")
+      << "\n";
+  const char* names[] = {"a", "b", "c"};
+  for (int i = 0; i < 3; ++i) {
+    for (int j = 0; j < 3; ++j) {
+      if (i == j) continue;
+      for (int v = 0; v < 8; ++v) {
+        csv << names[i] << "," << names[j] << "," << v << "," << (v + i + j) % 8;
+        if (with_weight) csv << "," << 0.5 + v / 16.0;
+        csv << "\n";
+      }
+    }
+  }
+  return csv.str();
 }
 
 }  // namespace cmaps::fuzz

@@ -4,6 +4,7 @@
 #ifndef CMAPS_FUZZ_FUZZ_SHAPES_H_
 #define CMAPS_FUZZ_FUZZ_SHAPES_H_
 
+#include <string>
 #include <vector>
 
 #include "cmaps/shape/shape.h"
@@ -11,6 +12,10 @@
 namespace cmaps::fuzz {
 
 const std::vector<Shape>& FuzzShapes();
+
+// An initial-map CSV over FuzzShapes(): every ordered pair, each vertex to a vertex of
+// the target, with or without the weight column.
+std::string FuzzInitialMapsCsv(bool with_weight);
 
 }  // namespace cmaps::fuzz
 

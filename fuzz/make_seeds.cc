@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "build_upload.h"
 #include "cmaps/base/progress.h"
 #include "cmaps/maps/initial_map_csv.h"
 #include "cmaps/mesh/mesh_io.h"
@@ -20,6 +21,10 @@
 #include "cmaps/store/shape_codec.h"
 #include "cmaps/store/snapshot_file.h"
 #include "fuzz_shapes.h"
+#include "fuzz_version.h"
+#include "map_request.h"
+#include "pair_list.h"
+#include "point_lookup.h"
 #include "testing/mesh_files.h"
 
 namespace cmaps::fuzz {
@@ -69,34 +74,14 @@ void MeshSeeds(const fs::path& out) {
   }
 }
 
-// Every ordered pair of the three shapes, each vertex to a vertex of the target.
-std::string InitialMapsCsv(bool with_weight) {
-  std::ostringstream csv;
-  csv << (with_weight ? kInitialMapCsvHeader
-                      : "source_shape,target_shape,source_vertex,target_vertex")
-      << "\n";
-  const char* names[] = {"a", "b", "c"};
-  for (int i = 0; i < 3; ++i) {
-    for (int j = 0; j < 3; ++j) {
-      if (i == j) continue;
-      for (int v = 0; v < 8; ++v) {
-        csv << names[i] << "," << names[j] << "," << v << "," << (v + i + j) % 8;
-        if (with_weight) csv << "," << 0.5 + v / 16.0;
-        csv << "\n";
-      }
-    }
-  }
-  return csv.str();
-}
-
 absl::StatusOr<ModelGraph> CsvSeeds(const fs::path& out) {
   for (const bool with_weight : {true, false}) {
-    const std::string csv = InitialMapsCsv(with_weight);
+    const std::string csv = FuzzInitialMapsCsv(with_weight);
     std::istringstream in(csv);
     if (!ParseInitialMapsCsv(in, FuzzShapes()).ok()) Fail("initial-map CSV seed refused");
     Write(out / "initial_map_csv", with_weight ? "weighted.csv" : "plain.csv", csv);
   }
-  std::istringstream in(InitialMapsCsv(true));
+  std::istringstream in(FuzzInitialMapsCsv(true));
   return ParseModelGraphCsv(in, "seed", FuzzShapes());
 }
 
@@ -135,6 +120,90 @@ void SnapshotSeeds(const fs::path& out, const ModelGraph& initial) {
   }
 }
 
+// --pairs files over the names a, b, c: a header, blank lines, a repeat, CRLF, a BOM.
+void PairListSeeds(const fs::path& out) {
+  const auto find_shape = [](absl::string_view name) {
+    return name == "a" ? 0 : name == "b" ? 1 : name == "c" ? 2 : -1;
+  };
+  const std::pair<const char*, std::string> seeds[] = {
+      {"plain.csv", "a,b\nb,c\nc,a\n"},
+      {"header.csv", "source_shape,target_shape\na,b\n\n b , a \na,b\n"},
+      {"crlf_bom.csv", "\xEF\xBB\xBFsource_shape,target_shape\r\nc,b\r\n"}};
+  for (const auto& [name, bytes] : seeds) {
+    std::istringstream in(bytes);
+    if (!cli::ParsePairList(in, name, find_shape).ok()) {
+      Fail(std::string("pairs seed ") + name + " refused");
+    }
+    Write(out / "pair_list", name, bytes);
+  }
+}
+
+// Requests of every RPC the request fuzzer reaches, each accepted by FuzzVersion():
+// the first byte picks the message (server_requests_fuzzer.cc), the rest is it.
+void ServerRequestSeeds(const fs::path& out) {
+  absl::StatusOr<const server::LoadedVersion*> version = FuzzVersion();
+  if (!version.ok()) {
+    Fail("FuzzVersion: " + std::string(version.status().message()));
+    return;
+  }
+  const auto write = [&](const std::string& name, char rpc,
+                         const google::protobuf::MessageLite& message) {
+    std::string bytes = message.SerializeAsString();
+    bytes.insert(bytes.begin(), rpc);
+    Write(out / "server_requests", name, bytes);
+  };
+  v1::LookupPointsRequest lookup;
+  lookup.set_source("a");
+  lookup.set_target("b");
+  lookup.add_vertices(0);
+  lookup.add_vertices(7);
+  lookup.add_samples(2);
+  v1::LookupPointsResponse answer;
+  if (!server::LookupPoints(**version, lookup, 16, &answer).ok()) Fail("lookup seed");
+  write("lookup", 0, lookup);
+  lookup.set_with_route(true);
+  write("lookup_route", 0, lookup);
+  v1::GetMapRequest map;
+  map.set_source("c");
+  map.set_target("a");
+  for (const v1::MapLevel level : {v1::MAP_LEVEL_SAMPLES, v1::MAP_LEVEL_VERTICES}) {
+    map.set_level(level);
+    if (!server::MapRequestPair(**version, map).ok()) Fail("map seed");
+    write(level == v1::MAP_LEVEL_SAMPLES ? "map_samples" : "map_vertices", 1, map);
+  }
+  v1::GetMapsRequest maps;
+  maps.set_level(v1::MAP_LEVEL_SAMPLES);
+  write("maps_all", 2, maps);
+  maps.set_initial(true);
+  write("maps_initial", 2, maps);
+  v1::ShapePair* pair = maps.add_pairs();
+  pair->set_source("b");
+  pair->set_target("c");
+  *maps.add_pairs() = *pair;
+  if (!server::MapsRequestPairs(**version, maps).ok()) Fail("maps seed");
+  write("maps_pairs", 2, maps);
+  v1::BuildHeader header;
+  header.set_collection("fuzz");
+  header.mutable_options()->set_samples(64);
+  header.mutable_options()->set_metric(v1::METRIC_EUCLIDEAN);
+  for (const char* name : {"a.off", "b.ply"}) {
+    v1::UploadFile* file = header.add_files();
+    file->set_name(name);
+    file->set_kind(v1::FILE_KIND_MESH);
+    file->set_size(1000);
+  }
+  v1::UploadFile* csv = header.add_files();
+  csv->set_name("maps.csv");
+  csv->set_kind(v1::FILE_KIND_INITIAL_MAPS);
+  csv->set_size(100);
+  server::BuildRequest request;
+  if (!server::ReadBuildHeader(header, server::ServerLimits{}, &request).ok()) {
+    Fail("build header seed");
+  }
+  write("build_header", 3, header);
+  write("build_options", 4, header.options());
+}
+
 }  // namespace
 }  // namespace cmaps::fuzz
 
@@ -145,6 +214,8 @@ int main(int argc, char** argv) {
   }
   const std::filesystem::path out(argv[1]);
   cmaps::fuzz::MeshSeeds(out);
+  cmaps::fuzz::PairListSeeds(out);
+  cmaps::fuzz::ServerRequestSeeds(out);
   const absl::StatusOr<cmaps::ModelGraph> initial = cmaps::fuzz::CsvSeeds(out);
   if (!initial.ok()) {
     cmaps::fuzz::Fail("model graph: " + std::string(initial.status().message()));

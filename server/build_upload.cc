@@ -81,19 +81,17 @@ void BuildUpload::OnReadDone(bool ok) {
   StartRead(&message_);
 }
 
-grpc::Status BuildUpload::TakeHeader(const v1::BuildHeader& header) {
-  if (header_) return Invalid("header: sent twice");
+grpc::Status ReadBuildHeader(const v1::BuildHeader& header, const ServerLimits& limits,
+                             BuildRequest* request) {
   if (absl::Status s = CheckCollectionName(header.collection(), "header.collection");
       !s.ok()) {
     return ToGrpcStatus(s);
   }
-  absl::StatusOr<BuildOptions> options =
-      ToBuildOptions(header.options(), service_.limits());
+  absl::StatusOr<BuildOptions> options = ToBuildOptions(header.options(), limits);
   if (!options.ok()) return ToGrpcStatus(options.status());
-  const ServerLimits& limits = service_.limits();
   int meshes = 0;
   uint64_t bytes = 0;
-  request_.input.meshes.reserve(header.files_size());
+  request->input.meshes.reserve(header.files_size());
   for (int k = 0; k < header.files_size(); ++k) {
     const v1::UploadFile& file = header.files(k);
     const std::string field = absl::StrCat("header.files[", k, "]");
@@ -117,16 +115,26 @@ grpc::Status BuildUpload::TakeHeader(const v1::BuildHeader& header) {
                             absl::StrCat("header.files: more than max_shapes (",
                                          limits.max_shapes, ") meshes"));
       }
-      request_.input.meshes.push_back({file.name(), std::string()});
+      request->input.meshes.push_back({file.name(), std::string()});
     } else if (file.kind() == v1::FILE_KIND_INITIAL_MAPS) {
-      if (request_.input.initial_maps_csv) {
+      if (request->input.initial_maps_csv) {
         return Invalid(absl::StrCat(field, ": a second initial-maps file"));
       }
-      request_.input.initial_maps_csv.emplace();
-      request_.input.initial_maps_name = file.name();
+      request->input.initial_maps_csv.emplace();
+      request->input.initial_maps_name = file.name();
     } else {
       return Invalid(absl::StrCat(field, ".kind: must be MESH or INITIAL_MAPS"));
     }
+  }
+  request->collection = header.collection();
+  request->options = *std::move(options);
+  return grpc::Status::OK;
+}
+
+grpc::Status BuildUpload::TakeHeader(const v1::BuildHeader& header) {
+  if (header_) return Invalid("header: sent twice");
+  if (grpc::Status s = ReadBuildHeader(header, service_.limits(), &request_); !s.ok()) {
+    return s;
   }
   // Pointers into the strings are taken once the vectors no longer grow.
   int mesh = 0;
@@ -135,8 +143,6 @@ grpc::Status BuildUpload::TakeHeader(const v1::BuildHeader& header) {
                             ? &request_.input.meshes[mesh++].bytes
                             : &*request_.input.initial_maps_csv);
   }
-  request_.collection = header.collection();
-  request_.options = *std::move(options);
   header_ = header;
   return grpc::Status::OK;
 }

@@ -17,6 +17,14 @@ namespace cmaps::server {
 absl::StatusOr<BuildOptions> ToBuildOptions(const v1::BuildOptions& options,
                                             const ServerLimits& limits);
 
+// The header's checks, free of the reactor (fuzz/server_requests_fuzzer.cc reaches
+// them): the collection name, the options (ToBuildOptions), each declared file (a plain
+// name, a mesh extension or the one initial-maps file, sizes within max_upload_bytes,
+// at most max_shapes meshes). Fills `request` (files empty, their bytes still to come)
+// or says which field is wrong: INVALID_ARGUMENT or RESOURCE_EXHAUSTED.
+grpc::Status ReadBuildHeader(const v1::BuildHeader& header, const ServerLimits& limits,
+                             BuildRequest* request);
+
 class BuildUpload final : public grpc::ServerReadReactor<v1::BuildUpload> {
  public:
   BuildUpload(grpc::CallbackServerContext* context, const ServiceContext& service,

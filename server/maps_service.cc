@@ -1,11 +1,10 @@
 #include "maps_service.h"
 
-#include <set>
-
 #include "absl/strings/str_cat.h"
 #include "cmaps/base/status_macros.h"
 #include "cmaps/network/cycle_errors.h"
 #include "grpc_status.h"
+#include "map_request.h"
 #include "map_stream.h"
 #include "point_lookup.h"
 #include "refused.h"
@@ -14,25 +13,6 @@ namespace cmaps::server {
 namespace {
 
 using MapWriter = grpc::ServerWriteReactor<v1::MapChunk>;
-
-absl::Status CheckLevel(v1::MapLevel level) {
-  if (level == v1::MAP_LEVEL_SAMPLES || level == v1::MAP_LEVEL_VERTICES) {
-    return absl::OkStatus();
-  }
-  return absl::InvalidArgumentError(
-      "level: must be MAP_LEVEL_SAMPLES or MAP_LEVEL_VERTICES");
-}
-
-// The pair's shape indices, or NOT_FOUND naming the field.
-absl::StatusOr<std::pair<int, int>> ResolvePair(const LoadedVersion& version,
-                                                const v1::ShapePair& pair,
-                                                const std::string& field) {
-  absl::StatusOr<int> i = version.FindShape(pair.source(), field + ".source");
-  if (!i.ok()) return i.status();
-  absl::StatusOr<int> j = version.FindShape(pair.target(), field + ".target");
-  if (!j.ok()) return j.status();
-  return std::make_pair(*i, *j);
-}
 
 void FillStats(const QualityStats& stats, v1::StatPair* out) {
   out->set_mean(stats.mean);
@@ -99,7 +79,7 @@ absl::StatusOr<VersionPtr> MapsService::OpenMapRequest(
   if (grpc::Status s = service_.auth->Check(context, Access::kRead); !s.ok()) {
     return absl::Status(static_cast<absl::StatusCode>(s.error_code()), s.error_message());
   }
-  CMAPS_RETURN_IF_ERROR(CheckLevel(level));
+  CMAPS_RETURN_IF_ERROR(CheckMapLevel(level));
   return service_.registry->Resolve(ref);
 }
 
@@ -110,12 +90,9 @@ MapWriter* MapsService::GetMap(grpc::CallbackServerContext* context,
   if (!version.ok()) {
     return new RefusedWrite<v1::MapChunk>(ToGrpcStatus(version.status()));
   }
-  absl::StatusOr<int> i = (*version)->FindShape(request->source(), "source");
-  if (!i.ok()) return new RefusedWrite<v1::MapChunk>(ToGrpcStatus(i.status()));
-  absl::StatusOr<int> j = (*version)->FindShape(request->target(), "target");
-  if (!j.ok()) return new RefusedWrite<v1::MapChunk>(ToGrpcStatus(j.status()));
-  return new MapStream(context, service_, *std::move(version), {{*i, *j}},
-                       request->level());
+  absl::StatusOr<std::pair<int, int>> ij = MapRequestPair(**version, *request);
+  if (!ij.ok()) return new RefusedWrite<v1::MapChunk>(ToGrpcStatus(ij.status()));
+  return new MapStream(context, service_, *std::move(version), {*ij}, request->level());
 }
 
 MapWriter* MapsService::GetMaps(grpc::CallbackServerContext* context,
@@ -125,40 +102,11 @@ MapWriter* MapsService::GetMaps(grpc::CallbackServerContext* context,
   if (!version.ok()) {
     return new RefusedWrite<v1::MapChunk>(ToGrpcStatus(version.status()));
   }
-  const bool initial = request->initial();
-  if (initial && request->level() != v1::MAP_LEVEL_SAMPLES) {
-    return new RefusedWrite<v1::MapChunk>(
-        grpc::Status(grpc::StatusCode::INVALID_ARGUMENT,
-                     "level: initial maps are at MAP_LEVEL_SAMPLES"));
-  }
-  const std::optional<ModelGraph>& graph = (*version)->collection().initial;
-  if (initial && !graph) {
-    return new RefusedWrite<v1::MapChunk>(
-        grpc::Status(grpc::StatusCode::FAILED_PRECONDITION,
-                     absl::StrCat("initial: the snapshot of version ",
-                                  (*version)->version(), " holds no initial maps")));
-  }
-  std::vector<std::pair<int, int>> pairs;
-  if (request->pairs().empty() && initial) {
-    for (const InitialMap& map : graph->maps())
-      pairs.emplace_back(map.source, map.target);
-  } else if (request->pairs().empty()) {
-    const int n = (*version)->num_shapes();
-    for (int i = 0; i < n; ++i) {
-      for (int j = 0; j < n; ++j) {
-        if (i != j) pairs.emplace_back(i, j);
-      }
-    }
-  }
-  std::set<std::pair<int, int>> seen;
-  for (int k = 0; k < request->pairs_size(); ++k) {
-    absl::StatusOr<std::pair<int, int>> ij =
-        ResolvePair(**version, request->pairs(k), absl::StrCat("pairs[", k, "]"));
-    if (!ij.ok()) return new RefusedWrite<v1::MapChunk>(ToGrpcStatus(ij.status()));
-    if (seen.insert(*ij).second) pairs.push_back(*ij);
-  }
-  return new MapStream(context, service_, *std::move(version), std::move(pairs),
-                       request->level(), initial);
+  absl::StatusOr<std::vector<std::pair<int, int>>> pairs =
+      MapsRequestPairs(**version, *request);
+  if (!pairs.ok()) return new RefusedWrite<v1::MapChunk>(ToGrpcStatus(pairs.status()));
+  return new MapStream(context, service_, *std::move(version), *std::move(pairs),
+                       request->level(), request->initial());
 }
 
 grpc::ServerUnaryReactor* MapsService::LookupPoints(
