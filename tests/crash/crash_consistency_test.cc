@@ -2,11 +2,17 @@
 // SIGKILL at many moments (random ones over the whole run, and moments while their
 // temporary file is being written), and after each kill the output path must hold
 // either the previous complete file or the complete new one, byte for byte, never a
-// part of either; a rerun after the kills must succeed. CMAPS_CRASH_KILLS=N (default 12)
-// sets the random kills per command; 8 more land while the file is written.
+// part of either; a rerun after the kills must succeed and leave no FILE.tmp-<pid> of
+// the killed runs (base/atomic_file removes the stale temporaries of a path it writes).
 //
-// Not checked yet: that the next run removes the FILE.tmp-<pid> of killed runs (issue 15;
-// base/atomic_file does not do it today). The test prints how many are left.
+// cmaps-server is killed the same way at random moments of builds over RPC; after each
+// restart the previous version is still served with the same maps, every stored
+// version loads, the interrupted job is reported failed, and after the next successful
+// build no temporary is left under --data-dir.
+//
+// CMAPS_CRASH_KILLS=N (default 24) is the number of kills over the three commands, a
+// third each (build and export: a third of theirs while the file is written, at least
+// 4). CMAPS_CRASH_KILLS=100 is the run of issue 12 (docs/SNAPSHOT.md gives its time).
 #include <fcntl.h>
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -27,6 +33,12 @@
 #include <vector>
 
 #include "client/tiny_collection.h"
+#include "cmaps/pipeline/build_pipeline.h"
+#include "cmaps/pipeline/snapshot_conversion.h"
+#include "cmaps/store/snapshot_file.h"
+#include "server/server_child.h"
+#include "server/server_fixture.h"
+#include "server/test_collection.h"
 
 extern char** environ;
 
@@ -73,15 +85,15 @@ bool HasTemporaryOf(const fs::path& path, pid_t pid) {
   return fs::exists(path.string() + ".tmp-" + std::to_string(pid));
 }
 
-// The temporary files writers left beside `path` (FILE.tmp-<pid>).
-int StrayTemporaries(const fs::path& path) {
-  int count = 0;
-  for (const auto& entry : fs::directory_iterator(path.parent_path())) {
-    if (entry.path().filename().string().rfind(path.filename().string() + ".tmp-", 0) ==
-        0)
-      ++count;
+// The temporary files writers left in `dir` and below (FILE.tmp-<pid>).
+std::vector<std::string> StrayTemporaries(const fs::path& dir) {
+  std::vector<std::string> found;
+  for (const auto& entry : fs::recursive_directory_iterator(dir)) {
+    if (entry.path().filename().string().find(".tmp-") != std::string::npos) {
+      found.push_back(entry.path().string());
+    }
   }
-  return count;
+  return found;
 }
 
 struct KillReport {
@@ -143,10 +155,15 @@ KillReport KillRepeatedly(const std::vector<std::string>& args, const fs::path& 
   return report;
 }
 
-int RandomKills() {
+// The kills of one of the three commands: a third of CMAPS_CRASH_KILLS (default 24).
+int KillsPerCommand() {
   const char* value = std::getenv("CMAPS_CRASH_KILLS");
-  return value != nullptr ? std::max(1, std::atoi(value)) : 12;
+  const int total = value != nullptr ? std::max(3, std::atoi(value)) : 24;
+  return (total + 2) / 3;
 }
+// Of those, the kills aimed at the moment the file is written (at least 4).
+int WriteKills() { return std::max(4, KillsPerCommand() / 3); }
+int RandomKills() { return std::max(1, KillsPerCommand() - WriteKills()); }
 
 class CrashConsistencyTest : public ::testing::Test {
  protected:
@@ -182,7 +199,8 @@ class CrashConsistencyTest : public ::testing::Test {
 fs::path* CrashConsistencyTest::root_ = nullptr;
 
 TEST_F(CrashConsistencyTest, KilledBuildsLeaveTheOldSnapshotOrTheNewOne) {
-  const fs::path out = *root_ / "built.cmaps";
+  fs::create_directories(*root_ / "build_out");  // its own folder: temporaries counted
+  const fs::path out = *root_ / "build_out" / "built.cmaps";
   const auto [old_bytes, old_seconds] = CompleteRun(BuildArgs(24, out), out);
   const auto [new_bytes, seconds] = CompleteRun(BuildArgs(32, out), out);
   ASSERT_FALSE(old_bytes.empty());
@@ -191,21 +209,24 @@ TEST_F(CrashConsistencyTest, KilledBuildsLeaveTheOldSnapshotOrTheNewOne) {
   ASSERT_EQ(CompleteRun(BuildArgs(32, out), out).first, new_bytes);
 
   const KillReport report = KillRepeatedly(BuildArgs(32, out), out, old_bytes, new_bytes,
-                                           seconds, RandomKills(), 8, 1);
+                                           seconds, RandomKills(), WriteKills(), 1);
   std::printf("build (%.2f s): %d killed, %d while writing; old %d, new %d\n", seconds,
               report.kills, report.during_write, report.old_file, report.new_file);
   EXPECT_GE(report.during_write, 4) << "too few kills landed while the file was written";
   EXPECT_GE(report.old_file, 1);
 
-  std::printf("stray temporaries after the kills: %d\n", StrayTemporaries(out));
+  std::printf("stray temporaries after the kills: %zu\n",
+              StrayTemporaries(out.parent_path()).size());
   EXPECT_EQ(RunCmaps(BuildArgs(32, out)), 0);
   EXPECT_EQ(ReadBytes(out), new_bytes);
+  EXPECT_THAT(StrayTemporaries(out.parent_path()), ::testing::IsEmpty());
 }
 
 TEST_F(CrashConsistencyTest, KilledExportsLeaveTheOldCsvOrTheNewOne) {
   const fs::path snapshot = *root_ / "export_source.cmaps";
   ASSERT_EQ(RunCmaps(BuildArgs(32, snapshot)), 0);
-  const fs::path out = *root_ / "maps_out.csv";
+  fs::create_directories(*root_ / "export_out");
+  const fs::path out = *root_ / "export_out" / "maps_out.csv";
   const std::vector<std::string> args = {"export",    "--network", snapshot.string(),
                                          "--level",   "vertices",  "--out",
                                          out.string()};
@@ -218,16 +239,156 @@ TEST_F(CrashConsistencyTest, KilledExportsLeaveTheOldCsvOrTheNewOne) {
   ASSERT_NE(old_bytes, new_bytes);
   ASSERT_EQ(CompleteRun(args, out).first, new_bytes);
 
-  const KillReport report =
-      KillRepeatedly(args, out, old_bytes, new_bytes, seconds, RandomKills(), 8, 2);
+  const KillReport report = KillRepeatedly(args, out, old_bytes, new_bytes, seconds,
+                                           RandomKills(), WriteKills(), 2);
   std::printf("export (%.2f s): %d killed, %d while writing; old %d, new %d\n", seconds,
               report.kills, report.during_write, report.old_file, report.new_file);
   EXPECT_GE(report.during_write, 4) << "too few kills landed while the file was written";
   EXPECT_GE(report.old_file, 1);
 
-  std::printf("stray temporaries after the kills: %d\n", StrayTemporaries(out));
+  std::printf("stray temporaries after the kills: %zu\n",
+              StrayTemporaries(out.parent_path()).size());
   EXPECT_EQ(RunCmaps(args), 0);
   EXPECT_EQ(ReadBytes(out), new_bytes);
+  EXPECT_THAT(StrayTemporaries(out.parent_path()), ::testing::IsEmpty());
+}
+
+using testing_server::ReadMap;
+using testing_server::Ref;
+using testing_server::ServerProcess;
+using testing_server::Stubs;
+
+// Every version stored for `collection` under `data` (collections/<name>/v*.cmaps) must
+// load as a whole collection: none is half-written or corrupt. Returns how many.
+int CheckStoredVersions(const fs::path& data, const std::string& collection) {
+  int versions = 0;
+  for (const auto& entry : fs::directory_iterator(data / "collections" / collection)) {
+    const std::string name = entry.path().filename().string();
+    if (name.find(".tmp-") != std::string::npos) continue;  // a temporary, not a version
+    EXPECT_EQ(entry.path().extension(), ".cmaps") << name;
+    const absl::StatusOr<SnapshotFile> file = SnapshotFile::Read(entry.path());
+    EXPECT_TRUE(file.ok() && FromSnapshot(*file).ok())
+        << name << " does not load: " << file.status();
+    ++versions;
+  }
+  return versions;
+}
+
+// The map between the first two shapes of `files` in version `version` of "c".
+v1::GetMapRequest MapOfVersion(const std::vector<testing_server::UploadFile>& files,
+                               uint64_t version) {
+  v1::GetMapRequest request;
+  *request.mutable_ref() = Ref("c", version);
+  request.set_source(fs::path(files[0].name).stem().string());
+  request.set_target(fs::path(files[1].name).stem().string());
+  request.set_level(v1::MAP_LEVEL_SAMPLES);
+  return request;
+}
+
+// Starts a build of `files` over RPC and returns its job id once the upload is taken.
+std::string StartBuild(Stubs& stubs,
+                       const std::vector<testing_server::UploadFile>& files) {
+  v1::BuildJob job;
+  auto context = testing_server::Context();
+  auto writer = stubs.collections->BuildCollection(context.get(), &job);
+  for (const auto& message : testing_server::UploadMessages("c", files, 48)) {
+    writer->Write(message);
+  }
+  writer->WritesDone();
+  EXPECT_TRUE(writer->Finish().ok());
+  return job.job_id();
+}
+
+// The final state of job `id` as the server reports it (WatchBuild's last event).
+v1::BuildEvent FinalEvent(Stubs& stubs, const std::string& id) {
+  v1::WatchBuildRequest watch;
+  watch.set_job_id(id);
+  auto context = testing_server::Context();
+  context->set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(120));
+  auto reader = stubs.collections->WatchBuild(context.get(), watch);
+  v1::BuildEvent event, last;
+  while (reader->Read(&event)) last = event;
+  reader->Finish();
+  return last;
+}
+
+TEST_F(CrashConsistencyTest, KilledServersKeepThePreviousVersionAndFailTheJob) {
+  const fs::path data = *root_ / "server_data";
+  const testing_server::TestCollection collection =
+      testing_server::MakeTestCollection(*root_ / "server_shapes", 3);
+  // The builds killed: the meshes alone (the slow built-in matcher), so that a random
+  // moment of the build often falls inside it.
+  const std::vector<testing_server::UploadFile> meshes(collection.files.begin(),
+                                                       collection.files.end() - 1);
+  testing_server::MapResult first_map;
+  double build_seconds = 0;
+  {
+    ServerProcess server(CMAPS_SERVER_BINARY, data, 1.0);
+    Stubs stubs(server.address());
+    ASSERT_TRUE(testing_server::WaitServing(stubs));
+    ASSERT_EQ(BuildOverRpc(stubs, "c", collection.files).final.state(),
+              v1::JOB_STATE_SUCCEEDED);
+    first_map = ReadMap(stubs, MapOfVersion(collection.files, 1));
+    ASSERT_TRUE(first_map.status.ok()) << first_map.status.error_message();
+    const auto start = Clock::now();
+    ASSERT_EQ(FinalEvent(stubs, StartBuild(stubs, meshes)).state(),
+              v1::JOB_STATE_SUCCEEDED);
+    build_seconds = std::chrono::duration<double>(Clock::now() - start).count();
+  }
+  std::mt19937_64 rng(3);
+  std::uniform_real_distribution<double> moment(0.0, 1.2 * build_seconds);
+  uint64_t current = 2;  // versions 1 and 2 are complete
+  int killed = 0, interrupted = 0, finished = 0;
+  std::string job_id;
+  for (int k = 0; k <= KillsPerCommand(); ++k) {
+    ServerProcess server(CMAPS_SERVER_BINARY, data, 1.0);
+    const pid_t server_pid = server.pid();
+    Stubs stubs(server.address());
+    ASSERT_TRUE(testing_server::WaitServing(stubs)) << "restart " << k;
+    if (!job_id.empty()) {  // the job of the previous kill
+      const v1::BuildEvent event = FinalEvent(stubs, job_id);
+      if (event.state() == v1::JOB_STATE_SUCCEEDED) {
+        ++finished;
+        ++current;
+      } else {
+        EXPECT_EQ(event.state(), v1::JOB_STATE_FAILED) << "restart " << k;
+        EXPECT_THAT(event.error().message(), ::testing::HasSubstr("interrupted"));
+        ++interrupted;
+      }
+    }
+    v1::GetCollectionRequest get;
+    *get.mutable_ref() = Ref("c");
+    v1::CollectionInfo info;
+    ASSERT_TRUE(
+        stubs.collections->GetCollection(testing_server::Context().get(), get, &info)
+            .ok());
+    EXPECT_EQ(info.current_version(), current) << "restart " << k;
+    EXPECT_EQ(CheckStoredVersions(data, "c"), static_cast<int>(current));
+    const testing_server::MapResult map =
+        ReadMap(stubs, MapOfVersion(collection.files, 1));
+    EXPECT_TRUE(map.status.ok()) << map.status.error_message();
+    EXPECT_EQ(map.target_vertices, first_map.target_vertices) << "restart " << k;
+    if (k == KillsPerCommand()) {
+      // The next successful build: no temporary of the killed ones is left.
+      ASSERT_EQ(FinalEvent(stubs, StartBuild(stubs, meshes)).state(),
+                v1::JOB_STATE_SUCCEEDED);
+      // Stopped first: the job's last record may still be being written when its
+      // final event is sent.
+      server.Signal(SIGTERM);
+      EXPECT_EQ(server.Wait(), 0);
+      EXPECT_THAT(StrayTemporaries(data), ::testing::IsEmpty())
+          << "the last server was pid " << server_pid;
+      break;
+    }
+    job_id = StartBuild(stubs, meshes);
+    std::this_thread::sleep_for(std::chrono::duration<double>(moment(rng)));
+    server.Signal(SIGKILL);
+    EXPECT_EQ(server.Wait(), -1);
+    ++killed;
+  }
+  std::printf("server (build %.2f s): %d killed; jobs interrupted %d, finished %d\n",
+              build_seconds, killed, interrupted, finished);
+  EXPECT_GE(interrupted, 1) << "no kill landed inside a build";
 }
 
 }  // namespace

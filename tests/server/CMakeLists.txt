@@ -10,7 +10,8 @@ add_test(NAME server_test COMMAND server_test)
 set_tests_properties(server_test PROPERTIES TIMEOUT 600)
 
 # The server binary as a process: signals, kill -9, restart.
-add_executable(server_process_test process_test.cc server_fixture.cc test_collection.cc)
+add_executable(server_process_test process_test.cc server_child.cc server_fixture.cc
+               test_collection.cc)
 target_link_libraries(server_process_test PRIVATE cmaps::server cmaps::health_proto
                       cmaps::collection cmaps::maps GTest::gmock GTest::gtest_main)
 target_include_directories(server_process_test PRIVATE ${PROJECT_SOURCE_DIR}/tests)

@@ -13,6 +13,7 @@
 #include <thread>
 
 #include "grpc/health/v1/health.grpc.pb.h"
+#include "server_child.h"
 #include "server_fixture.h"
 
 namespace cmaps::testing_server {
@@ -20,71 +21,6 @@ namespace {
 
 namespace fs = std::filesystem;
 using ::testing::HasSubstr;
-
-// A cmaps-server child process on 127.0.0.1, port chosen by the kernel.
-class ServerProcess {
- public:
-  ServerProcess(const fs::path& data_dir, double grace_seconds) {
-    int out[2];
-    EXPECT_EQ(pipe(out), 0);
-    pid_ = fork();
-    if (pid_ == 0) {
-      dup2(out[1], STDOUT_FILENO);
-      close(out[0]);
-      const std::string data = "--data-dir=" + data_dir.string();
-      const std::string grace = "--grace-seconds=" + std::to_string(grace_seconds);
-      execl(CMAPS_SERVER_BINARY, CMAPS_SERVER_BINARY, "--listen=127.0.0.1:0",
-            data.c_str(), grace.c_str(), static_cast<char*>(nullptr));
-      _exit(127);
-    }
-    close(out[1]);
-    FILE* stream = fdopen(out[0], "r");
-    char line[128] = {};
-    if (stream != nullptr && fgets(line, sizeof line, stream) != nullptr) {
-      std::sscanf(line, "port %d", &port_);
-    }
-    if (stream != nullptr) fclose(stream);
-    EXPECT_GT(port_, 0) << "the server printed no port";
-  }
-  ~ServerProcess() {
-    if (pid_ > 0) {
-      kill(pid_, SIGKILL);
-      Wait();
-    }
-  }
-  int port() const { return port_; }
-  pid_t pid() const { return pid_; }
-  std::string address() const { return "127.0.0.1:" + std::to_string(port_); }
-  void Signal(int number) const {
-    if (pid_ > 0) kill(pid_, number);
-  }
-  // The exit status (-1 when killed by a signal).
-  int Wait() {
-    int status = 0;
-    waitpid(pid_, &status, 0);
-    pid_ = -1;
-    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  }
-
- private:
-  pid_t pid_ = -1;
-  int port_ = 0;
-};
-
-bool WaitServing(Stubs& stubs) {
-  auto health = grpc::health::v1::Health::NewStub(stubs.channel);
-  for (int attempt = 0; attempt < 200; ++attempt) {
-    grpc::ClientContext context;
-    context.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(1));
-    grpc::health::v1::HealthCheckResponse response;
-    if (health->Check(&context, {}, &response).ok() &&
-        response.status() == grpc::health::v1::HealthCheckResponse::SERVING) {
-      return true;
-    }
-    std::this_thread::sleep_for(std::chrono::milliseconds(50));
-  }
-  return false;
-}
 
 // The resident set of process `pid` in bytes (VmRSS of /proc/PID/status), 0 if unknown.
 int64_t ResidentBytes(pid_t pid) {
@@ -94,15 +30,6 @@ int64_t ResidentBytes(pid_t pid) {
     if (line.rfind("VmRSS:", 0) == 0) return std::stoll(line.substr(6)) * 1024;
   }
   return 0;
-}
-
-std::vector<std::string> FilesUnder(const fs::path& dir) {
-  std::vector<std::string> files;
-  for (const auto& entry : fs::recursive_directory_iterator(dir)) {
-    if (entry.is_regular_file()) files.push_back(entry.path().filename().string());
-  }
-  std::sort(files.begin(), files.end());
-  return files;
 }
 
 class ServerProcessTest : public ::testing::Test {
@@ -118,7 +45,7 @@ class ServerProcessTest : public ::testing::Test {
 };
 
 TEST_F(ServerProcessTest, SigtermLetsARunningStreamFinishThenExitsZero) {
-  ServerProcess server(root_ / "data", 10.0);
+  ServerProcess server(CMAPS_SERVER_BINARY, root_ / "data", 10.0);
   Stubs stubs(server.address());
   ASSERT_TRUE(WaitServing(stubs));
   ASSERT_EQ(BuildOverRpc(stubs, "c", collection_.files).final.state(),
@@ -145,7 +72,7 @@ TEST_F(ServerProcessTest, SigtermLetsARunningStreamFinishThenExitsZero) {
 // bounded answer queue and HTTP/2 flow control keep the server's resident set within
 // 64 MiB of where it started, whatever the client has not read yet.
 TEST_F(ServerProcessTest, SlowReadersDoNotGrowTheServersMemory) {
-  ServerProcess server(root_ / "data", 1.0);
+  ServerProcess server(CMAPS_SERVER_BINARY, root_ / "data", 1.0);
   Stubs stubs(server.address());
   ASSERT_TRUE(WaitServing(stubs));
   ASSERT_EQ(BuildOverRpc(stubs, "c", collection_.files).final.state(),
@@ -228,7 +155,7 @@ TEST_F(ServerProcessTest, SlowReadersDoNotGrowTheServersMemory) {
 TEST_F(ServerProcessTest, KillNineDuringABuildKeepsThePreviousVersion) {
   std::string job_id;
   {
-    ServerProcess server(root_ / "data", 1.0);
+    ServerProcess server(CMAPS_SERVER_BINARY, root_ / "data", 1.0);
     Stubs stubs(server.address());
     ASSERT_TRUE(WaitServing(stubs));
     ASSERT_EQ(BuildOverRpc(stubs, "c", collection_.files).final.state(),
@@ -247,7 +174,7 @@ TEST_F(ServerProcessTest, KillNineDuringABuildKeepsThePreviousVersion) {
     server.Signal(SIGKILL);
     EXPECT_EQ(server.Wait(), -1);
   }
-  ServerProcess server(root_ / "data", 1.0);
+  ServerProcess server(CMAPS_SERVER_BINARY, root_ / "data", 1.0);
   Stubs stubs(server.address());
   ASSERT_TRUE(WaitServing(stubs));
   v1::GetCollectionRequest get;
