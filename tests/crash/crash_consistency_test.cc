@@ -23,9 +23,11 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <random>
 #include <sstream>
 #include <string>
@@ -259,9 +261,11 @@ using testing_server::ServerProcess;
 using testing_server::Stubs;
 
 // Every version stored for `collection` under `data` (collections/<name>/v*.cmaps) must
-// load as a whole collection: none is half-written or corrupt. Returns how many.
-int CheckStoredVersions(const fs::path& data, const std::string& collection) {
-  int versions = 0;
+// load as a whole collection: none is half-written or corrupt. Returns their files'
+// names (the server keeps the last --keep-versions, 2 by default).
+std::vector<std::string> CheckStoredVersions(const fs::path& data,
+                                             const std::string& collection) {
+  std::vector<std::string> versions;
   for (const auto& entry : fs::directory_iterator(data / "collections" / collection)) {
     const std::string name = entry.path().filename().string();
     if (name.find(".tmp-") != std::string::npos) continue;  // a temporary, not a version
@@ -269,7 +273,7 @@ int CheckStoredVersions(const fs::path& data, const std::string& collection) {
     const absl::StatusOr<SnapshotFile> file = SnapshotFile::Read(entry.path());
     EXPECT_TRUE(file.ok() && FromSnapshot(*file).ok())
         << name << " does not load: " << file.status();
-    ++versions;
+    versions.push_back(name);
   }
   return versions;
 }
@@ -320,7 +324,7 @@ TEST_F(CrashConsistencyTest, KilledServersKeepThePreviousVersionAndFailTheJob) {
   // moment of the build often falls inside it.
   const std::vector<testing_server::UploadFile> meshes(collection.files.begin(),
                                                        collection.files.end() - 1);
-  testing_server::MapResult first_map;
+  std::map<uint64_t, std::vector<int>> served;  // each version's map, when first read
   double build_seconds = 0;
   {
     ServerProcess server(CMAPS_SERVER_BINARY, data, 1.0);
@@ -328,12 +332,14 @@ TEST_F(CrashConsistencyTest, KilledServersKeepThePreviousVersionAndFailTheJob) {
     ASSERT_TRUE(testing_server::WaitServing(stubs));
     ASSERT_EQ(BuildOverRpc(stubs, "c", collection.files).final.state(),
               v1::JOB_STATE_SUCCEEDED);
-    first_map = ReadMap(stubs, MapOfVersion(collection.files, 1));
-    ASSERT_TRUE(first_map.status.ok()) << first_map.status.error_message();
     const auto start = Clock::now();
     ASSERT_EQ(FinalEvent(stubs, StartBuild(stubs, meshes)).state(),
               v1::JOB_STATE_SUCCEEDED);
     build_seconds = std::chrono::duration<double>(Clock::now() - start).count();
+    const testing_server::MapResult map =
+        ReadMap(stubs, MapOfVersion(collection.files, 2));
+    ASSERT_TRUE(map.status.ok()) << map.status.error_message();
+    served[2] = map.target_vertices;
   }
   std::mt19937_64 rng(3);
   std::uniform_real_distribution<double> moment(0.0, 1.2 * build_seconds);
@@ -363,11 +369,16 @@ TEST_F(CrashConsistencyTest, KilledServersKeepThePreviousVersionAndFailTheJob) {
         stubs.collections->GetCollection(testing_server::Context().get(), get, &info)
             .ok());
     EXPECT_EQ(info.current_version(), current) << "restart " << k;
-    EXPECT_EQ(CheckStoredVersions(data, "c"), static_cast<int>(current));
+    char current_file[32];
+    std::snprintf(current_file, sizeof current_file, "v%08llu.cmaps",
+                  static_cast<unsigned long long>(current));
+    EXPECT_THAT(CheckStoredVersions(data, "c"), ::testing::Contains(current_file));
+    // The current version serves the map it served when it was made.
     const testing_server::MapResult map =
-        ReadMap(stubs, MapOfVersion(collection.files, 1));
+        ReadMap(stubs, MapOfVersion(collection.files, current));
     EXPECT_TRUE(map.status.ok()) << map.status.error_message();
-    EXPECT_EQ(map.target_vertices, first_map.target_vertices) << "restart " << k;
+    if (!served.count(current)) served[current] = map.target_vertices;
+    EXPECT_EQ(map.target_vertices, served[current]) << "restart " << k;
     if (k == KillsPerCommand()) {
       // The next successful build: no temporary of the killed ones is left.
       ASSERT_EQ(FinalEvent(stubs, StartBuild(stubs, meshes)).state(),
