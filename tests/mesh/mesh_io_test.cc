@@ -21,6 +21,7 @@
 #include <string>
 #include <vector>
 
+#include "testing/fifo.h"
 #include "testing/largest_allocation.h"
 #include "testing/mesh_files.h"
 
@@ -345,6 +346,14 @@ TEST(MeshIoTest, LoadsFaust5kOff) {
 
 TEST(MeshIoTest, LoadsFaust10BinaryPly) {
   CheckSharedMesh("faust10/tr_reg_000.ply", 6890, 13776, "ply binary_little_endian");
+}
+
+TEST(MeshIoTest, AFifoIsRefusedWithoutBlocking) {
+  const absl::Status status =
+      test::ReadFromFifo(test::TestDir() / "fifo.off",
+                         [](const auto& path) { return LoadMesh(path).status(); });
+  EXPECT_EQ(status.code(), absl::StatusCode::kInvalidArgument) << status;
+  EXPECT_THAT(std::string(status.message()), HasSubstr("not a regular file (a FIFO)"));
 }
 
 }  // namespace

@@ -8,6 +8,7 @@
 #   network_collections.h synthetic collections and base maps (network/ tests)
 #   joint_instances.h     random joint-optimisation instances and brute force (sync/)
 #   command_runner.h      a binary run through the shell, bounded; its output and files
+#   fifo.h                ReadFromFifo: a reader given a FIFO must refuse it promptly
 # The last three are header-only and need the library of their area, which the tests
 # that include them link anyway.
 cmaps_cc_library(
@@ -20,7 +21,8 @@ cmaps_cc_library(
     testing/network_collections.h
     testing/joint_instances.h
     testing/command_runner.h
-  SRCS mesh_files.cc command_runner.cc
+    testing/fifo.h
+  SRCS mesh_files.cc command_runner.cc fifo.cc
   DEPS cmaps::mesh cmaps::shape Eigen3::Eigen absl::status absl::statusor absl::strings
        GTest::gmock GTest::gtest)
 
