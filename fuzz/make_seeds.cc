@@ -159,7 +159,9 @@ void ServerRequestSeeds(const fs::path& out) {
   lookup.add_vertices(7);
   lookup.add_samples(2);
   v1::LookupPointsResponse answer;
-  if (!server::LookupPoints(**version, lookup, 16, &answer).ok()) Fail("lookup seed");
+  if (!server::LookupPoints(**version, lookup, {16, 1 << 20}, &answer).ok()) {
+    Fail("lookup seed");
+  }
   write("lookup", 0, lookup);
   lookup.set_with_route(true);
   write("lookup_route", 0, lookup);

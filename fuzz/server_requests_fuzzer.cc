@@ -25,7 +25,8 @@
 namespace cmaps::fuzz {
 namespace {
 
-constexpr int kMaxLookupPoints = 4096;
+// The stream's bounds, with a small byte bound so that answers outgrow it too.
+constexpr server::LookupBounds kLookupBounds{4096, 4096};
 constexpr size_t kChunkBytes = 256;  // small chunks, so that maps span several
 
 const server::LoadedVersion& Version() {
@@ -77,7 +78,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
       v1::LookupPointsRequest request;
       if (!fuzz::Parse(data, size, &request)) return 0;
       v1::LookupPointsResponse response;
-      (void)server::LookupPoints(fuzz::Version(), request, fuzz::kMaxLookupPoints,
+      (void)server::LookupPoints(fuzz::Version(), request, fuzz::kLookupBounds,
                                  &response);
       break;
     }
