@@ -11,6 +11,7 @@
 #include <string>
 
 #include "testing/fifo.h"
+#include "testing/mesh_files.h"
 
 namespace cmaps {
 namespace {
@@ -18,20 +19,12 @@ namespace {
 namespace fs = std::filesystem;
 using ::testing::HasSubstr;
 
-fs::path TestDir(const std::string& name) {
-  const fs::path dir = fs::path(testing::TempDir()) /
-                       ("input_file_test_" + std::to_string(::getpid()) + "_" + name);
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
-
 absl::Status OpenStatus(const fs::path& path) {
   return InputFile::Open(path, "the input").status();
 }
 
 TEST(InputFileTest, ReadsARegularFileWholeOrAsAStream) {
-  const fs::path path = TestDir("regular") / "in.txt";
+  const fs::path path = test::TestDir() / "in.txt";
   std::ofstream(path) << "line one\nline two\n";
   absl::StatusOr<InputFile> file = InputFile::Open(path);
   ASSERT_TRUE(file.ok()) << file.status();
@@ -50,7 +43,7 @@ TEST(InputFileTest, ReadsARegularFileWholeOrAsAStream) {
 }
 
 TEST(InputFileTest, ReadAllRefusesAFileOverTheLimitBeforeReading) {
-  const fs::path path = TestDir("limit") / "big.txt";
+  const fs::path path = test::TestDir() / "big.txt";
   std::ofstream(path) << std::string(101, 'x');
   const absl::StatusOr<std::string> bytes = ReadInputFile(path, "big.txt", 100);
   EXPECT_EQ(bytes.status().code(), absl::StatusCode::kResourceExhausted);
@@ -58,7 +51,7 @@ TEST(InputFileTest, ReadAllRefusesAFileOverTheLimitBeforeReading) {
 }
 
 TEST(InputFileTest, AFifoIsRefusedAtOnce) {
-  const absl::Status status = test::ReadFromFifo(TestDir("fifo") / "fifo", OpenStatus);
+  const absl::Status status = test::ReadFromFifo(test::TestDir() / "fifo", OpenStatus);
   EXPECT_EQ(status.code(), absl::StatusCode::kInvalidArgument) << status;
   EXPECT_EQ(status.message(), "the input: not a regular file (a FIFO)");
 }
@@ -67,12 +60,12 @@ TEST(InputFileTest, DevicesAndFoldersAreRefused) {
   const absl::Status device = OpenStatus("/dev/zero");
   EXPECT_EQ(device.code(), absl::StatusCode::kInvalidArgument) << device;
   EXPECT_EQ(device.message(), "the input: not a regular file (a character device)");
-  const absl::Status folder = OpenStatus(TestDir("folder"));
+  const absl::Status folder = OpenStatus(test::TestDir());
   EXPECT_EQ(folder.message(), "the input: not a regular file (a folder)");
 }
 
 TEST(InputFileTest, AMissingFileIsNotFound) {
-  const absl::Status status = OpenStatus(TestDir("missing") / "nope");
+  const absl::Status status = OpenStatus(test::TestDir() / "nope");
   EXPECT_EQ(status.code(), absl::StatusCode::kNotFound) << status;
   EXPECT_THAT(status.message(), HasSubstr("the input: cannot open"));
 }

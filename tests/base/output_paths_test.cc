@@ -12,19 +12,13 @@
 #include <string>
 #include <vector>
 
+#include "testing/mesh_files.h"
+
 namespace cmaps {
 namespace {
 
 namespace fs = std::filesystem;
 using ::testing::HasSubstr;
-
-fs::path TestDir(const std::string& name) {
-  const fs::path dir = fs::path(testing::TempDir()) /
-                       ("output_paths_test_" + std::to_string(::getpid()) + "_" + name);
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
 
 absl::Status Check(const std::vector<NamedPath>& outputs,
                    const std::vector<NamedPath>& inputs = {}) {
@@ -38,7 +32,7 @@ void ExpectNoTemporaries(const fs::path& dir) {
 }
 
 TEST(OutputPathsTest, NewFileAndExistingRegularFileAreAccepted) {
-  const fs::path dir = TestDir("ok");
+  const fs::path dir = test::TestDir();
   std::ofstream(dir / "old.cmaps") << "old";
   EXPECT_TRUE(
       Check({{"--out", dir / "new.cmaps"}, {"--summary", dir / "old.cmaps"}}).ok());
@@ -50,7 +44,7 @@ TEST(OutputPathsTest, NewFileAndExistingRegularFileAreAccepted) {
 // A temporary left by an earlier process that had this process's pid is garbage, not a
 // reason to refuse the output.
 TEST(OutputPathsTest, LeftoverTemporaryWithOurPidDoesNotBlockTheCheck) {
-  const fs::path dir = TestDir("leftover");
+  const fs::path dir = test::TestDir();
   std::ofstream(dir / ("o.cmaps.tmp-" + std::to_string(::getpid()))) << "left over";
   EXPECT_TRUE(Check({{"--out", dir / "o.cmaps"}}).ok());
   ExpectNoTemporaries(dir);
@@ -58,7 +52,7 @@ TEST(OutputPathsTest, LeftoverTemporaryWithOurPidDoesNotBlockTheCheck) {
 }
 
 TEST(OutputPathsTest, MissingFolderIsReportedBeforeAnyWork) {
-  const fs::path dir = TestDir("missing");
+  const fs::path dir = test::TestDir();
   const absl::Status status = Check({{"--summary", dir / "no_such" / "s.json"}});
   EXPECT_EQ(status.code(), absl::StatusCode::kNotFound) << status;
   EXPECT_THAT(status.message(), HasSubstr("--summary"));
@@ -67,7 +61,7 @@ TEST(OutputPathsTest, MissingFolderIsReportedBeforeAnyWork) {
 }
 
 TEST(OutputPathsTest, FolderDeviceAndFifoAreRefused) {
-  const fs::path dir = TestDir("special");
+  const fs::path dir = test::TestDir();
   const fs::path fifo = dir / "pipe.csv";
   ASSERT_EQ(::mkfifo(fifo.c_str(), 0644), 0);
   fs::create_directories(dir / "d.cmaps");
@@ -101,7 +95,7 @@ TEST(OutputPathsTest, UnwritableFolderIsRefused) {
     }
     return;
   }
-  const fs::path dir = TestDir("readonly");
+  const fs::path dir = test::TestDir();
   fs::create_directories(dir / "locked");
   fs::permissions(dir / "locked", fs::perms::owner_read | fs::perms::owner_exec);
   const absl::Status status = Check({{"--out", dir / "locked" / "o.cmaps"}});
@@ -111,7 +105,7 @@ TEST(OutputPathsTest, UnwritableFolderIsRefused) {
 }
 
 TEST(OutputPathsTest, AnInputIsNeverAnOutputWhateverItsName) {
-  const fs::path dir = TestDir("inputs");
+  const fs::path dir = test::TestDir();
   const fs::path mesh = dir / "a.off";
   std::ofstream(mesh) << "OFF";
   fs::create_directories(dir / "sub");
@@ -131,7 +125,7 @@ TEST(OutputPathsTest, AnInputIsNeverAnOutputWhateverItsName) {
 }
 
 TEST(OutputPathsTest, TwoOutputsMustDiffer) {
-  const fs::path dir = TestDir("outputs");
+  const fs::path dir = test::TestDir();
   const absl::Status same =
       Check({{"--out", dir / "o.json"}, {"--summary", dir / "o.json"}});
   EXPECT_EQ(same.code(), absl::StatusCode::kInvalidArgument);
