@@ -21,6 +21,12 @@ inline grpc::Status GrpcError(grpc::StatusCode code, std::string message) {
 
 void ToItemStatus(const grpc::Status& status, v1::ItemStatus* out);
 
+// RESOURCE_EXHAUSTED for work the worker pool's full queue refused.
+inline grpc::Status ServerBusy() {
+  return grpc::Status(grpc::StatusCode::RESOURCE_EXHAUSTED,
+                      "the server is busy; retry later");
+}
+
 }  // namespace cmaps::server
 
 #endif  // CMAPS_SERVER_GRPC_STATUS_H_

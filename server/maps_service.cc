@@ -131,12 +131,7 @@ grpc::ServerUnaryReactor* MapsService::LookupPoints(
     return server::LookupPoints(*version, *request, bounds, response);
   };
   if (PointCount(*request) <= kInlineLookupPoints) return FinishUnary(context, answer());
-  grpc::ServerUnaryReactor* reactor = context->DefaultReactor();
-  if (!service_.pool->TrySubmit([reactor, answer] { reactor->Finish(answer()); })) {
-    reactor->Finish(grpc::Status(grpc::StatusCode::RESOURCE_EXHAUSTED,
-                                 "the server is busy; retry later"));
-  }
-  return reactor;
+  return FinishUnaryOnPool(context, *service_.pool, answer);
 }
 
 grpc::ServerBidiReactor<v1::LookupPointsRequest, v1::StreamLookupResponse>*
@@ -155,15 +150,11 @@ grpc::ServerUnaryReactor* MapsService::GetCycleStats(
   }
   absl::StatusOr<VersionPtr> version = service_.registry->Resolve(request->ref());
   if (!version.ok()) return FinishUnary(context, ToGrpcStatus(version.status()));
-  grpc::ServerUnaryReactor* reactor = context->DefaultReactor();
   // The first call evaluates every map (tens of ms): on the pool.
-  const bool queued =
-      service_.pool->TrySubmit([reactor, response, version = *std::move(version)] {
+  return FinishUnaryOnPool(
+      context, *service_.pool, [response, version = *std::move(version)] {
         const absl::StatusOr<QualityReport> quality = version->Quality();
-        if (!quality.ok()) {
-          reactor->Finish(ToGrpcStatus(quality.status()));
-          return;
-        }
+        if (!quality.ok()) return ToGrpcStatus(quality.status());
         response->set_version(version->version());
         FillStats(quality->neighbor, response->mutable_neighbor());
         FillStats(quality->cycle, response->mutable_cycle());
@@ -179,13 +170,8 @@ grpc::ServerUnaryReactor* MapsService::GetCycleStats(
           FillStats(quality->per_shape[i].neighbor, shape->mutable_neighbor());
           FillStats(quality->per_shape[i].cycle, shape->mutable_cycle());
         }
-        reactor->Finish(grpc::Status::OK);
+        return grpc::Status::OK;
       });
-  if (!queued) {
-    reactor->Finish(grpc::Status(grpc::StatusCode::RESOURCE_EXHAUSTED,
-                                 "the server is busy; retry later"));
-  }
-  return reactor;
 }
 
 grpc::ServerWriteReactor<v1::CycleErrorChunk>* MapsService::StreamCycleErrors(

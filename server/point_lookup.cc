@@ -153,9 +153,7 @@ void LookupStream::OnReadDone(bool ok) {
   } else if (!service_.pool->TrySubmit([this] { Answered(Answer(request_)); })) {
     v1::StreamLookupResponse busy;
     busy.set_request_id(request_.request_id());
-    ToItemStatus(grpc::Status(grpc::StatusCode::RESOURCE_EXHAUSTED,
-                              "the server is busy; retry later"),
-                 busy.mutable_status());
+    ToItemStatus(ServerBusy(), busy.mutable_status());
     Answered(std::move(busy));
   }
 }

@@ -11,6 +11,7 @@
 
 #include <grpcpp/grpcpp.h>
 
+#include "grpc_status.h"
 #include "worker_pool.h"
 
 namespace cmaps::server {
@@ -69,8 +70,7 @@ class StreamWriter : public grpc::ServerWriteReactor<Message> {
                 Drive();
               }
             })) {
-          this->Finish(grpc::Status(grpc::StatusCode::RESOURCE_EXHAUSTED,
-                                    "the server is busy; retry later"));
+          this->Finish(ServerBusy());
         }
         return;
     }

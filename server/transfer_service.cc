@@ -147,10 +147,7 @@ class TransferStream final
                                     " source vertices"));
       }
     }
-    if (!service_.pool->TrySubmit([this] { Gather(); })) {
-      return grpc::Status(grpc::StatusCode::RESOURCE_EXHAUSTED,
-                          "the server is busy; retry later");
-    }
+    if (!service_.pool->TrySubmit([this] { Gather(); })) return ServerBusy();
     return grpc::Status::OK;
   }
 
