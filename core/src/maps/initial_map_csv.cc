@@ -22,6 +22,7 @@
 #include "cmaps/base/atomic_file.h"
 #include "cmaps/base/file_error.h"
 #include "cmaps/base/input_file.h"
+#include "cmaps/base/line_reader.h"
 #include "cmaps/base/message_quote.h"
 #include "cmaps/base/shape_name.h"
 #include "cmaps/base/status_macros.h"
@@ -33,16 +34,6 @@ namespace {
 
 constexpr absl::string_view kColumns[] = {"source_shape", "target_shape", "source_vertex",
                                           "target_vertex", "weight"};
-
-absl::string_view Trim(absl::string_view field) {
-  while (!field.empty() && (field.front() == ' ' || field.front() == '\t')) {
-    field.remove_prefix(1);
-  }
-  while (!field.empty() && (field.back() == ' ' || field.back() == '\t')) {
-    field.remove_suffix(1);
-  }
-  return field;
-}
 
 std::string Quote(absl::string_view field) { return QuoteInMessage(field); }
 
@@ -62,56 +53,16 @@ absl::StatusOr<int> ParseHeader(absl::string_view line, int64_t line_number) {
                                                " columns"));
   }
   for (size_t c = 0; c < fields.size(); ++c) {
-    if (!absl::EqualsIgnoreCase(Trim(fields[c]), kColumns[c])) {
-      return LineError(line_number,
-                       absl::StrCat("garbled header: column ", c + 1, " is ",
-                                    Quote(Trim(fields[c])), ", expected '", kColumns[c],
-                                    "' (header: '", expected, "', weight optional)"));
+    if (!absl::EqualsIgnoreCase(TrimBlanks(fields[c]), kColumns[c])) {
+      return LineError(
+          line_number,
+          absl::StrCat("garbled header: column ", c + 1, " is ",
+                       Quote(TrimBlanks(fields[c])), ", expected '", kColumns[c],
+                       "' (header: '", expected, "', weight optional)"));
     }
   }
   return static_cast<int>(fields.size());
 }
-
-// The lines of the input, one at a time, with their 1-based numbers: at most
-// max_line_length characters each, "\r\n" or "\n" ended (or by the end of input).
-class LineReader {
- public:
-  LineReader(std::istream& in, int max_line_length)
-      : in_(in),
-        max_line_length_(max_line_length),
-        buffer_(static_cast<size_t>(max_line_length) + 2) {}
-
-  // The next line, or nullopt at the end of input.
-  absl::StatusOr<std::optional<absl::string_view>> Next() {
-    if (ended_) return std::nullopt;
-    in_.getline(buffer_.data(), static_cast<std::streamsize>(buffer_.size()));
-    const std::streamsize extracted = in_.gcount();
-    if (in_.bad()) return absl::DataLossError("read error");
-    if (in_.fail()) {
-      if (in_.eof() && extracted == 0) return std::nullopt;  // end of input
-      return TooLong(number_ + 1);
-    }
-    ++number_;
-    // gcount counts the extracted line break too, unless the input ended first.
-    ended_ = in_.eof();
-    absl::string_view line(buffer_.data(),
-                           static_cast<size_t>(ended_ ? extracted : extracted - 1));
-    if (absl::EndsWith(line, "\r")) line.remove_suffix(1);
-    if (static_cast<int64_t>(line.size()) > max_line_length_) return TooLong(number_);
-    return line;
-  }
-  int64_t number() const { return number_; }
-
- private:
-  absl::Status TooLong(int64_t line) const {
-    return LineError(line, absl::StrCat("longer than ", max_line_length_, " characters"));
-  }
-  std::istream& in_;
-  int max_line_length_;
-  std::vector<char> buffer_;
-  int64_t number_ = 0;
-  bool ended_ = false;
-};
 
 // One data row, checked against the collection.
 struct Row {
@@ -136,7 +87,7 @@ absl::StatusOr<ShapeIndex> IndexShapes(std::span<const Shape> shapes) {
 absl::Status ParseShapes(std::span<const absl::string_view> fields,
                          const ShapeIndex& index, int64_t line, Row& row) {
   for (int c = 0; c < 2; ++c) {
-    const absl::string_view name = Trim(fields[c]);
+    const absl::string_view name = TrimBlanks(fields[c]);
     auto it = index.find(name);
     if (it == index.end()) {
       return LineError(line, absl::StrCat("unknown ", c == 0 ? "source" : "target",
@@ -146,7 +97,7 @@ absl::Status ParseShapes(std::span<const absl::string_view> fields,
   }
   if (row.shapes[0] == row.shapes[1]) {
     return LineError(line, absl::StrCat("source and target are the same shape ",
-                                        Quote(Trim(fields[0]))));
+                                        Quote(TrimBlanks(fields[0]))));
   }
   return absl::OkStatus();
 }
@@ -154,7 +105,7 @@ absl::Status ParseShapes(std::span<const absl::string_view> fields,
 absl::Status ParseVertices(std::span<const absl::string_view> fields,
                            std::span<const Shape> shapes, int64_t line, Row& row) {
   for (int c = 0; c < 2; ++c) {
-    const absl::string_view field = Trim(fields[2 + c]);
+    const absl::string_view field = TrimBlanks(fields[2 + c]);
     const char* what = c == 0 ? "source_vertex" : "target_vertex";
     if (!absl::SimpleAtoi(field, &row.vertices[c])) {
       return LineError(line, absl::StrCat(what, " ", Quote(field), " is not an integer"));
@@ -172,7 +123,7 @@ absl::Status ParseVertices(std::span<const absl::string_view> fields,
 
 // An empty weight field means the default, 1.
 absl::Status ParseWeight(absl::string_view field, int64_t line, Row& row) {
-  field = Trim(field);
+  field = TrimBlanks(field);
   if (field.empty()) return absl::OkStatus();
   if (!absl::SimpleAtod(field, &row.weight)) {
     return LineError(line, absl::StrCat("weight ", Quote(field), " is not a number"));
@@ -300,9 +251,13 @@ absl::StatusOr<std::vector<InitialMap>> ParseInitialMapsCsv(
   int columns = 0;  // 0 until the header is read
   int64_t rows = 0;
   while (true) {
-    CMAPS_ASSIGN_OR_RETURN(const std::optional<absl::string_view> line, lines.Next());
+    absl::StatusOr<std::optional<absl::string_view>> next = lines.Next();
+    if (absl::IsInvalidArgument(next.status())) {
+      return LineError(lines.number(), next.status().message());
+    }
+    CMAPS_ASSIGN_OR_RETURN(const std::optional<absl::string_view> line, std::move(next));
     if (!line) break;
-    if (Trim(*line).empty()) continue;
+    if (TrimBlanks(*line).empty()) continue;
     if (columns == 0) {
       CMAPS_ASSIGN_OR_RETURN(columns, ParseHeader(*line, lines.number()));
       local.has_weight_column = columns == 5;
