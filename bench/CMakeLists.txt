@@ -19,6 +19,10 @@ cmaps_cc_bench(NAME diffusion_bench SRCS diffusion_bench.cc
 # Initial maps from meshes alone on faust5k / tosca5k subsets (a driver printing figures).
 cmaps_cc_bench(NAME initial_maps_bench SRCS initial_maps_bench.cc
   DEPS cmaps::initial cmaps::eval cmaps::shape cmaps::mesh)
+# One built-in initial map, part by part (fit, whole match), CPU per pair on 1 thread;
+# optionally against the double-precision reference chain.
+cmaps_cc_bench(NAME matcher_bench SRCS matcher_bench.cc
+  DEPS cmaps::initial cmaps::collection cmaps::shape cmaps::mesh cmaps::command_line)
 # Point lookups, whole maps, network + index build time and memory on synthetic networks.
 cmaps_cc_bench(NAME network_bench SRCS network_bench.cc DEPS cmaps::network benchmark::benchmark)
 # The whole build pipeline on a benchmark collection (FAUST-20 by default, from

@@ -142,8 +142,10 @@ TEST(PairwiseMatcherTest, MirroredCopyIsMatchedByMirrorPartners) {
   EXPECT_GT(to_itself, 0.1);
 }
 
-// Without extra starts the matcher is the single start: its P is exactly
-// FitFunctionalMap followed by ZoomOut, computed here by hand.
+// Without extra starts the matcher is the single start: its P is FitFunctionalMap
+// followed by ZoomOut, computed here by hand with functional_map.h's double-precision
+// ZoomOut. The matcher's ZoomOut searches in float (internal/spectral_zoomout.h), so
+// the two agree up to float rounding.
 TEST(PairwiseMatcherTest, WithoutExtraStartsPIsTheSingleStartFunctionalMap) {
   Fixture f;
   TriangleMesh stretched = f.mesh;
@@ -161,7 +163,9 @@ TEST(PairwiseMatcherTest, WithoutExtraStartsPIsTheSingleStartFunctionalMap) {
   auto match = MatchShapes(source, *ss, target, *ts, options);
   ASSERT_TRUE(match.ok()) << match.status();
   ASSERT_EQ(match->functional_map.rows(), expected->rows());
-  EXPECT_EQ((match->functional_map - *expected).cwiseAbs().maxCoeff(), 0.0);
+  ASSERT_EQ(match->functional_map.cols(), expected->cols());
+  EXPECT_LT((match->functional_map - *expected).cwiseAbs().maxCoeff(),
+            1e-5 * expected->cwiseAbs().maxCoeff());
 }
 
 // Multi-start: the kept map is the least distorted of the candidates, each of which

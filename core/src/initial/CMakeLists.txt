@@ -14,7 +14,7 @@ cmaps_cc_library(
     cmaps/initial/spectral_basis.h
   SRCS laplacian.cc spectral_basis.cc descriptors.cc shape_spectrum.cc functional_map.cc
        pairwise_matcher.cc initial_maps.cc dense_map.cc dense_shape_data.cc
-       internal/nearest_rows.cc
+       internal/nearest_rows.cc internal/spectral_zoomout.cc
   DEPS cmaps::base cmaps::shape cmaps::maps cmaps::mesh Eigen3::Eigen absl::status absl::statusor
        absl::strings absl::str_format absl::flat_hash_map OpenMP::OpenMP_CXX)
 # The nearest-neighbour kernel's multiply-adds may be fused (its AVX2 + FMA clone);

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <span>
 
 #include "absl/strings/str_cat.h"
 #include "cmaps/base/status_macros.h"
@@ -25,31 +26,68 @@ void AddKron(Eigen::MatrixXd& h, const Eigen::MatrixXd& b, const Eigen::MatrixXd
   }
 }
 
-// The normal matrix of sum over pairs |P X_T - s X_S P|^2 (see the header).
-Eigen::MatrixXd CommutativityNormal(const std::vector<Eigen::MatrixXd>& source_ops,
-                                    const std::vector<Eigen::MatrixXd>& target_ops, int k,
-                                    double sign) {
+// One commutativity term |P X_T,d - s X_S,d P|^2 summed over d (see the header): its
+// normal matrix is kron(sum X_T X_T^T, I) + kron(I, sum X_S^T X_S) - s (K + K^T), with
+// K = sum_d kron(X_T,d, X_S,d).
+struct CommutativityTerm {
+  const std::vector<Eigen::MatrixXd>* source_ops;
+  const std::vector<Eigen::MatrixXd>* target_ops;
+  double sign = 1.0;
+  double weight = 0.0;  // relative weight, before the trace scaling
+};
+
+// The sum over terms of weight * h_term / mean diag(h_term), added to `h`. The traces
+// are known in closed form (tr kron(A, B) = tr A tr B), and all the K's come from one
+// matrix product: K(i + j k, i2 + j2 k) = sum_d X_T,d(j, j2) X_S,d(i, i2) is the
+// product of the k^2 x D matrices of vec(X_T,d) and vec(X_S,d), read in another order.
+void AddCommutativityTerms(Eigen::MatrixXd& h, std::span<const CommutativityTerm> terms,
+                           int k) {
   const int n = k * k;
-  Eigen::MatrixXd h = Eigen::MatrixXd::Zero(n, n);
   Eigen::MatrixXd tt = Eigen::MatrixXd::Zero(k, k), ss = Eigen::MatrixXd::Zero(k, k);
-  const Eigen::MatrixXd identity = Eigen::MatrixXd::Identity(k, k);
-  for (size_t d = 0; d < source_ops.size(); ++d) {
-    const Eigen::MatrixXd xs = source_ops[d].topLeftCorner(k, k);
-    const Eigen::MatrixXd xt = target_ops[d].topLeftCorner(k, k);
-    tt.noalias() += xt * xt.transpose();
-    ss.noalias() += xs.transpose() * xs;
-    AddKron(h, xt, xs, -sign);
-    AddKron(h, xt.transpose(), xs.transpose(), -sign);
+  int columns = 0;
+  for (const CommutativityTerm& term : terms) {
+    if (term.weight > 0) columns += static_cast<int>(term.source_ops->size());
   }
+  Eigen::MatrixXd vt(n, columns), vs(n, columns);
+  int column = 0;
+  for (const CommutativityTerm& term : terms) {
+    if (!(term.weight > 0)) continue;
+    Eigen::MatrixXd term_tt = Eigen::MatrixXd::Zero(k, k);
+    Eigen::MatrixXd term_ss = Eigen::MatrixXd::Zero(k, k);
+    double cross_trace = 0.0;
+    const int first = column;
+    for (size_t d = 0; d < term.source_ops->size(); ++d, ++column) {
+      const Eigen::MatrixXd xs = (*term.source_ops)[d].topLeftCorner(k, k);
+      const Eigen::MatrixXd xt = (*term.target_ops)[d].topLeftCorner(k, k);
+      term_tt.noalias() += xt * xt.transpose();
+      term_ss.noalias() += xs.transpose() * xs;
+      cross_trace += xt.trace() * xs.trace();
+      vt.col(column) = Eigen::Map<const Eigen::VectorXd>(xt.data(), n);
+      vs.col(column) = Eigen::Map<const Eigen::VectorXd>(xs.data(), n);
+    }
+    const double trace =
+        k * (term_tt.trace() + term_ss.trace()) - 2 * term.sign * cross_trace;
+    const double scale = trace > 0 ? term.weight * n / trace : 0.0;
+    tt += scale * term_tt;
+    ss += scale * term_ss;
+    vs.middleCols(first, column - first) *= -term.sign * scale;
+  }
+  if (columns == 0) return;
+  const Eigen::MatrixXd identity = Eigen::MatrixXd::Identity(k, k);
   AddKron(h, tt, identity, 1.0);
   AddKron(h, identity, ss, 1.0);
-  return h;
-}
-
-// Scales a term so that its normal matrix has unit mean diagonal.
-double TraceScale(const Eigen::MatrixXd& h) {
-  const double mean = h.trace() / static_cast<double>(h.rows());
-  return mean > 0 ? 1.0 / mean : 0.0;
+  const Eigen::MatrixXd products = vt * vs.transpose();  // (j + j2 k, i + i2 k)
+  for (int j2 = 0; j2 < k; ++j2) {
+    for (int i2 = 0; i2 < k; ++i2) {
+      for (int j = 0; j < k; ++j) {
+        for (int i = 0; i < k; ++i) {
+          const double v = products(j + j2 * k, i + i2 * k);
+          h(i + j * k, i2 + j2 * k) += v;
+          h(i2 + j2 * k, i + j * k) += v;
+        }
+      }
+    }
+  }
 }
 
 }  // namespace
@@ -86,7 +124,8 @@ absl::StatusOr<Eigen::MatrixXd> FitFunctionalMap(const ShapeSpectrum& source,
   const int k =
       std::min({options.basis_size, source.operator_size(), target.operator_size()});
   if (source.descriptor_coefficients.cols() != target.descriptor_coefficients.cols() ||
-      source.orientation_ops.size() != target.orientation_ops.size()) {
+      source.orientation_ops.size() != target.orientation_ops.size() ||
+      source.multiplication_ops.size() != target.multiplication_ops.size()) {
     return absl::InvalidArgumentError("the two spectra have different descriptor counts");
   }
   if (k < 2) return absl::InvalidArgumentError("basis too small");
@@ -98,10 +137,11 @@ absl::StatusOr<Eigen::MatrixXd> FitFunctionalMap(const ShapeSpectrum& source,
   Eigen::MatrixXd h = Eigen::MatrixXd::Zero(n, n);
   Eigen::VectorXd rhs;
   {
-    Eigen::MatrixXd hd = Eigen::MatrixXd::Zero(n, n);
-    AddKron(hd, at * at.transpose(), identity, 1.0);
-    const double scale = options.descriptor_weight * TraceScale(hd);
-    h += scale * hd;
+    // Normal matrix kron(A_T A_T^T, I), of trace k tr(A_T A_T^T).
+    const Eigen::MatrixXd aat = at * at.transpose();
+    const double trace = k * aat.trace();
+    const double scale = trace > 0 ? options.descriptor_weight * n / trace : 0.0;
+    AddKron(h, scale * aat, identity, 1.0);
     const Eigen::MatrixXd r = as * at.transpose();
     rhs = scale * Eigen::Map<const Eigen::VectorXd>(r.data(), n);
   }
@@ -116,17 +156,12 @@ absl::StatusOr<Eigen::MatrixXd> FitFunctionalMap(const ShapeSpectrum& source,
     const double mean = diag.mean();
     if (mean > 0) h.diagonal() += (options.laplacian_weight / mean) * diag;
   }
-  if (options.commutativity_weight > 0) {
-    const Eigen::MatrixXd hc =
-        CommutativityNormal(source.multiplication_ops, target.multiplication_ops, k, 1.0);
-    h += options.commutativity_weight * TraceScale(hc) * hc;
-  }
-  if (options.orientation_weight > 0) {
-    const Eigen::MatrixXd ho =
-        CommutativityNormal(source.orientation_ops, target.orientation_ops, k,
-                            options.orientation_reversing ? -1.0 : 1.0);
-    h += options.orientation_weight * TraceScale(ho) * ho;
-  }
+  const CommutativityTerm terms[] = {
+      {&source.multiplication_ops, &target.multiplication_ops, 1.0,
+       options.commutativity_weight},
+      {&source.orientation_ops, &target.orientation_ops,
+       options.orientation_reversing ? -1.0 : 1.0, options.orientation_weight}};
+  AddCommutativityTerms(h, terms, k);
   h.diagonal().array() += 1e-9;
   // h is positive definite (a sum of Gram matrices plus the ridge): Cholesky, about
   // twice as fast as pivoted LDLT at k^2 = 900 unknowns; LDLT as the fallback.

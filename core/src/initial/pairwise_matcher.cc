@@ -8,9 +8,12 @@
 
 #include "absl/strings/str_cat.h"
 #include "cmaps/base/status_macros.h"
+#include "initial/internal/spectral_zoomout.h"
 
 namespace cmaps {
 namespace {
+
+using internal::RowMatrixXf;
 
 struct Candidate {
   Eigen::MatrixXd p;
@@ -19,50 +22,83 @@ struct Candidate {
   double distortion = 0.0;
 };
 
-// Reads P off at the source samples, among all target vertices, then snaps the images
-// to the target's samples and measures the distortion.
-void ReadOffSamples(const Shape& source, const ShapeSpectrum& ss, const Shape& target,
-                    const ShapeSpectrum& ts, Candidate& out) {
-  std::vector<int> queries, rows;
+// The float basis rows of one pair, made once for all its candidates: both shapes'
+// ZoomOut points (ZoomOut) and the source's samples and every target vertex (the
+// read-off), `final_size` functions each.
+struct PairRows {
+  int final_size = 0;
+  RowMatrixXf source_points, target_points;
+  RowMatrixXf source_samples, target_vertices;
+  std::vector<int> sample_of_row;  // the source sample of each row of source_samples
+};
+
+PairRows MakePairRows(const Shape& source, const ShapeSpectrum& ss,
+                      const ShapeSpectrum& ts, const ZoomOutOptions& zoomout) {
+  PairRows out;
+  // The clamp of functional_map.h's ZoomOut.
+  out.final_size = std::min({zoomout.final_size, ss.basis.size(), ts.basis.size(),
+                             static_cast<int>(ss.points.size())});
+  const int k = out.final_size;
+  out.source_points = internal::BasisRows(ss.basis.eigenvectors, ss.points, k);
+  out.target_points = internal::BasisRows(ts.basis.eigenvectors, ts.points, k);
+  std::vector<int> local;
   for (int i = 0; i < source.num_samples(); ++i) {
     const int c = i < static_cast<int>(ss.sample_local.size()) ? ss.sample_local[i] : -1;
     if (c >= 0) {
-      queries.push_back(c);
-      rows.push_back(i);
+      local.push_back(c);
+      out.sample_of_row.push_back(i);
     }
   }
-  std::vector<int> all_target(ts.laplacian.num_vertices());
-  for (int c = 0; c < ts.laplacian.num_vertices(); ++c) all_target[c] = c;
+  out.source_samples = internal::BasisRows(ss.basis.eigenvectors, local, k);
+  out.target_vertices = ts.basis.eigenvectors.leftCols(k).cast<float>();
+  return out;
+}
+
+// Reads P off at the source samples, among all target vertices (the adjoint form of
+// PointMapFromFunctionalMap), then snaps the images to the target's samples and
+// measures the distortion.
+void ReadOffSamples(const Shape& source, const Shape& target, const ShapeSpectrum& ts,
+                    const PairRows& rows, Candidate& out) {
   const std::vector<int> images =
-      PointMapFromFunctionalMap(ss, ts, out.p, queries, all_target);
+      internal::NearestMappedRows(rows.source_samples, rows.target_vertices, out.p, 1);
   out.map.assign(source.num_samples(), kUnmapped);
   out.vertex_images.assign(source.num_samples(), -1);
   const int target_vertices = static_cast<int>(target.vertex_to_sample.size());
-  for (size_t r = 0; r < rows.size(); ++r) {
+  for (size_t r = 0; r < images.size(); ++r) {
     const int v = ts.laplacian.component_vertices[images[r]];
-    out.vertex_images[rows[r]] = v;
+    const int sample = rows.sample_of_row[r];
+    out.vertex_images[sample] = v;
     if (v < target_vertices) {
       const int t = target.vertex_to_sample[v];
-      if (t >= 0 && t < target.num_samples()) out.map[rows[r]] = t;
+      if (t >= 0 && t < target.num_samples()) out.map[sample] = t;
     }
   }
   out.distortion = SampleMapDistortion(source, target, out.map);
 }
 
+// ZoomOut of `p` up to `zoom_to` (functional_map.h) in single precision.
+absl::StatusOr<Eigen::MatrixXd> Refine(const PairRows& rows, const Eigen::MatrixXd& p,
+                                       int zoom_to, int step) {
+  Eigen::MatrixXd out =
+      internal::ZoomOutOnRows(rows.source_points, rows.target_points, p,
+                              std::min(zoom_to, rows.final_size), step, 1);
+  if (!out.allFinite()) return absl::InternalError("ZoomOut produced non-finite values");
+  return out;
+}
+
 // The initial map in a basis of `basis_size`, refined by ZoomOut up to `zoom_to`.
 absl::StatusOr<Candidate> RunCandidate(const Shape& source, const ShapeSpectrum& ss,
                                        const Shape& target, const ShapeSpectrum& ts,
+                                       const PairRows& rows,
                                        const MatcherOptions& options, bool reversed,
                                        int basis_size, int zoom_to) {
   FunctionalMapOptions fmap = options.functional_map;
   fmap.orientation_reversing = reversed;
   fmap.basis_size = basis_size;
   CMAPS_ASSIGN_OR_RETURN(const Eigen::MatrixXd initial, FitFunctionalMap(ss, ts, fmap));
-  ZoomOutOptions zoomout = options.zoomout;
-  zoomout.final_size = zoom_to;
   Candidate out;
-  CMAPS_ASSIGN_OR_RETURN(out.p, ZoomOut(ss, ts, initial, zoomout));
-  ReadOffSamples(source, ss, target, ts, out);
+  CMAPS_ASSIGN_OR_RETURN(out.p, Refine(rows, initial, zoom_to, options.zoomout.step));
+  ReadOffSamples(source, target, ts, rows, out);
   return out;
 }
 
@@ -71,6 +107,7 @@ absl::StatusOr<Candidate> RunCandidate(const Shape& source, const ShapeSpectrum&
 // exactly as the single run would, so one start gives the single-start map.
 absl::StatusOr<Candidate> RunMultiStart(const Shape& source, const ShapeSpectrum& ss,
                                         const Shape& target, const ShapeSpectrum& ts,
+                                        const PairRows& rows,
                                         const MatcherOptions& options) {
   const int basis_size = options.functional_map.basis_size;
   std::vector<int> sizes = {basis_size};
@@ -86,14 +123,15 @@ absl::StatusOr<Candidate> RunMultiStart(const Shape& source, const ShapeSpectrum
   for (const int size : sizes) {
     CMAPS_ASSIGN_OR_RETURN(
         Candidate candidate,
-        RunCandidate(source, ss, target, ts, options, false, size, selection));
+        RunCandidate(source, ss, target, ts, rows, options, false, size, selection));
     if (!best || candidate.distortion < best->distortion) best = std::move(candidate);
     // A near-isometric first start needs no other: today's single-start map.
     if (best->distortion <= options.multi_start_min_distortion) break;
   }
   if (selection < options.zoomout.final_size) {
-    CMAPS_ASSIGN_OR_RETURN(best->p, ZoomOut(ss, ts, best->p, options.zoomout));
-    ReadOffSamples(source, ss, target, ts, *best);
+    CMAPS_ASSIGN_OR_RETURN(
+        best->p, Refine(rows, best->p, options.zoomout.final_size, options.zoomout.step));
+    ReadOffSamples(source, target, ts, rows, *best);
   }
   return *std::move(best);
 }
@@ -159,14 +197,17 @@ absl::StatusOr<PairwiseMatch> MatchShapes(const Shape& source,
     return absl::InvalidArgumentError(
         absl::StrCat("spectra do not belong to shapes ", source.name, ", ", target.name));
   }
+  const PairRows rows =
+      MakePairRows(source, source_spectrum, target_spectrum, options.zoomout);
   CMAPS_ASSIGN_OR_RETURN(Candidate best, RunMultiStart(source, source_spectrum, target,
-                                                       target_spectrum, options));
+                                                       target_spectrum, rows, options));
   bool reversed = false;
   if (options.try_reversed_orientation) {
     CMAPS_ASSIGN_OR_RETURN(
         Candidate other,
-        RunCandidate(source, source_spectrum, target, target_spectrum, options, true,
-                     options.functional_map.basis_size, options.zoomout.final_size));
+        RunCandidate(source, source_spectrum, target, target_spectrum, rows, options,
+                     true, options.functional_map.basis_size,
+                     options.zoomout.final_size));
     // Only a clearly better reversed map wins: for a symmetric body both candidates
     // are isometric and the orientation-preserving one must be kept.
     if (other.distortion < 0.7 * best.distortion) {

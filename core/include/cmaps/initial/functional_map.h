@@ -19,6 +19,11 @@
 // Refinement (ZoomOut, Melzi et al. 2019): alternately recover the point map by
 // nearest neighbours in the spectral embedding and re-fit P in a basis a few functions
 // larger, on the ZoomOut points of both shapes (shape_spectrum.h).
+//
+// ZoomOut, NearestRows and PointMapFromFunctionalMap below are the double-precision
+// reference. The matcher and dense maps run the same steps in single precision with a
+// blocked nearest-neighbour kernel (initial/internal/spectral_zoomout.h), 4-6x faster;
+// the tests compare the two.
 #ifndef CMAPS_INITIAL_FUNCTIONAL_MAP_H_
 #define CMAPS_INITIAL_FUNCTIONAL_MAP_H_
 
