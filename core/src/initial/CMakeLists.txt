@@ -14,9 +14,11 @@ cmaps_cc_library(
     cmaps/initial/spectral_basis.h
   SRCS laplacian.cc spectral_basis.cc descriptors.cc shape_spectrum.cc functional_map.cc
        pairwise_matcher.cc initial_maps.cc dense_map.cc dense_shape_data.cc
-       internal/nearest_rows.cc
+       internal/nearest_rows.cc internal/pruned_nearest_rows.cc
   DEPS cmaps::base cmaps::shape cmaps::maps cmaps::mesh Eigen3::Eigen absl::status absl::statusor
        absl::strings absl::str_format absl::flat_hash_map OpenMP::OpenMP_CXX)
-# The nearest-neighbour kernel's multiply-adds may be fused (its AVX2 + FMA clone);
-# -std=c++20 otherwise turns contraction off in GCC.
-set_source_files_properties(internal/nearest_rows.cc PROPERTIES COMPILE_OPTIONS -ffp-contract=fast)
+# The nearest-neighbour kernels' multiply-adds may be fused (their AVX2 + FMA clones);
+# -std=c++20 otherwise turns contraction off in GCC. Both searches compile their shared
+# scores (nearest_rows_kernel.h) with the same flags, so the scores are the same.
+set_source_files_properties(internal/nearest_rows.cc internal/pruned_nearest_rows.cc
+  PROPERTIES COMPILE_OPTIONS -ffp-contract=fast)

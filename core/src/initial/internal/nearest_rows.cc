@@ -7,35 +7,14 @@
 #include <limits>
 #include <utility>
 
+#include "initial/internal/nearest_rows_kernel.h"
+
 namespace cmaps::internal {
-namespace {
+namespace kernel {
 
-constexpr int kRows = 4;           // queries per micro-kernel: 8 accumulators
-constexpr int kChunkPoints = 256;  // points (100 KB at k = 100) that stay in L2 while
-                                   // every query passes over them
-constexpr int kQueryBlock = 64;    // queries per OpenMP work item
-
-typedef float Vec8 __attribute__((vector_size(32)));
-typedef float Vec16 __attribute__((vector_size(64)));
-
-// By pointer and reference, never by value: a vector passed by value would change the
-// calling convention between the versions of the kernel.
-template <typename Vec>
-inline void Load(const float* p, Vec& v) {
-  std::memcpy(&v, p, sizeof(v));
-}
-
-// Points in panels of `panel` points: value d of point l of panel p at
-// (p * k + d) * panel + l, padded with zero points of infinite norm (they never win).
-struct PackedPoints {
-  std::vector<float> panels;
-  std::vector<float> norms;
-  int panel = 0;
-  int num_panels = 0;
-};
-
-PackedPoints Pack(const RowMatrixXf& points, int panel) {
-  const int64_t n = points.rows(), k = points.cols();
+PackedPoints Pack(const RowMatrixXf& points, int panel, const std::vector<int>* order) {
+  const int64_t n = order ? static_cast<int64_t>(order->size()) : points.rows();
+  const int64_t k = points.cols();
   PackedPoints out;
   out.panel = panel;
   out.num_panels = static_cast<int>((n + panel - 1) / panel);
@@ -43,10 +22,11 @@ PackedPoints Pack(const RowMatrixXf& points, int panel) {
   out.norms.assign(static_cast<size_t>(out.num_panels) * panel,
                    std::numeric_limits<float>::infinity());
   for (int64_t t = 0; t < n; ++t) {
+    const int64_t row = order ? (*order)[t] : t;
     const int64_t p = t / panel, l = t % panel;
     float norm = 0.0f;
     for (int64_t d = 0; d < k; ++d) {
-      const float y = points(t, d);
+      const float y = points(row, d);
       out.panels[(p * k + d) * panel + l] = y;
       norm += y * y;
     }
@@ -54,6 +34,33 @@ PackedPoints Pack(const RowMatrixXf& points, int panel) {
   }
   return out;
 }
+
+Simd BestSimd() {
+#if defined(__x86_64__)
+  __builtin_cpu_init();
+  if (__builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512vl") &&
+      __builtin_cpu_supports("avx512bw") && __builtin_cpu_supports("avx512dq")) {
+    return Simd::kAvx512;
+  }
+  if (__builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma")) {
+    return Simd::kAvx2;
+  }
+#endif
+  return Simd::kBaseline;
+}
+
+}  // namespace kernel
+
+namespace {
+
+using kernel::kRows;
+using kernel::PackedPoints;
+using kernel::Vec16;
+using kernel::Vec8;
+
+constexpr int kChunkPoints = 256;  // points (100 KB at k = 100) that stay in L2 while
+                                   // every query passes over them
+constexpr int kQueryBlock = 64;    // queries per OpenMP work item
 
 // Folds the scores of one query (two vectors) into its running minimum; the first
 // index wins among equal scores, so the result does not depend on the blocking.
@@ -93,37 +100,14 @@ __attribute__((always_inline)) inline void SearchBlock(const float* queries, int
     const int c1 = std::min(packed.num_panels, c0 + chunk_panels);
     for (int q = begin; q < end; q += kRows) {
       const float* x0 = queries + static_cast<int64_t>(q) * k;
-      const float* x1 = x0 + k;
-      const float* x2 = x1 + k;
-      const float* x3 = x2 + k;
       for (int p = c0; p < c1; ++p) {
-        const float* panel = panels + static_cast<int64_t>(p) * k * kPanel;
-        Vec a0 = {}, b0 = {}, a1 = {}, b1 = {}, a2 = {}, b2 = {}, a3 = {}, b3 = {};
-        for (int d = 0; d < k; ++d) {
-          Vec lo, hi;
-          Load(panel + d * kPanel, lo);
-          Load(panel + d * kPanel + kLanes, hi);
-          a0 += x0[d] * lo;
-          b0 += x0[d] * hi;
-          a1 += x1[d] * lo;
-          b1 += x1[d] * hi;
-          a2 += x2[d] * lo;
-          b2 += x2[d] * hi;
-          a3 += x3[d] * lo;
-          b3 += x3[d] * hi;
-        }
-        Vec nlo, nhi;
-        Load(norms + p * kPanel, nlo);
-        Load(norms + p * kPanel + kLanes, nhi);
+        Vec s[8];
+        kernel::PanelScores(x0, k, panels + static_cast<int64_t>(p) * k * kPanel,
+                            norms + p * kPanel, s);
         const int first = p * kPanel;
-        const Vec s0 = nlo - 2.0f * a0, t0 = nhi - 2.0f * b0;
-        const Vec s1 = nlo - 2.0f * a1, t1 = nhi - 2.0f * b1;
-        const Vec s2 = nlo - 2.0f * a2, t2 = nhi - 2.0f * b2;
-        const Vec s3 = nlo - 2.0f * a3, t3 = nhi - 2.0f * b3;
-        Update(s0, t0, first, best_value[q], best_index[q]);
-        Update(s1, t1, first, best_value[q + 1], best_index[q + 1]);
-        Update(s2, t2, first, best_value[q + 2], best_index[q + 2]);
-        Update(s3, t3, first, best_value[q + 3], best_index[q + 3]);
+        for (int i = 0; i < kRows; ++i) {
+          Update(s[2 * i], s[2 * i + 1], first, best_value[q + i], best_index[q + i]);
+        }
       }
     }
   }
@@ -158,17 +142,12 @@ using SearchFunction = void (*)(const float*, int, int, int, const PackedPoints&
 
 // The best version this CPU runs, and its panel width.
 std::pair<SearchFunction, int> ChooseSearch() {
+  const kernel::Simd simd = kernel::BestSimd();
 #if defined(__x86_64__)
-  __builtin_cpu_init();
-  if (__builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512vl") &&
-      __builtin_cpu_supports("avx512bw") && __builtin_cpu_supports("avx512dq")) {
-    return {&SearchAvx512, 32};
-  }
-  if (__builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma")) {
-    return {&SearchAvx2, 16};
-  }
+  if (simd == kernel::Simd::kAvx512) return {&SearchAvx512, 32};
+  if (simd == kernel::Simd::kAvx2) return {&SearchAvx2, 16};
 #endif
-  return {&SearchBaseline, 16};
+  return {&SearchBaseline, kernel::PanelWidth(simd)};
 }
 
 }  // namespace
@@ -180,7 +159,7 @@ std::vector<int> NearestRowsFloat(const RowMatrixXf& queries, const RowMatrixXf&
     return std::vector<int>(m, -1);
   static const std::pair<SearchFunction, int> search = ChooseSearch();
   const int k = static_cast<int>(points.cols());
-  const PackedPoints packed = Pack(points, search.second);
+  const PackedPoints packed = kernel::Pack(points, search.second);
   // Queries padded with zero rows to a multiple of kRows.
   const int padded = (m + kRows - 1) / kRows * kRows;
   std::vector<float> rows(static_cast<size_t>(padded) * k, 0.0f);
