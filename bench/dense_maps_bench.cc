@@ -4,7 +4,7 @@
 // `--threads` (the nearest-neighbour searches split), and the snapshot's size.
 //
 //   dense_maps_bench [--collection DIR] [--shapes N] [--threads T] [--reference 0|1]
-//                    [--step S] [--points P] [--vertices V]
+//                    [--step S] [--points P] [--vertices V] [--brute 0|1]
 //
 // Shapes: the first N meshes (name order) of DIR (default ../shared/data/faust5k,
 // N = 4); with `--collection none` (any path that is no folder), N figures of the
@@ -14,6 +14,9 @@
 // `--reference 1` also runs the method as it was before the per-shape data (double
 // precision spectra, functional_map.h's ZoomOut and nearest neighbours; the spectra
 // computed once beforehand) and prints its time and how many images agree.
+// `--brute 1` (default) also runs every pair with the brute-force final search
+// (DenseMapOptions::pruned_search = false), each right after the same pair with the
+// pruned search (both timed), and prints how many images agree.
 // `--step` and `--points` change the ZoomOut step and the number of ZoomOut points, for
 // experiments (the data are recomputed for --points).
 #include <time.h>
@@ -131,20 +134,23 @@ int main(int argc, char** argv) {
                                      {"reference", true},
                                      {"step", true},
                                      {"points", true},
-                                     {"vertices", true}});
+                                     {"vertices", true},
+                                     {"brute", true}});
   if (!flags) return 2;
   if (flags->Has("collection")) collection_dir = *flags->Get("collection");
-  int reference_flag = 0, generated_vertices = 5000;
+  int reference_flag = 0, generated_vertices = 5000, brute_flag = 1;
   const bool ok =
       cmaps::bench::ReadInt(kProgram, *flags, "shapes", 2, kMaxInt, &num_shapes) &&
       cmaps::bench::ReadInt(kProgram, *flags, "threads", 1, kMaxInt, &threads) &&
       cmaps::bench::ReadInt(kProgram, *flags, "reference", 0, 1, &reference_flag) &&
+      cmaps::bench::ReadInt(kProgram, *flags, "brute", 0, 1, &brute_flag) &&
       cmaps::bench::ReadInt(kProgram, *flags, "step", 1, kMaxInt, &dense.zoomout.step) &&
       cmaps::bench::ReadInt(kProgram, *flags, "points", 1, kMaxInt, &points) &&
       cmaps::bench::ReadInt(kProgram, *flags, "vertices", 500, 200000,
                             &generated_vertices);
   if (!ok) return 2;
   reference = reference_flag == 1;
+  const bool brute = brute_flag == 1;
   std::error_code error;
   const std::filesystem::path work = std::filesystem::temp_directory_path() /
                                      ("dense_maps_bench." + std::to_string(getpid()));
@@ -247,6 +253,38 @@ int main(int argc, char** argv) {
     }
     times.Print(t == 1 ? "per pair, 1 thread" : "per pair, --threads");
     if (t == threads) break;
+  }
+  if (brute) {
+    // Every pair again with the pruned search, each followed by the same pair with the
+    // brute-force final search (the method before it), so that both see the same load:
+    // their times and how many images agree.
+    cmaps::DenseMapOptions options = dense;
+    options.num_threads = 1;
+    Times times, brute_times;
+    int64_t same = 0, total = 0;
+    for (int i = 0; i < n; ++i) {
+      for (int j = 0; j < n; ++j) {
+        if (i == j) continue;
+        for (const bool pruned : {true, false}) {
+          options.pruned_search = pruned;
+          start = Clock::now();
+          cpu_start = CpuNow();
+          absl::StatusOr<std::vector<int>> map =
+              cmaps::DenseNetworkMap(*loaded, i, j, options);
+          if (!map.ok()) return Fail(map.status());
+          (pruned ? times : brute_times).Add(start, cpu_start);
+          if (pruned) continue;
+          for (size_t v = 0; v < map->size(); ++v) {
+            same += (*map)[v] == maps[i * n + j][v];
+            ++total;
+          }
+        }
+      }
+    }
+    times.Print("pruned search, interleaved");
+    brute_times.Print("brute-force, interleaved");
+    std::printf("images equal to the brute-force search's: %lld of %lld\n",
+                static_cast<long long>(same), static_cast<long long>(total));
   }
 
   if (reference) {

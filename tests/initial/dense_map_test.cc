@@ -143,6 +143,12 @@ TEST(DenseMapTest, FloatDataGiveTheImagesOfTheDoublePrecisionMethod) {
       DenseMapFromSampleMap(source, *ss, target, *ts, sample_map, options);
   ASSERT_TRUE(threaded.ok());
   EXPECT_EQ(threaded->target_vertices, data->target_vertices);
+  // The brute-force final search, the same map as the pruned one.
+  options.num_threads = 1;
+  options.pruned_search = false;
+  const auto brute = DenseMapFromSampleMap(source, *ss, target, *ts, sample_map, options);
+  ASSERT_TRUE(brute.ok());
+  EXPECT_EQ(brute->target_vertices, data->target_vertices);
 }
 
 TEST(DenseMapTest, DataThatDoNotFitTheShapesAreRefused) {

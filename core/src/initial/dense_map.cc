@@ -1,6 +1,8 @@
 // Sample maps made dense through a refined functional map (see dense_map.h).
 #include "cmaps/initial/dense_map.h"
 
+#include <omp.h>
+
 #include <Eigen/Cholesky>
 #include <algorithm>
 #include <span>
@@ -32,11 +34,30 @@ Eigen::MatrixXd Solve(Eigen::MatrixXd gram, const Eigen::MatrixXd& xty) {
 
 // For every row of `queries` (k_S columns), the row t of `points` (k_T columns)
 // minimising |query - points_t P^T|: the adjoint form of PointMapFromFunctionalMap.
+// `pruned`: NearestRowsPruned, else the brute-force NearestRowsFloat (same answer).
 std::vector<int> Nearest(const RowMatrixXf& queries, const RowMatrixXf& points,
-                         const Eigen::MatrixXd& p, int num_threads) {
+                         const Eigen::MatrixXd& p, int num_threads, bool pruned) {
   const RowMatrixXf mapped = points * p.transpose().cast<float>();
+  if (pruned) return internal::NearestRowsPruned(queries, mapped, num_threads);
   return internal::NearestRowsFloat(queries, mapped, num_threads);
 }
+
+// Eigen's matrix products run on OpenMP threads, as many as omp_get_max_threads()
+// unless told otherwise; on a busy machine those threads wait for each other and spin.
+// A dense map keeps them to its own thread count while it runs. The setting belongs to
+// the calling thread (OpenMP's nthreads-var), so other threads are not affected.
+class ScopedOpenMpThreads {
+ public:
+  explicit ScopedOpenMpThreads(int threads) : saved_(omp_get_max_threads()) {
+    omp_set_num_threads(threads);
+  }
+  ~ScopedOpenMpThreads() { omp_set_num_threads(saved_); }
+  ScopedOpenMpThreads(const ScopedOpenMpThreads&) = delete;
+  ScopedOpenMpThreads& operator=(const ScopedOpenMpThreads&) = delete;
+
+ private:
+  int saved_;
+};
 
 }  // namespace
 
@@ -70,6 +91,7 @@ absl::StatusOr<VertexMap> DenseMapFromSampleMap(const Shape& source,
   };
   CMAPS_RETURN_IF_ERROR(fits(source, source_data));
   CMAPS_RETURN_IF_ERROR(fits(target, target_data));
+  const ScopedOpenMpThreads threads(options.num_threads);
   std::vector<int> from, to;
   for (int s = 0; s < source.num_samples(); ++s) {
     const int t = sample_map.map[s];
@@ -110,7 +132,8 @@ absl::StatusOr<VertexMap> DenseMapFromSampleMap(const Shape& source,
     std::vector<int> image_vertices(source_data.points.size());
     while (k < final_size) {
       const std::vector<int> images =
-          Nearest(x.leftCols(k), t.leftCols(k), p, options.num_threads);
+          // Brute force: on 1000 points the pruned search measured no faster.
+          Nearest(x.leftCols(k), t.leftCols(k), p, options.num_threads, false);
       for (size_t r = 0; r < images.size(); ++r) {
         image_vertices[r] = target_data.points[images[r]];
       }
@@ -123,9 +146,9 @@ absl::StatusOr<VertexMap> DenseMapFromSampleMap(const Shape& source,
   if (!p.allFinite()) return absl::InternalError("ZoomOut produced non-finite values");
   // Every vertex of the source's main component: nearest target vertex.
   const int ks = static_cast<int>(p.rows()), kt = static_cast<int>(p.cols());
-  const std::vector<int> images =
-      Nearest(RowMatrixXf(source_data.basis.leftCols(ks)),
-              RowMatrixXf(target_data.basis.leftCols(kt)), p, options.num_threads);
+  const std::vector<int> images = Nearest(RowMatrixXf(source_data.basis.leftCols(ks)),
+                                          RowMatrixXf(target_data.basis.leftCols(kt)), p,
+                                          options.num_threads, options.pruned_search);
   const int ns = source_data.num_vertices();
   VertexMap out;
   out.source = sample_map.source;

@@ -27,11 +27,14 @@
 namespace cmaps {
 
 struct DenseMapOptions {
-  int initial_size = 20;   // k of the fit to the sample correspondences (clamped to
-                           // half the number of mapped samples)
-  ZoomOutOptions zoomout;  // then up to final_size = 100
-  int num_threads = 1;     // OpenMP threads of the nearest-neighbour searches (the
-                           // result does not depend on it)
+  int initial_size = 20;      // k of the fit to the sample correspondences (clamped to
+                              // half the number of mapped samples)
+  ZoomOutOptions zoomout;     // then up to final_size = 100
+  int num_threads = 1;        // OpenMP threads of the nearest-neighbour searches (the
+                              // result does not depend on it)
+  bool pruned_search = true;  // the final search skips points by cluster bounds
+                              // (exact: the images of the brute-force search, which
+                              // false runs instead, for comparisons)
   absl::Status Validate() const;
 };
 
