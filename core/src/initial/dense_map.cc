@@ -43,9 +43,11 @@ std::vector<int> Nearest(const RowMatrixXf& queries, const RowMatrixXf& points,
 }
 
 // Eigen's matrix products run on OpenMP threads, as many as omp_get_max_threads()
-// unless told otherwise; on a busy machine those threads wait for each other and spin.
-// A dense map keeps them to its own thread count while it runs. The setting belongs to
-// the calling thread (OpenMP's nthreads-var), so other threads are not affected.
+// unless told otherwise: on a busy machine those threads wait for each other and spin
+// (docs/RESULTS.md), and their rounding can depend on how many there are. A dense map
+// runs its products on one thread (the searches take options.num_threads through their
+// own clause), so its images depend neither on the machine's cores nor on num_threads.
+// The setting belongs to the calling thread (OpenMP's nthreads-var); it is restored.
 class ScopedOpenMpThreads {
  public:
   explicit ScopedOpenMpThreads(int threads) : saved_(omp_get_max_threads()) {
@@ -91,7 +93,7 @@ absl::StatusOr<VertexMap> DenseMapFromSampleMap(const Shape& source,
   };
   CMAPS_RETURN_IF_ERROR(fits(source, source_data));
   CMAPS_RETURN_IF_ERROR(fits(target, target_data));
-  const ScopedOpenMpThreads threads(options.num_threads);
+  const ScopedOpenMpThreads one_thread_products(1);
   std::vector<int> from, to;
   for (int s = 0; s < source.num_samples(); ++s) {
     const int t = sample_map.map[s];

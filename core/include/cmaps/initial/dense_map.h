@@ -10,8 +10,9 @@
 // normal equations in double: the ZoomOut of functional_map.h with the same sizes,
 // points and rule, the source points' Gram matrix formed once per map instead of once
 // per step. Cost at 5k vertices, K = 100, 1000 points: ZoomOut 16 steps of 1000 x 1000
-// nearest neighbours in k = 20..95 dimensions, then 5k x 5k in 100 (2.5 GMAC); see
-// docs/RESULTS.md for the measured time.
+// nearest neighbours in k = 20..95 dimensions (brute force), then 5k x 5k in 100 (2.5
+// GMAC by brute force), which the exact pruned search (nearest_rows.h) cuts to a
+// fraction; see docs/RESULTS.md for the measured time.
 #ifndef CMAPS_INITIAL_DENSE_MAP_H_
 #define CMAPS_INITIAL_DENSE_MAP_H_
 
