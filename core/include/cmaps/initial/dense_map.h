@@ -10,8 +10,9 @@
 // normal equations in double: the ZoomOut of functional_map.h with the same sizes,
 // points and rule, the source points' Gram matrix formed once per map instead of once
 // per step. Cost at 5k vertices, K = 100, 1000 points: ZoomOut 16 steps of 1000 x 1000
-// nearest neighbours in k = 20..95 dimensions, then 5k x 5k in 100 (2.5 GMAC); see
-// docs/RESULTS.md for the measured time.
+// nearest neighbours in k = 20..95 dimensions (brute force), then 5k x 5k in 100 (2.5
+// GMAC by brute force), which the exact pruned search (nearest_rows.h) cuts to a
+// fraction; see docs/RESULTS.md for the measured time.
 #ifndef CMAPS_INITIAL_DENSE_MAP_H_
 #define CMAPS_INITIAL_DENSE_MAP_H_
 
@@ -27,11 +28,14 @@
 namespace cmaps {
 
 struct DenseMapOptions {
-  int initial_size = 20;   // k of the fit to the sample correspondences (clamped to
-                           // half the number of mapped samples)
-  ZoomOutOptions zoomout;  // then up to final_size = 100
-  int num_threads = 1;     // OpenMP threads of the nearest-neighbour searches (the
-                           // result does not depend on it)
+  int initial_size = 20;      // k of the fit to the sample correspondences (clamped to
+                              // half the number of mapped samples)
+  ZoomOutOptions zoomout;     // then up to final_size = 100
+  int num_threads = 1;        // OpenMP threads of the nearest-neighbour searches (the
+                              // result does not depend on it)
+  bool pruned_search = true;  // the final search skips points by cluster bounds
+                              // (exact: the images of the brute-force search, which
+                              // false runs instead, for comparisons)
   absl::Status Validate() const;
 };
 
