@@ -7,7 +7,7 @@
 //   collection_bench [--collection DIR] [--shapes N | --class PREFIX] [--samples M]
 //       [--initial matcher | --wrong F] [--pairs knn:K|all] [--patch R] [--seed S]
 //       [--dense 0|1] [--max-bases B] [--iterations I] [--exponent P] [--row-cap R]
-//       [--joint-iterations J]
+//       [--joint-iterations J] [--matcher-pairs all|knn:K]
 //
 // Shapes: every (count / N)-th mesh of the folder in name order (FAUST-20 is
 // `--shapes 20` on faust5k), or every mesh whose name starts with PREFIX followed by
@@ -21,7 +21,10 @@
 // 0 with a message when the data is absent. --iterations, --exponent and --row-cap
 // override the diffusion's sharpening steps and climb exponent and its cap on entries per
 // row (sync/diffusion.h, sync/sharpening.h), --joint-iterations the joint optimisation's
-// climbing iterations (sync/joint_optimization.h), for experiments.
+// climbing iterations (sync/joint_optimization.h), for experiments. --matcher-pairs
+// picks the matcher's model graph (initial/initial_maps.h): every ordered pair, or each
+// shape's K nearest shapes in descriptor space plus the spanning tree, at any n (the
+// default: all pairs up to 24 shapes).
 #include <sys/resource.h>
 #include <unistd.h>
 
@@ -114,7 +117,8 @@ int main(int argc, char** argv) {
                                {"iterations", true},
                                {"joint-iterations", true},
                                {"exponent", true},
-                               {"row-cap", true}},
+                               {"row-cap", true},
+                               {"matcher-pairs", true}},
                               cmaps::bench::SyntheticMapsFlagSpecs()));
   if (!flags) return 2;
   if (flags->Has("collection")) collection = *flags->Get("collection");
@@ -145,6 +149,16 @@ int main(int argc, char** argv) {
       cmaps::bench::ReadInt(kProgram, *flags, "row-cap", 0, kMaxInt,
                             &options.maps.diffusion.max_row_nonzeros);
   if (!ok) return 2;
+  if (const std::optional<std::string> word = flags->Get("matcher-pairs")) {
+    const std::optional<int> degree = cmaps::bench::ParseGraphDegree(*word);
+    if (!degree) {
+      std::fprintf(stderr, "%s: --matcher-pairs takes all or knn:K, got '%s'\n", kProgram,
+                   word->c_str());
+      return 2;
+    }
+    options.initial.all_pairs_max_shapes = *degree == 0 ? 1000 : 2;
+    if (*degree > 0) options.initial.num_neighbors = *degree;
+  }
   evaluation.dense_vertex_maps = dense == 1;
   std::error_code error;
   if (!std::filesystem::is_directory(collection, error)) {

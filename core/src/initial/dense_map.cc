@@ -3,7 +3,6 @@
 
 #include <omp.h>
 
-#include <Eigen/Cholesky>
 #include <algorithm>
 #include <span>
 #include <vector>
@@ -11,36 +10,12 @@
 #include "absl/strings/str_cat.h"
 #include "cmaps/base/status_macros.h"
 #include "initial/internal/nearest_rows.h"
+#include "initial/internal/spectral_zoomout.h"
 
 namespace cmaps {
 namespace {
 
 using internal::RowMatrixXf;
-
-// Rows `ids` of `basis`, its first k columns.
-RowMatrixXf Rows(const Eigen::MatrixXf& basis, std::span<const int> ids, int k) {
-  RowMatrixXf out(static_cast<Eigen::Index>(ids.size()), k);
-  for (size_t r = 0; r < ids.size(); ++r) out.row(r) = basis.row(ids[r]).head(k);
-  return out;
-}
-
-// argmin_P |X P - Y|^2 from the normal equations, with the tiny ridge of
-// FitFromCorrespondences (functional_map.h) relative to the Gram matrix's scale.
-Eigen::MatrixXd Solve(Eigen::MatrixXd gram, const Eigen::MatrixXd& xty) {
-  const Eigen::Index k = gram.rows();
-  gram.diagonal().array() += 1e-8 * gram.trace() / static_cast<double>(k);
-  return Eigen::LDLT<Eigen::MatrixXd>(gram).solve(xty);
-}
-
-// For every row of `queries` (k_S columns), the row t of `points` (k_T columns)
-// minimising |query - points_t P^T|: the adjoint form of PointMapFromFunctionalMap.
-// `pruned`: NearestRowsPruned, else the brute-force NearestRowsFloat (same answer).
-std::vector<int> Nearest(const RowMatrixXf& queries, const RowMatrixXf& points,
-                         const Eigen::MatrixXd& p, int num_threads, bool pruned) {
-  const RowMatrixXf mapped = points * p.transpose().cast<float>();
-  if (pruned) return internal::NearestRowsPruned(queries, mapped, num_threads);
-  return internal::NearestRowsFloat(queries, mapped, num_threads);
-}
 
 // Eigen's matrix products run on OpenMP threads, as many as omp_get_max_threads()
 // unless told otherwise: on a busy machine those threads wait for each other and spin
@@ -117,40 +92,29 @@ absl::StatusOr<VertexMap> DenseMapFromSampleMap(const Shape& source,
                                 source_data.size(), target_data.size()}));
   Eigen::MatrixXd p;
   {
-    const Eigen::MatrixXd x = Rows(source_data.basis, from, k).cast<double>();
-    const Eigen::MatrixXd y = Rows(target_data.basis, to, k).cast<double>();
-    p = Solve(x.transpose() * x, x.transpose() * y);
+    const Eigen::MatrixXd x =
+        internal::BasisRows(source_data.basis, from, k).cast<double>();
+    const Eigen::MatrixXd y =
+        internal::BasisRows(target_data.basis, to, k).cast<double>();
+    p = internal::SolveNormalEquations(x.transpose() * x, x.transpose() * y);
   }
-  // ZoomOut on the points (functional_map.h): the source points' rows and their Gram
-  // matrix once, its leading block at each size.
+  // ZoomOut on the points (functional_map.h).
   const int final_size =
       std::min({options.zoomout.final_size, source_data.size(), target_data.size(),
                 static_cast<int>(source_data.points.size())});
   if (k < final_size) {
-    const RowMatrixXf x = Rows(source_data.basis, source_data.points, final_size);
-    const RowMatrixXf t = Rows(target_data.basis, target_data.points, final_size);
-    const Eigen::MatrixXd xd = x.cast<double>();
-    const Eigen::MatrixXd gram = xd.transpose() * xd;
-    std::vector<int> image_vertices(source_data.points.size());
-    while (k < final_size) {
-      const std::vector<int> images =
-          // Brute force: on 1000 points the pruned search measured no faster.
-          Nearest(x.leftCols(k), t.leftCols(k), p, options.num_threads, false);
-      for (size_t r = 0; r < images.size(); ++r) {
-        image_vertices[r] = target_data.points[images[r]];
-      }
-      k = std::min(final_size, k + options.zoomout.step);
-      const RowMatrixXf y = Rows(target_data.basis, image_vertices, k);
-      const Eigen::MatrixXf xty = x.leftCols(k).transpose() * y;
-      p = Solve(gram.topLeftCorner(k, k), xty.cast<double>());
-    }
+    p = internal::ZoomOutOnRows(
+        internal::BasisRows(source_data.basis, source_data.points, final_size),
+        internal::BasisRows(target_data.basis, target_data.points, final_size), p,
+        final_size, options.zoomout.step, options.num_threads);
   }
   if (!p.allFinite()) return absl::InternalError("ZoomOut produced non-finite values");
   // Every vertex of the source's main component: nearest target vertex.
   const int ks = static_cast<int>(p.rows()), kt = static_cast<int>(p.cols());
-  const std::vector<int> images = Nearest(RowMatrixXf(source_data.basis.leftCols(ks)),
-                                          RowMatrixXf(target_data.basis.leftCols(kt)), p,
-                                          options.num_threads, options.pruned_search);
+  const std::vector<int> images =
+      internal::NearestMappedRows(RowMatrixXf(source_data.basis.leftCols(ks)),
+                                  RowMatrixXf(target_data.basis.leftCols(kt)), p,
+                                  options.num_threads, options.pruned_search);
   const int ns = source_data.num_vertices();
   VertexMap out;
   out.source = sample_map.source;

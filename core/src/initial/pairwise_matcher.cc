@@ -59,8 +59,8 @@ PairRows MakePairRows(const Shape& source, const ShapeSpectrum& ss,
 // measures the distortion.
 void ReadOffSamples(const Shape& source, const Shape& target, const ShapeSpectrum& ts,
                     const PairRows& rows, Candidate& out) {
-  const std::vector<int> images =
-      internal::NearestMappedRows(rows.source_samples, rows.target_vertices, out.p, 1);
+  const std::vector<int> images = internal::NearestMappedRows(
+      rows.source_samples, rows.target_vertices, out.p, 1, true);
   out.map.assign(source.num_samples(), kUnmapped);
   out.vertex_images.assign(source.num_samples(), -1);
   const int target_vertices = static_cast<int>(target.vertex_to_sample.size());

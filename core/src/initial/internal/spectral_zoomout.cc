@@ -5,22 +5,24 @@
 #include <algorithm>
 
 namespace cmaps::internal {
-namespace {
 
-// argmin_P |X P - Y|^2 from the normal equations, with the tiny ridge of
-// FitFromCorrespondences (functional_map.h) relative to the Gram matrix's scale.
-Eigen::MatrixXd SolveNormal(Eigen::MatrixXd gram, const Eigen::MatrixXd& xty) {
+Eigen::MatrixXd SolveNormalEquations(Eigen::MatrixXd gram, const Eigen::MatrixXd& xty) {
   const Eigen::Index k = gram.rows();
   gram.diagonal().array() += 1e-8 * gram.trace() / static_cast<double>(k);
   return Eigen::LDLT<Eigen::MatrixXd>(gram).solve(xty);
 }
 
-}  // namespace
-
 std::vector<int> NearestMappedRows(const RowMatrixXf& queries, const RowMatrixXf& points,
-                                   const Eigen::MatrixXd& p, int num_threads) {
+                                   const Eigen::MatrixXd& p, int num_threads,
+                                   bool pruned) {
   const RowMatrixXf mapped = points.leftCols(p.cols()) * p.transpose().cast<float>();
-  return NearestRowsFloat(queries.leftCols(p.rows()), mapped, num_threads);
+  const auto search = [&](const RowMatrixXf& q) {
+    return pruned ? NearestRowsPruned(q, mapped, num_threads)
+                  : NearestRowsFloat(q, mapped, num_threads);
+  };
+  // Whole rows are searched as they are; wider ones are cut to k_S columns first.
+  if (queries.cols() == p.rows()) return search(queries);
+  return search(queries.leftCols(p.rows()));
 }
 
 Eigen::MatrixXd ZoomOutOnRows(const RowMatrixXf& source_rows,
@@ -35,13 +37,13 @@ Eigen::MatrixXd ZoomOutOnRows(const RowMatrixXf& source_rows,
   RowMatrixXf y(source_rows.rows(), final_size);  // the images' rows
   while (k < final_size) {
     const std::vector<int> images =
-        NearestMappedRows(source_rows, target_rows, out, num_threads);
+        NearestMappedRows(source_rows, target_rows, out, num_threads, false);
     k = std::min(final_size, k + step);
     for (size_t r = 0; r < images.size(); ++r) {
       y.row(r).head(k) = target_rows.row(images[r]).head(k);
     }
     const Eigen::MatrixXf xty = source_rows.leftCols(k).transpose() * y.leftCols(k);
-    out = SolveNormal(gram.topLeftCorner(k, k), xty.cast<double>());
+    out = SolveNormalEquations(gram.topLeftCorner(k, k), xty.cast<double>());
   }
   return out;
 }

@@ -24,16 +24,23 @@ RowMatrixXf BasisRows(const Basis& basis, std::span<const int> ids, int k) {
   return out;
 }
 
+// argmin_P |X P - Y|^2 from the normal equations X^T X P = X^T Y, with the tiny ridge of
+// FitFromCorrespondences (functional_map.h), relative to the Gram matrix's scale.
+Eigen::MatrixXd SolveNormalEquations(Eigen::MatrixXd gram, const Eigen::MatrixXd& xty);
+
 // For every row of `queries` (k_S columns used), the row t of `points` (k_T columns
 // used) minimising |query - points_t P^T|: the adjoint form of
-// PointMapFromFunctionalMap (functional_map.h). P is k_S by k_T.
+// PointMapFromFunctionalMap (functional_map.h). P is k_S by k_T. `pruned`: the exact
+// pruned search (NearestRowsPruned), else brute force; the answers are the same.
 std::vector<int> NearestMappedRows(const RowMatrixXf& queries, const RowMatrixXf& points,
-                                   const Eigen::MatrixXd& p, int num_threads);
+                                   const Eigen::MatrixXd& p, int num_threads,
+                                   bool pruned);
 
 // ZoomOut from `p` (its leading square block is used) to `final_size`, `step` functions
-// at a time. `source_rows` / `target_rows`: the basis rows of the source's and the
-// target's ZoomOut points, at least final_size columns each. Returns the final P (p's
-// square block unchanged when it is already final_size or larger).
+// at a time, with brute-force searches (on ~1000 points the pruned one is no faster).
+// `source_rows` / `target_rows`: the basis rows of the source's and the target's ZoomOut
+// points, at least final_size columns each. Returns the final P (p's square block
+// unchanged when it is already final_size or larger).
 Eigen::MatrixXd ZoomOutOnRows(const RowMatrixXf& source_rows,
                               const RowMatrixXf& target_rows, const Eigen::MatrixXd& p,
                               int final_size, int step, int num_threads);
