@@ -3,7 +3,7 @@
 // ordered pairs, in parallel over pairs.
 //
 // Pair selection: every ordered pair for small collections (n <= all_pairs_max_shapes;
-// 24 shapes are 552 maps, about 2.3 core-minutes at ~0.25 s per map at 5k vertices);
+// 24 shapes are 552 maps, about 35 core-seconds at ~0.06 s per map at 5k vertices);
 // beyond, a sparse graph: each shape's num_neighbors nearest shapes in a shape-level
 // descriptor space (the first eigenvalues of the unit-area Laplacian, an isometry
 // invariant; distance sum_i ((a_i - b_i) / (a_i + b_i))^2), plus the edges of its
