@@ -1,9 +1,18 @@
 #!/usr/bin/env bash
 # Sets up a fresh Debian 12 machine for cmaps and builds it into build/.
 # Idempotent: installs only the Debian packages that are missing (as root, or via sudo),
-# then configures and builds. Usage: bash setup.sh [extra cmake args...]
+# then configures and builds. Usage: bash setup.sh [--product] [extra cmake args...]
+# --product builds only the three programs (build/bin/cmaps, cmaps-server, cmaps-load),
+# not the tests and benchmarks: about half the compile work on a fresh machine
+# (docs/RESULTS.md, "Quick start"). A later `bash setup.sh` builds the rest and reuses
+# what is built.
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")"
+targets=()
+if [[ ${1:-} == --product ]]; then
+  targets=(--target cmaps cmaps-server cmaps-load)
+  shift
+fi
 
 packages=(
   build-essential cmake pkg-config
@@ -26,4 +35,4 @@ fi
 
 jobs=$(nproc 2>/dev/null || echo 2)
 cmake -S . -B build -DCMAKE_BUILD_TYPE=Release "$@" >/dev/null
-cmake --build build -j"${jobs}"
+cmake --build build -j"${jobs}" "${targets[@]}"
