@@ -168,6 +168,28 @@ TEST(PairwiseMatcherTest, WithoutExtraStartsPIsTheSingleStartFunctionalMap) {
             1e-5 * expected->cwiseAbs().maxCoeff());
 }
 
+// A ZoomOut final size below the initial basis leaves the initial map as it is (as
+// functional_map.h's ZoomOut does), and the read-off uses all of its functions.
+TEST(PairwiseMatcherTest, AFinalSizeBelowTheInitialBasisKeepsTheInitialMap) {
+  Fixture f;
+  const Shape source = MakeShape(f.mesh, 100);
+  const Shape target = MakeShape(f.mesh, 100, 5);
+  auto ss = ComputeShapeSpectrum(source, SmallSpectrum());
+  auto ts = ComputeShapeSpectrum(target, SmallSpectrum());
+  ASSERT_TRUE(ss.ok() && ts.ok());
+  MatcherOptions options = SmallMatcher();
+  options.zoomout.final_size = 8;  // the initial basis has 30 functions
+  auto initial = FitFunctionalMap(*ss, *ts, options.functional_map);
+  ASSERT_TRUE(initial.ok());
+  ASSERT_EQ(initial->rows(), 30);
+  auto match = MatchShapes(source, *ss, target, *ts, options);
+  ASSERT_TRUE(match.ok()) << match.status();
+  EXPECT_EQ(match->functional_map, *initial);
+  int mapped = 0;
+  for (const int t : match->map) mapped += t >= 0;
+  EXPECT_GT(mapped, source.num_samples() / 2);
+}
+
 // Multi-start: the kept map is the least distorted of the candidates, each of which
 // is computed here on its own (a single start in that basis), on a pair that is not
 // isometric (the target stretched by 1.6 along one axis).

@@ -24,7 +24,8 @@ struct Candidate {
 
 // The float basis rows of one pair, made once for all its candidates: both shapes'
 // ZoomOut points (ZoomOut) and the source's samples and every target vertex (the
-// read-off), `final_size` functions each.
+// read-off). They hold every function a P can use: ZoomOut's final size, or the
+// initial basis when that is larger (then ZoomOut does nothing).
 struct PairRows {
   int final_size = 0;
   RowMatrixXf source_points, target_points;
@@ -33,12 +34,14 @@ struct PairRows {
 };
 
 PairRows MakePairRows(const Shape& source, const ShapeSpectrum& ss,
-                      const ShapeSpectrum& ts, const ZoomOutOptions& zoomout) {
+                      const ShapeSpectrum& ts, const MatcherOptions& options) {
   PairRows out;
+  const int available = std::min(ss.basis.size(), ts.basis.size());
   // The clamp of functional_map.h's ZoomOut.
-  out.final_size = std::min({zoomout.final_size, ss.basis.size(), ts.basis.size(),
-                             static_cast<int>(ss.points.size())});
-  const int k = out.final_size;
+  out.final_size = std::min(
+      {options.zoomout.final_size, available, static_cast<int>(ss.points.size())});
+  const int k = std::min(
+      available, std::max(options.zoomout.final_size, options.functional_map.basis_size));
   out.source_points = internal::BasisRows(ss.basis.eigenvectors, ss.points, k);
   out.target_points = internal::BasisRows(ts.basis.eigenvectors, ts.points, k);
   std::vector<int> local;
@@ -197,8 +200,7 @@ absl::StatusOr<PairwiseMatch> MatchShapes(const Shape& source,
     return absl::InvalidArgumentError(
         absl::StrCat("spectra do not belong to shapes ", source.name, ", ", target.name));
   }
-  const PairRows rows =
-      MakePairRows(source, source_spectrum, target_spectrum, options.zoomout);
+  const PairRows rows = MakePairRows(source, source_spectrum, target_spectrum, options);
   CMAPS_ASSIGN_OR_RETURN(Candidate best, RunMultiStart(source, source_spectrum, target,
                                                        target_spectrum, rows, options));
   bool reversed = false;
