@@ -15,6 +15,7 @@
 #include "grpc/health/v1/health.grpc.pb.h"
 #include "server_child.h"
 #include "server_fixture.h"
+#include "testing/sanitizers.h"
 
 namespace cmaps::testing_server {
 namespace {
@@ -22,11 +23,9 @@ namespace {
 // What slow readers may add to the server's RSS: 64 MiB (issue 9). Under ASan, freed
 // blocks wait in its quarantine (256 MiB by default) before their pages are reused,
 // so RSS counts up to that much memory that is no longer held.
-#if defined(__SANITIZE_ADDRESS__)
-constexpr int64_t kAllowedGrowth = int64_t{(64 + 256)} << 20;
-#else
-constexpr int64_t kAllowedGrowth = int64_t{64} << 20;
-#endif
+// (The server binary is built with the same sanitizer as this test.)
+constexpr int64_t kAllowedGrowth = int64_t{64 + (test::kAddressSanitizer ? 256 : 0)}
+                                   << 20;
 
 namespace fs = std::filesystem;
 using ::testing::HasSubstr;

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include "testing/sanitizers.h"
+
 namespace cmaps::testing_server {
 namespace {
 
@@ -24,7 +26,10 @@ Stubs::Stubs(const std::string& address)
 
 std::unique_ptr<grpc::ClientContext> Context(const std::string& token) {
   auto context = std::make_unique<grpc::ClientContext>();
-  context->set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(120));
+  // 120 s covers a build of the test collection in Release; a sanitizer's slowdown
+  // stretches it (under TSan builds took 134-250 s, testing/sanitizers.h).
+  context->set_deadline(std::chrono::system_clock::now() +
+                        std::chrono::seconds(120) * test::kSanitizerSlowdown);
   if (!token.empty()) context->AddMetadata("authorization", "Bearer " + token);
   return context;
 }

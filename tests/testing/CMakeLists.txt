@@ -9,8 +9,10 @@
 #   joint_instances.h     random joint-optimisation instances and brute force (sync/)
 #   command_runner.h      a binary run through the shell, bounded; its output and files
 #   fifo.h                ReadFromFifo: a reader given a FIFO must refuse it promptly
-# The last three are header-only and need the library of their area, which the tests
-# that include them link anyway.
+#   sanitizers.h          which sanitizer the test was built with; the deadline scale
+# initial_shapes.h, network_collections.h and joint_instances.h are header-only and
+# need the library of their area, which the tests that include them link anyway;
+# sanitizers.h is header-only and needs nothing.
 cmaps_cc_library(
   NAME testing
   INCLUDE_DIR ${PROJECT_SOURCE_DIR}/tests
@@ -22,6 +24,7 @@ cmaps_cc_library(
     testing/joint_instances.h
     testing/command_runner.h
     testing/fifo.h
+    testing/sanitizers.h
   SRCS mesh_files.cc command_runner.cc fifo.cc
   DEPS cmaps::mesh cmaps::shape Eigen3::Eigen absl::status absl::statusor absl::strings
        GTest::gmock GTest::gtest)
