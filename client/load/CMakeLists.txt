@@ -6,13 +6,13 @@ cmaps_cc_library(
   INCLUDE_DIR ${CMAKE_CURRENT_SOURCE_DIR}
   HDRS collection_upload.h driver.h histogram.h load_options.h load_run.h
        lookup_checks.h loopback.h map_digests.h proc_stats.h reference.h report.h
-       scenario.h scenario_stats.h scenarios.h server_process.h
+       scenario.h scenario_stats.h scenarios.h server_process.h tls_credentials.h
   SRCS collection_upload.cc cycle_stats_scenario.cc driver.cc get_map_scenario.cc
        histogram.cc load_options.cc load_run.cc lookup_checks.cc lookup_scenario.cc
        loopback.cc map_digests.cc proc_stats.cc reference.cc report.cc scenario.cc
        scenario_stats.cc server_process.cc stream_lookup_scenario.cc
-       transfer_scenario.cc
-  DEPS cmaps::proto cmaps::health_proto cmaps::command_line cmaps::pipeline
+       tls_credentials.cc transfer_scenario.cc
+  DEPS cmaps::base cmaps::proto cmaps::health_proto cmaps::command_line cmaps::pipeline
        cmaps::collection cmaps::maps cmaps::network gRPC::grpc++ absl::strings
        absl::str_format absl::flat_hash_map absl::status absl::statusor)
 

@@ -5,8 +5,6 @@
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
-#include <sstream>
 #include <thread>
 
 #include "absl/strings/str_cat.h"
@@ -17,6 +15,7 @@
 #include "grpc/health/v1/health.grpc.pb.h"
 #include "report.h"
 #include "server_process.h"
+#include "tls_credentials.h"
 
 namespace cmaps::load {
 namespace {
@@ -184,19 +183,6 @@ int Measure(const LoadOptions& options, LoadContext& context, Server& server,
   return code;
 }
 
-// Plaintext, or TLS trusting --tls-ca.
-absl::StatusOr<std::shared_ptr<grpc::ChannelCredentials>> ChannelCredentials(
-    const LoadOptions& options) {
-  if (options.tls_ca.empty()) return grpc::InsecureChannelCredentials();
-  std::ifstream in(options.tls_ca);
-  if (!in) return absl::NotFoundError("cannot open --tls-ca " + options.tls_ca.string());
-  std::stringstream pem;
-  pem << in.rdbuf();
-  grpc::SslCredentialsOptions ssl;
-  ssl.pem_root_certs = pem.str();
-  return grpc::SslCredentials(ssl);
-}
-
 }  // namespace
 
 int RunLoad(const LoadOptions& options) {
@@ -217,7 +203,7 @@ int RunLoad(const LoadOptions& options) {
   };
   if (!server.ok()) return fail(server.status());
   const absl::StatusOr<std::shared_ptr<grpc::ChannelCredentials>> credentials =
-      ChannelCredentials(options);
+      ChannelCredentials(options.tls_ca);
   if (!credentials.ok()) return fail(credentials.status());
   auto channel = grpc::CreateChannel(server->address, *credentials);
   auto collections = v1::Collections::NewStub(channel);

@@ -23,10 +23,13 @@
 #include <thread>
 #include <vector>
 
+#include "absl/strings/str_cat.h"
 #include "client/server_process.h"
 #include "client/tiny_collection.h"
 #include "cmaps/v1/collections.grpc.pb.h"
 #include "testing/command_runner.h"
+#include "testing/fifo.h"
+#include "testing/sanitizers.h"
 
 namespace cmaps {
 namespace {
@@ -550,6 +553,50 @@ TEST(RemoteCliTokenTest, ATokenIsSentFromTheTokenFile) {
   EXPECT_EQ(right.exit_status, 1);
   EXPECT_THAT(right.output, HasSubstr("NOT_FOUND"));
   EXPECT_EQ(server.Stop(), 0);
+  fs::remove_all(root);
+}
+
+// A command line's outcome for ReadFromFifo, which times it: exit status 1 (the input
+// refused) as InvalidArgument with the output, anything else as Unknown.
+absl::Status FailureOf(const CommandResult& result) {
+  if (result.exit_status == 1) return absl::InvalidArgumentError(result.output);
+  return absl::UnknownError(
+      absl::StrCat("exit status ", result.exit_status, ": ", result.output));
+}
+
+// The files the remote commands and cmaps-load read before they connect (the token,
+// the CA) are opened as inputs (base/input_file.h): a FIFO is refused at once, exit 1,
+// naming it, instead of blocking in open() until a writer comes. Nothing connects, so
+// no server is needed.
+TEST(RemoteCliInputFilesTest, AFifoAsTokenOrCaFileIsRefusedAtOnceNamingIt) {
+  const fs::path root =
+      fs::path(testing::TempDir()) / ("remote_cli_fifo_" + std::to_string(::getpid()));
+  fs::remove_all(root);
+  fs::create_directories(root);
+  struct Case {
+    std::string binary, flag, command;
+  };
+  const std::vector<Case> cases = {
+      {CMAPS_BINARY, "--token-file", " stats --collection c"},
+      {CMAPS_BINARY, "--tls-ca", " stats --collection c"},
+      {CMAPS_LOAD_BINARY, "--tls-ca", " --scenario lookup --duration 1"}};
+  for (size_t k = 0; k < cases.size(); ++k) {
+    const Case& c = cases[k];
+    const fs::path fifo = root / ("fifo" + std::to_string(k));
+    const absl::Status status = test::ReadFromFifo(
+        fifo,
+        [&](const fs::path& path) {
+          return FailureOf(RunCommand(c.binary + " --server 127.0.0.1:1 " + c.flag + " " +
+                                          path.string() + c.command,
+                                      60));
+        },
+        std::chrono::seconds(5) * test::kSanitizerSlowdown);
+    EXPECT_EQ(status.code(), absl::StatusCode::kInvalidArgument)
+        << c.binary << " " << c.flag << ": " << status;
+    EXPECT_THAT(std::string(status.message()),
+                HasSubstr(c.flag + " " + fifo.string() + ": not a regular file (a FIFO)"))
+        << c.binary;
+  }
   fs::remove_all(root);
 }
 

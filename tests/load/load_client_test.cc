@@ -1,10 +1,16 @@
 // cmaps-load's parts: only loopback addresses are accepted, the histogram's buckets
-// and quantiles, and the options' rules.
+// and quantiles, the options' rules, and the --tls-ca file's checks.
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
+
+#include <fstream>
 
 #include "histogram.h"
 #include "load_options.h"
 #include "loopback.h"
+#include "testing/fifo.h"
+#include "testing/mesh_files.h"
+#include "tls_credentials.h"
 
 namespace cmaps::load {
 namespace {
@@ -63,6 +69,34 @@ TEST(LoadOptionsTest, RefusesNonLoopbackAndBadCombinations) {
   EXPECT_EQ(options->scenarios, (std::vector<std::string>{"lookup", "transfer"}));
   EXPECT_TRUE(options->build);
   EXPECT_EQ(ParseLoadOptions({"--spawn-server"}, &help)->scenarios.size(), 6u);
+}
+
+TEST(TlsCredentialsTest, AFifoIsRefusedAtOnceNamingIt) {
+  const std::filesystem::path fifo = test::TestDir() / "ca.pem";
+  const absl::Status status = test::ReadFromFifo(
+      fifo, [](const auto& path) { return ChannelCredentials(path).status(); });
+  EXPECT_EQ(status.code(), absl::StatusCode::kInvalidArgument) << status;
+  EXPECT_THAT(std::string(status.message()),
+              ::testing::HasSubstr("--tls-ca " + fifo.string() +
+                                   ": not a regular file (a FIFO)"));
+}
+
+TEST(TlsCredentialsTest, AMissingFileOrOneWithoutACertificateIsRefused) {
+  const std::filesystem::path missing = test::TestDir() / "missing.pem";
+  absl::Status status = ChannelCredentials(missing).status();
+  EXPECT_EQ(status.code(), absl::StatusCode::kNotFound) << status;
+  EXPECT_THAT(std::string(status.message()), ::testing::HasSubstr(missing.string()));
+
+  const std::filesystem::path key = test::TestDir() / "key.pem";
+  std::ofstream(key) << "-----BEGIN PRIVATE KEY-----\nAAAA\n-----END PRIVATE KEY-----\n";
+  status = ChannelCredentials(key).status();
+  EXPECT_EQ(status.code(), absl::StatusCode::kInvalidArgument) << status;
+  EXPECT_THAT(std::string(status.message()), ::testing::HasSubstr("no PEM certificate"));
+
+  status = ChannelCredentials(test::TestDir()).status();  // a folder
+  EXPECT_EQ(status.code(), absl::StatusCode::kInvalidArgument) << status;
+
+  EXPECT_TRUE(ChannelCredentials("").ok());  // plaintext
 }
 
 }  // namespace
