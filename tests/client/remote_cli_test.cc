@@ -41,8 +41,12 @@ using testing_client::ServerProcess;
 using test::CommandResult;
 using test::RunCommand;
 
+// Every wait of these tests is stretched under a sanitizer (testing/sanitizers.h): under
+// TSan a remote build of the tiny collection outlasted the 300 s sized for Release.
+constexpr int kSlowdown = test::kSanitizerSlowdown;
+
 CommandResult RunCmaps(const std::string& args) {
-  return RunCommand(std::string(CMAPS_BINARY) + " " + args);
+  return RunCommand(std::string(CMAPS_BINARY) + " " + args, 300 * kSlowdown);
 }
 
 // The cmaps binary as a child process (stdout and stderr into one pipe), for tests
@@ -441,9 +445,10 @@ TEST_F(RemoteCliTest, UsageErrorsExitWithTwo) {
 TEST_F(RemoteCliTest, CtrlCDuringABuildCancelsTheJobOnTheServer) {
   CmapsProcess build({"--server", server_->address(), "build", "--samples", "48",
                       "--collection", "interrupted", "--shapes", shapes().string()});
-  ASSERT_TRUE(build.ReadUntil("[initial maps] started", 120)) << build.output();
+  ASSERT_TRUE(build.ReadUntil("[initial maps] started", 120 * kSlowdown))
+      << build.output();
   build.Signal(SIGINT);
-  EXPECT_EQ(build.Wait(60), 130) << build.output();
+  EXPECT_EQ(build.Wait(60 * kSlowdown), 130) << build.output();
   std::smatch job;
   const std::string output = build.output();
   ASSERT_TRUE(std::regex_search(output, job,
@@ -455,7 +460,8 @@ TEST_F(RemoteCliTest, CtrlCDuringABuildCancelsTheJobOnTheServer) {
       grpc::CreateChannel(server_->address(), grpc::InsecureChannelCredentials());
   auto collections = v1::Collections::NewStub(channel);
   grpc::ClientContext watch_context;
-  watch_context.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(30));
+  watch_context.set_deadline(std::chrono::system_clock::now() +
+                             std::chrono::seconds(30) * kSlowdown);
   v1::WatchBuildRequest watch;
   watch.set_job_id(job[1]);
   auto reader = collections->WatchBuild(&watch_context, watch);
@@ -509,16 +515,18 @@ TEST(RemoteCliTlsTest, TlsClientsAreServedAndPlaintextOnesRefused) {
   const CommandResult untrusted = RunCmaps(tls + (root / "other.pem").string() + stats);
   EXPECT_EQ(untrusted.exit_status, 1);
   EXPECT_THAT(untrusted.output, HasSubstr("UNAVAILABLE"));
-  EXPECT_LT(std::chrono::steady_clock::now() - start, std::chrono::seconds(60));
+  EXPECT_LT(std::chrono::steady_clock::now() - start,
+            std::chrono::seconds(60) * kSlowdown);
   const CommandResult not_pem = RunCmaps(tls + (root / "data").string() + stats);
   EXPECT_EQ(not_pem.exit_status, 1);
 
   // cmaps-load over TLS: builds a small collection and runs lookups without an error.
   const CommandResult load = RunCommand(
       std::string(CMAPS_LOAD_BINARY) + " --server " + server.address() + " --tls-ca " +
-      (root / "cert.pem").string() +
-      " --build --collection tls --shapes 2 --min-vertices 400 --max-vertices 500 "
-      "--samples 32 --scenario lookup --warmup 0 --duration 1");
+          (root / "cert.pem").string() +
+          " --build --collection tls --shapes 2 --min-vertices 400 --max-vertices 500 "
+          "--samples 32 --scenario lookup --warmup 0 --duration 1",
+      300 * kSlowdown);
   EXPECT_EQ(load.exit_status, 0) << load.output;
   EXPECT_EQ(RunCmaps(tls + (root / "cert.pem").string() + " stats --collection tls")
                 .exit_status,
@@ -588,9 +596,9 @@ TEST(RemoteCliInputFilesTest, AFifoAsTokenOrCaFileIsRefusedAtOnceNamingIt) {
         [&](const fs::path& path) {
           return FailureOf(RunCommand(c.binary + " --server 127.0.0.1:1 " + c.flag + " " +
                                           path.string() + c.command,
-                                      60));
+                                      60 * kSlowdown));
         },
-        std::chrono::seconds(5) * test::kSanitizerSlowdown);
+        std::chrono::seconds(5) * kSlowdown);
     EXPECT_EQ(status.code(), absl::StatusCode::kInvalidArgument)
         << c.binary << " " << c.flag << ": " << status;
     EXPECT_THAT(std::string(status.message()),
