@@ -29,16 +29,16 @@ struct CmapsServer::Impl {
       : options(std::move(server_options)),
         store(options.data_dir),
         jobs(store, registry, options),
-        // The pool's threads are the parallelism of queries: core's OpenMP loops inside
-        // one query run on one thread, or every query would start a team of its own
-        // and the cores would be oversubscribed (4x slower dense maps, measured).
-        pool(options.worker_threads, 4 * options.limits.max_concurrent_streams,
-             [] { omp_set_num_threads(1); }),
         dense_maps(options.limits.dense_cache_bytes),
         context{&options, &auth, &store, &registry, &jobs, &pool, &dense_maps},
         collections(context),
         maps(context),
-        transfer(context) {}
+        transfer(context),
+        // The pool's threads are the parallelism of queries: core's OpenMP loops inside
+        // one query run on one thread, or every query would start a team of its own
+        // and the cores would be oversubscribed (4x slower dense maps, measured).
+        pool(options.worker_threads, 4 * options.limits.max_concurrent_streams,
+             [] { omp_set_num_threads(1); }) {}
 
   void SetHealth(bool serving) {
     grpc::HealthCheckServiceInterface* health = server->GetHealthCheckService();
@@ -86,12 +86,16 @@ struct CmapsServer::Impl {
   CollectionStore store;
   CollectionRegistry registry;
   BuildJobs jobs;
-  WorkerPool pool;
   DenseMapCache dense_maps;
   ServiceContext context;
   CollectionsService collections;
   MapsService maps;
   TransferService transfer;
+  // After everything its tasks use (the context, the dense-map cache), so that it is
+  // joined (~WorkerPool) before they are destroyed: declared before them, the cache was
+  // freed by ~Impl while the pool's threads that had read it still ran (TSan, the
+  // server of load_test at its SIGTERM, docs/SANITIZERS.md).
+  WorkerPool pool;
   std::unique_ptr<grpc::Server> server;
   std::thread loader;
   std::mutex mutex;
