@@ -15,6 +15,7 @@
 #include "absl/strings/str_cat.h"
 #include "cmaps/collection/default_collection.h"
 #include "testing/command_runner.h"
+#include "testing/sanitizers.h"
 
 namespace cmaps {
 namespace {
@@ -25,8 +26,11 @@ using ::testing::Not;
 
 using test::CommandResult;
 
+// The 300 s bound is stretched under a sanitizer (testing/sanitizers.h): under ASan, on
+// the loaded 2-core machine, the suite's build of 8 shapes outlasted it (exit 124).
 CommandResult RunCmaps(const std::string& args) {
-  return test::RunCommand(std::string(CMAPS_BINARY) + " " + args);
+  return test::RunCommand(std::string(CMAPS_BINARY) + " " + args,
+                          300 * test::kSanitizerSlowdown);
 }
 
 // One small collection and one build, shared by the suite.
