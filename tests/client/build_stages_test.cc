@@ -20,6 +20,7 @@
 
 #include "client/tiny_collection.h"
 #include "testing/command_runner.h"
+#include "testing/sanitizers.h"
 
 namespace cmaps {
 namespace {
@@ -29,10 +30,13 @@ using ::testing::HasSubstr;
 
 using test::CommandResult;
 
-// `env` ("NAME=value ...") is set for the command (e.g. "JOB_COMPLETION_INDEX=1").
+// `env` ("NAME=value ...") is set for the command (e.g. "JOB_COMPLETION_INDEX=1"). The
+// 300 s bound is stretched under a sanitizer (testing/sanitizers.h): under ASan, on the
+// loaded machine, a resumed build outlasted it (exit 124).
 CommandResult RunCmaps(const std::string& args, const std::string& env = "") {
-  return test::RunCommand((env.empty() ? "" : "env " + env + " ") + CMAPS_BINARY + " " +
-                          args);
+  return test::RunCommand(
+      (env.empty() ? "" : "env " + env + " ") + CMAPS_BINARY + " " + args,
+      300 * test::kSanitizerSlowdown);
 }
 
 class BuildStagesTest : public ::testing::Test {

@@ -41,6 +41,7 @@
 #include "server/server_child.h"
 #include "server/server_fixture.h"
 #include "server/test_collection.h"
+#include "testing/sanitizers.h"
 
 extern char** environ;
 
@@ -308,7 +309,10 @@ v1::BuildEvent FinalEvent(Stubs& stubs, const std::string& id) {
   v1::WatchBuildRequest watch;
   watch.set_job_id(id);
   auto context = testing_server::Context();
-  context->set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(120));
+  // Stretched under a sanitizer: under ASan, on the loaded machine, a build of the
+  // meshes alone outlasted the 120 s and the job was still RUNNING.
+  context->set_deadline(std::chrono::system_clock::now() +
+                        std::chrono::seconds(120) * test::kSanitizerSlowdown);
   auto reader = stubs.collections->WatchBuild(context.get(), watch);
   v1::BuildEvent event, last;
   while (reader->Read(&event)) last = event;
