@@ -88,7 +88,13 @@ function(cmaps_cc_test)
     CMAPS_SHARED_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data")
   set_target_properties(${CC_NAME} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
   cmaps_target_defaults(${CC_NAME})
-  gtest_discover_tests(${CC_NAME} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+  # 600 s per test case; 3x under a sanitizer (the whole-suite ASan run on a loaded
+  # machine had cases that finish in Release in 1-2 min run past 600 s).
+  set(timeout 600)
+  if(CMAPS_SANITIZE OR CMAPS_TSAN)
+    set(timeout 1800)
+  endif()
+  gtest_discover_tests(${CC_NAME} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT ${timeout})
 endfunction()
 
 # cmaps_cc_bench(NAME n SRCS ... DEPS ...): a Google Benchmark binary in build/bench.
