@@ -23,10 +23,13 @@
 #include <thread>
 #include <vector>
 
+#include "absl/strings/str_cat.h"
 #include "client/server_process.h"
 #include "client/tiny_collection.h"
 #include "cmaps/v1/collections.grpc.pb.h"
 #include "testing/command_runner.h"
+#include "testing/fifo.h"
+#include "testing/sanitizers.h"
 
 namespace cmaps {
 namespace {
@@ -38,8 +41,12 @@ using testing_client::ServerProcess;
 using test::CommandResult;
 using test::RunCommand;
 
+// Every wait of these tests is stretched under a sanitizer (testing/sanitizers.h): under
+// TSan a remote build of the tiny collection outlasted the 300 s sized for Release.
+constexpr int kSlowdown = test::kSanitizerSlowdown;
+
 CommandResult RunCmaps(const std::string& args) {
-  return RunCommand(std::string(CMAPS_BINARY) + " " + args);
+  return RunCommand(std::string(CMAPS_BINARY) + " " + args, 300 * kSlowdown);
 }
 
 // The cmaps binary as a child process (stdout and stderr into one pipe), for tests
@@ -438,9 +445,10 @@ TEST_F(RemoteCliTest, UsageErrorsExitWithTwo) {
 TEST_F(RemoteCliTest, CtrlCDuringABuildCancelsTheJobOnTheServer) {
   CmapsProcess build({"--server", server_->address(), "build", "--samples", "48",
                       "--collection", "interrupted", "--shapes", shapes().string()});
-  ASSERT_TRUE(build.ReadUntil("[initial maps] started", 120)) << build.output();
+  ASSERT_TRUE(build.ReadUntil("[initial maps] started", 120 * kSlowdown))
+      << build.output();
   build.Signal(SIGINT);
-  EXPECT_EQ(build.Wait(60), 130) << build.output();
+  EXPECT_EQ(build.Wait(60 * kSlowdown), 130) << build.output();
   std::smatch job;
   const std::string output = build.output();
   ASSERT_TRUE(std::regex_search(output, job,
@@ -452,7 +460,8 @@ TEST_F(RemoteCliTest, CtrlCDuringABuildCancelsTheJobOnTheServer) {
       grpc::CreateChannel(server_->address(), grpc::InsecureChannelCredentials());
   auto collections = v1::Collections::NewStub(channel);
   grpc::ClientContext watch_context;
-  watch_context.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(30));
+  watch_context.set_deadline(std::chrono::system_clock::now() +
+                             std::chrono::seconds(30) * kSlowdown);
   v1::WatchBuildRequest watch;
   watch.set_job_id(job[1]);
   auto reader = collections->WatchBuild(&watch_context, watch);
@@ -506,16 +515,18 @@ TEST(RemoteCliTlsTest, TlsClientsAreServedAndPlaintextOnesRefused) {
   const CommandResult untrusted = RunCmaps(tls + (root / "other.pem").string() + stats);
   EXPECT_EQ(untrusted.exit_status, 1);
   EXPECT_THAT(untrusted.output, HasSubstr("UNAVAILABLE"));
-  EXPECT_LT(std::chrono::steady_clock::now() - start, std::chrono::seconds(60));
+  EXPECT_LT(std::chrono::steady_clock::now() - start,
+            std::chrono::seconds(60) * kSlowdown);
   const CommandResult not_pem = RunCmaps(tls + (root / "data").string() + stats);
   EXPECT_EQ(not_pem.exit_status, 1);
 
   // cmaps-load over TLS: builds a small collection and runs lookups without an error.
   const CommandResult load = RunCommand(
       std::string(CMAPS_LOAD_BINARY) + " --server " + server.address() + " --tls-ca " +
-      (root / "cert.pem").string() +
-      " --build --collection tls --shapes 2 --min-vertices 400 --max-vertices 500 "
-      "--samples 32 --scenario lookup --warmup 0 --duration 1");
+          (root / "cert.pem").string() +
+          " --build --collection tls --shapes 2 --min-vertices 400 --max-vertices 500 "
+          "--samples 32 --scenario lookup --warmup 0 --duration 1",
+      300 * kSlowdown);
   EXPECT_EQ(load.exit_status, 0) << load.output;
   EXPECT_EQ(RunCmaps(tls + (root / "cert.pem").string() + " stats --collection tls")
                 .exit_status,
@@ -550,6 +561,50 @@ TEST(RemoteCliTokenTest, ATokenIsSentFromTheTokenFile) {
   EXPECT_EQ(right.exit_status, 1);
   EXPECT_THAT(right.output, HasSubstr("NOT_FOUND"));
   EXPECT_EQ(server.Stop(), 0);
+  fs::remove_all(root);
+}
+
+// A command line's outcome for ReadFromFifo, which times it: exit status 1 (the input
+// refused) as InvalidArgument with the output, anything else as Unknown.
+absl::Status FailureOf(const CommandResult& result) {
+  if (result.exit_status == 1) return absl::InvalidArgumentError(result.output);
+  return absl::UnknownError(
+      absl::StrCat("exit status ", result.exit_status, ": ", result.output));
+}
+
+// The files the remote commands and cmaps-load read before they connect (the token,
+// the CA) are opened as inputs (base/input_file.h): a FIFO is refused at once, exit 1,
+// naming it, instead of blocking in open() until a writer comes. Nothing connects, so
+// no server is needed.
+TEST(RemoteCliInputFilesTest, AFifoAsTokenOrCaFileIsRefusedAtOnceNamingIt) {
+  const fs::path root =
+      fs::path(testing::TempDir()) / ("remote_cli_fifo_" + std::to_string(::getpid()));
+  fs::remove_all(root);
+  fs::create_directories(root);
+  struct Case {
+    std::string binary, flag, command;
+  };
+  const std::vector<Case> cases = {
+      {CMAPS_BINARY, "--token-file", " stats --collection c"},
+      {CMAPS_BINARY, "--tls-ca", " stats --collection c"},
+      {CMAPS_LOAD_BINARY, "--tls-ca", " --scenario lookup --duration 1"}};
+  for (size_t k = 0; k < cases.size(); ++k) {
+    const Case& c = cases[k];
+    const fs::path fifo = root / ("fifo" + std::to_string(k));
+    const absl::Status status = test::ReadFromFifo(
+        fifo,
+        [&](const fs::path& path) {
+          return FailureOf(RunCommand(c.binary + " --server 127.0.0.1:1 " + c.flag + " " +
+                                          path.string() + c.command,
+                                      60 * kSlowdown));
+        },
+        std::chrono::seconds(5) * kSlowdown);
+    EXPECT_EQ(status.code(), absl::StatusCode::kInvalidArgument)
+        << c.binary << " " << c.flag << ": " << status;
+    EXPECT_THAT(std::string(status.message()),
+                HasSubstr(c.flag + " " + fifo.string() + ": not a regular file (a FIFO)"))
+        << c.binary;
+  }
   fs::remove_all(root);
 }
 
