@@ -26,6 +26,22 @@ void AddKron(Eigen::MatrixXd& h, const Eigen::MatrixXd& b, const Eigen::MatrixXd
   }
 }
 
+// h += K + K^T, with K(i + j k, i2 + j2 k) = products(j + j2 k, i + i2 k).
+void AddReorderedWithTranspose(Eigen::MatrixXd& h, const Eigen::MatrixXd& products,
+                               int k) {
+  for (int j2 = 0; j2 < k; ++j2) {
+    for (int i2 = 0; i2 < k; ++i2) {
+      for (int j = 0; j < k; ++j) {
+        for (int i = 0; i < k; ++i) {
+          const double v = products(j + j2 * k, i + i2 * k);
+          h(i + j * k, i2 + j2 * k) += v;
+          h(i2 + j2 * k, i + j * k) += v;
+        }
+      }
+    }
+  }
+}
+
 // One commutativity term |P X_T,d - s X_S,d P|^2 summed over d (see the header): its
 // normal matrix is kron(sum X_T X_T^T, I) + kron(I, sum X_S^T X_S) - s (K + K^T), with
 // K = sum_d kron(X_T,d, X_S,d).
@@ -76,18 +92,7 @@ void AddCommutativityTerms(Eigen::MatrixXd& h, std::span<const CommutativityTerm
   const Eigen::MatrixXd identity = Eigen::MatrixXd::Identity(k, k);
   AddKron(h, tt, identity, 1.0);
   AddKron(h, identity, ss, 1.0);
-  const Eigen::MatrixXd products = vt * vs.transpose();  // (j + j2 k, i + i2 k)
-  for (int j2 = 0; j2 < k; ++j2) {
-    for (int i2 = 0; i2 < k; ++i2) {
-      for (int j = 0; j < k; ++j) {
-        for (int i = 0; i < k; ++i) {
-          const double v = products(j + j2 * k, i + i2 * k);
-          h(i + j * k, i2 + j2 * k) += v;
-          h(i2 + j2 * k, i + j * k) += v;
-        }
-      }
-    }
-  }
+  AddReorderedWithTranspose(h, vt * vs.transpose(), k);
 }
 
 }  // namespace
