@@ -62,6 +62,8 @@ PairRows MakePairRows(const Shape& source, const ShapeSpectrum& ss,
 // measures the distortion.
 void ReadOffSamples(const Shape& source, const Shape& target, const ShapeSpectrum& ts,
                     const PairRows& rows, Candidate& out) {
+  // The pruned search (exact: the brute force's images); for 512 queries it measured
+  // about as fast as brute force (matcher_bench).
   const std::vector<int> images = internal::NearestMappedRows(
       rows.source_samples, rows.target_vertices, out.p, 1, true);
   out.map.assign(source.num_samples(), kUnmapped);
