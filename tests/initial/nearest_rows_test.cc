@@ -9,22 +9,13 @@
 #include <limits>
 #include <random>
 
+#include "testing/nearest_rows_reference.h"
+
 namespace cmaps::internal {
 namespace {
 
-RowMatrixXf Random(int rows, int cols, std::mt19937& random) {
-  std::normal_distribution<float> normal(0.0f, 1.0f);
-  RowMatrixXf m(rows, cols);
-  for (int r = 0; r < rows; ++r) {
-    for (int c = 0; c < cols; ++c) m(r, c) = normal(random);
-  }
-  return m;
-}
-
-// Squared distances in double, computed directly (no expansion).
-double Distance(const RowMatrixXf& a, int i, const RowMatrixXf& b, int j) {
-  return (a.row(i).cast<double>() - b.row(j).cast<double>()).squaredNorm();
-}
+using test::BruteForceNearest;
+using test::RowDistance;
 
 TEST(NearestRowsTest, MatchesABruteForceSearchInDouble) {
   std::mt19937 random(3);
@@ -34,23 +25,19 @@ TEST(NearestRowsTest, MatchesABruteForceSearchInDouble) {
                                 {64, 16, 20},
                                 {130, 257, 100},
                                 {201, 999, 45}}) {
-    const RowMatrixXf queries = Random(m, k, random);
-    const RowMatrixXf points = Random(n, k, random);
+    const RowMatrixXf queries = test::RandomRows(m, k, random);
+    const RowMatrixXf points = test::RandomRows(n, k, random);
     const std::vector<int> found = NearestRowsFloat(queries, points);
     ASSERT_EQ(static_cast<int>(found.size()), m);
     int exact = 0;
     for (int q = 0; q < m; ++q) {
       ASSERT_GE(found[q], 0);
       ASSERT_LT(found[q], n);
-      int best = 0;
-      for (int t = 1; t < n; ++t) {
-        if (Distance(queries, q, points, t) < Distance(queries, q, points, best))
-          best = t;
-      }
+      const int best = BruteForceNearest(queries, q, points);
       exact += found[q] == best;
       // A different answer is a near tie: float rounding of |y|^2 - 2 <q, y>.
-      EXPECT_LE(Distance(queries, q, points, found[q]),
-                Distance(queries, q, points, best) +
+      EXPECT_LE(RowDistance(queries, q, points, found[q]),
+                RowDistance(queries, q, points, best) +
                     1e-4 * (1.0 + queries.row(q).squaredNorm()))
           << m << " x " << n << " x " << k << ", query " << q;
     }
@@ -60,10 +47,10 @@ TEST(NearestRowsTest, MatchesABruteForceSearchInDouble) {
 
 TEST(NearestRowsTest, EqualRowsGiveTheFirstIndexAndThreadsDoNotChangeTheAnswer) {
   std::mt19937 random(5);
-  RowMatrixXf points = Random(300, 30, random);
+  RowMatrixXf points = test::RandomRows(300, 30, random);
   points.row(250) = points.row(40);  // duplicates: the first one wins
   points.row(41) = points.row(40);
-  RowMatrixXf queries = Random(517, 30, random);
+  RowMatrixXf queries = test::RandomRows(517, 30, random);
   queries.row(7) = points.row(40);
   const std::vector<int> one = NearestRowsFloat(queries, points, 1);
   EXPECT_EQ(one[7], 40);
@@ -73,12 +60,14 @@ TEST(NearestRowsTest, EqualRowsGiveTheFirstIndexAndThreadsDoNotChangeTheAnswer) 
 
 TEST(NearestRowsTest, DegenerateInputsGiveIndicesInRangeOrMinusOne) {
   std::mt19937 random(9);
-  const RowMatrixXf queries = Random(5, 4, random);
+  const RowMatrixXf queries = test::RandomRows(5, 4, random);
   EXPECT_EQ(NearestRowsFloat(queries, RowMatrixXf(0, 4)), std::vector<int>(5, -1));
-  EXPECT_EQ(NearestRowsFloat(RowMatrixXf(0, 4), Random(3, 4, random)).size(), 0u);
-  EXPECT_EQ(NearestRowsFloat(queries, Random(3, 5, random)), std::vector<int>(5, -1));
+  EXPECT_EQ(NearestRowsFloat(RowMatrixXf(0, 4), test::RandomRows(3, 4, random)).size(),
+            0u);
+  EXPECT_EQ(NearestRowsFloat(queries, test::RandomRows(3, 5, random)),
+            std::vector<int>(5, -1));
   // Non-finite values never give an index out of range.
-  RowMatrixXf bad = Random(20, 4, random);
+  RowMatrixXf bad = test::RandomRows(20, 4, random);
   bad(3, 1) = std::numeric_limits<float>::quiet_NaN();
   bad(4, 2) = std::numeric_limits<float>::infinity();
   for (const int t : NearestRowsFloat(queries, bad)) {

@@ -9,18 +9,13 @@
 #include <random>
 
 #include "initial/internal/nearest_rows.h"
+#include "testing/nearest_rows_reference.h"
 
 namespace cmaps::internal {
 namespace {
 
-RowMatrixXf Random(int rows, int cols, std::mt19937& random) {
-  std::normal_distribution<float> normal(0.0f, 1.0f);
-  RowMatrixXf m(rows, cols);
-  for (int r = 0; r < rows; ++r) {
-    for (int c = 0; c < cols; ++c) m(r, c) = normal(random);
-  }
-  return m;
-}
+using test::BruteForceNearest;
+using test::RowDistance;
 
 // Points of a spectral-like embedding: dimension d of a point at (u, v) on a torus is
 // cos or sin of a frequency growing with d, scaled by 1 / (1 + d / 8) (a decaying
@@ -41,11 +36,6 @@ RowMatrixXf Embedded(int rows, int cols, std::mt19937& random, double noise) {
   return m;
 }
 
-// Squared distance in double, computed directly (no expansion).
-double Distance(const RowMatrixXf& a, int i, const RowMatrixXf& b, int j) {
-  return (a.row(i).cast<double>() - b.row(j).cast<double>()).squaredNorm();
-}
-
 // Every answer is NearestRowsFloat's, and a true nearest row but for float near ties:
 // where it is not the double-precision argmin, the distances differ by < 1e-5
 // relative (to the scale of the scores, |q|^2 + |y|^2).
@@ -58,16 +48,12 @@ void ExpectExact(const RowMatrixXf& queries, const RowMatrixXf& points,
   for (int q = 0; q < m; ++q) {
     ASSERT_GE(found[q], 0) << what;
     ASSERT_LT(found[q], n) << what;
-    int best = 0;
-    double best_distance = Distance(queries, q, points, 0);
-    for (int t = 1; t < n; ++t) {
-      const double d = Distance(queries, q, points, t);
-      if (d < best_distance) best_distance = d, best = t;
-    }
+    const int best = BruteForceNearest(queries, q, points);
+    const double best_distance = RowDistance(queries, q, points, best);
     exact += found[q] == best;
     if (found[q] != best) {
       const double scale = queries.row(q).squaredNorm() + points.row(best).squaredNorm();
-      EXPECT_LT(Distance(queries, q, points, found[q]) - best_distance, 1e-5 * scale)
+      EXPECT_LT(RowDistance(queries, q, points, found[q]) - best_distance, 1e-5 * scale)
           << what << ", query " << q;
     }
   }
@@ -102,8 +88,8 @@ TEST(PrunedNearestRowsTest, MatchesBruteForceOnADecayingSpectrumAndPrunes) {
 TEST(PrunedNearestRowsTest, MatchesBruteForceOnPlainRandomData) {
   std::mt19937 random(3);
   for (const auto& [m, n, k] : {std::tuple{3, 50, 2}, {64, 100, 20}, {201, 999, 45}}) {
-    const RowMatrixXf queries = Random(m, k, random);
-    const RowMatrixXf points = Random(n, k, random);
+    const RowMatrixXf queries = test::RandomRows(m, k, random);
+    const RowMatrixXf points = test::RandomRows(n, k, random);
     ExpectExact(queries, points, NearestRowsPruned(queries, points), "random");
   }
 }
@@ -122,7 +108,7 @@ TEST(PrunedNearestRowsTest, TiesAndDuplicatesGiveTheFirstIndex) {
   ExpectExact(queries, points, found, "duplicates");
   // Every point the same: index 0 for every query.
   const RowMatrixXf same = RowMatrixXf::Constant(100, 6, 0.5f);
-  const RowMatrixXf few = Random(9, 6, random);
+  const RowMatrixXf few = test::RandomRows(9, 6, random);
   EXPECT_EQ(NearestRowsPruned(few, same), std::vector<int>(9, 0));
   // Two groups of equal points: the first index of the nearer group.
   RowMatrixXf pairs(80, 6);
@@ -144,20 +130,22 @@ TEST(PrunedNearestRowsTest, ThreadsDoNotChangeTheAnswer) {
 
 TEST(PrunedNearestRowsTest, DegenerateInputsGiveTheBruteForceAnswer) {
   std::mt19937 random(9);
-  const RowMatrixXf queries = Random(5, 4, random);
+  const RowMatrixXf queries = test::RandomRows(5, 4, random);
   EXPECT_EQ(NearestRowsPruned(queries, RowMatrixXf(0, 4)), std::vector<int>(5, -1));
-  EXPECT_EQ(NearestRowsPruned(RowMatrixXf(0, 4), Random(100, 4, random)).size(), 0u);
-  EXPECT_EQ(NearestRowsPruned(queries, Random(100, 5, random)), std::vector<int>(5, -1));
-  const RowMatrixXf one = Random(1, 4, random);
+  EXPECT_EQ(NearestRowsPruned(RowMatrixXf(0, 4), test::RandomRows(100, 4, random)).size(),
+            0u);
+  EXPECT_EQ(NearestRowsPruned(queries, test::RandomRows(100, 5, random)),
+            std::vector<int>(5, -1));
+  const RowMatrixXf one = test::RandomRows(1, 4, random);
   EXPECT_EQ(NearestRowsPruned(queries, one), std::vector<int>(5, 0));
   EXPECT_EQ(NearestRowsPruned(RowMatrixXf(5, 0), RowMatrixXf(40, 0)),
             NearestRowsFloat(RowMatrixXf(5, 0), RowMatrixXf(40, 0)));
   // Non-finite or huge values: never an index out of range, the brute-force answer.
   for (const float bad_value : {std::numeric_limits<float>::quiet_NaN(),
                                 std::numeric_limits<float>::infinity(), 1e20f}) {
-    RowMatrixXf bad = Random(60, 4, random);
+    RowMatrixXf bad = test::RandomRows(60, 4, random);
     bad(3, 1) = bad_value;
-    const RowMatrixXf many = Random(50, 4, random);
+    const RowMatrixXf many = test::RandomRows(50, 4, random);
     const std::pair<const RowMatrixXf*, const RowMatrixXf*> cases[] = {{&many, &bad},
                                                                        {&bad, &many}};
     for (const auto& [q, p] : cases) {

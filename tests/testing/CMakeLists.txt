@@ -10,9 +10,11 @@
 #   command_runner.h      a binary run through the shell, bounded; its output and files
 #   fifo.h                ReadFromFifo: a reader given a FIFO must refuse it promptly
 #   sanitizers.h          which sanitizer the test was built with; the deadline scale
+#   nearest_rows_reference.h  random rows and the brute-force nearest row (initial/)
 # initial_shapes.h, network_collections.h and joint_instances.h are header-only and
 # need the library of their area, which the tests that include them link anyway;
-# sanitizers.h is header-only and needs nothing.
+# sanitizers.h is header-only and needs nothing; nearest_rows_reference.h is header-only
+# and needs cmaps::initial.
 cmaps_cc_library(
   NAME testing
   INCLUDE_DIR ${PROJECT_SOURCE_DIR}/tests
@@ -25,6 +27,7 @@ cmaps_cc_library(
     testing/command_runner.h
     testing/fifo.h
     testing/sanitizers.h
+    testing/nearest_rows_reference.h
   SRCS mesh_files.cc command_runner.cc fifo.cc
   DEPS cmaps::mesh cmaps::shape Eigen3::Eigen absl::status absl::statusor absl::strings
        GTest::gmock GTest::gtest)
