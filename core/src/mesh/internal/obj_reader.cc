@@ -14,15 +14,6 @@
 namespace cmaps::mesh_internal {
 namespace {
 
-absl::Status AtLine(const TextScanner& scanner, const absl::Status& status) {
-  return absl::Status(status.code(),
-                      absl::StrCat("line ", scanner.line(), ": ", status.message()));
-}
-
-absl::Status ErrorAtLine(const TextScanner& scanner, absl::string_view message) {
-  return AtLine(scanner, absl::InvalidArgumentError(message));
-}
-
 absl::Status ReadVertex(TextScanner& scanner, MeshBuilder* builder) {
   double xyz[3];
   for (double& c : xyz) {

@@ -19,15 +19,6 @@ namespace {
 constexpr int64_t kMinVertexBytes = 6;
 constexpr int64_t kMinFaceBytes = 8;
 
-absl::Status AtLine(const TextScanner& scanner, const absl::Status& status) {
-  return absl::Status(status.code(),
-                      absl::StrCat("line ", scanner.line(), ": ", status.message()));
-}
-
-absl::Status ErrorAtLine(const TextScanner& scanner, absl::string_view message) {
-  return AtLine(scanner, absl::InvalidArgumentError(message));
-}
-
 // "[ST][C][N][4][n]OFF": true if `token` is an OFF keyword; `*dimension_ok` false for
 // the 4OFF and nOFF variants (homogeneous or n-dimensional vertices).
 bool IsOffKeyword(absl::string_view token, bool* dimension_ok) {

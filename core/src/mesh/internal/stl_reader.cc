@@ -105,10 +105,6 @@ absl::Status ReadBinary(absl::string_view data, int64_t triangles, MeshBuilder* 
   return builder->Finish();
 }
 
-absl::Status ErrorAtLine(const TextScanner& scanner, absl::string_view message) {
-  return absl::InvalidArgumentError(absl::StrCat("line ", scanner.line(), ": ", message));
-}
-
 bool Is(absl::string_view token, absl::string_view keyword) {
   return absl::EqualsIgnoreCase(token, keyword);
 }

@@ -116,4 +116,13 @@ bool FindNul(absl::string_view text, size_t* offset) {
   return true;
 }
 
+absl::Status AtLine(const TextScanner& scanner, const absl::Status& status) {
+  return absl::Status(status.code(),
+                      absl::StrCat("line ", scanner.line(), ": ", status.message()));
+}
+
+absl::Status ErrorAtLine(const TextScanner& scanner, absl::string_view message) {
+  return AtLine(scanner, absl::InvalidArgumentError(message));
+}
+
 }  // namespace cmaps::mesh_internal

@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <string>
 
+#include "absl/status/status.h"
 #include "absl/strings/string_view.h"
 
 namespace cmaps::mesh_internal {
@@ -57,6 +58,11 @@ std::string Quote(absl::string_view token);
 // True if `text` holds a NUL byte (a text format never does; binary garbage nearly
 // always does). Sets `*offset` to the first one.
 bool FindNul(absl::string_view text, size_t* offset);
+
+// `status` with "line N: " (the scanner's current line) before its message.
+absl::Status AtLine(const TextScanner& scanner, const absl::Status& status);
+// An InvalidArgument error at the scanner's current line.
+absl::Status ErrorAtLine(const TextScanner& scanner, absl::string_view message);
 
 }  // namespace cmaps::mesh_internal
 
