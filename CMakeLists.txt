@@ -8,6 +8,8 @@ option(CMAPS_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
 option(CMAPS_TSAN "Build with ThreadSanitizer" OFF)
 # libFuzzer binaries of fuzz/ (clang only; combine with CMAPS_SANITIZE): docs/FUZZING.md.
 option(CMAPS_FUZZ "Build the fuzz targets as libFuzzer binaries (clang)" OFF)
+# Precompiled headers per library (cmake/CmapsHelpers.cmake): a faster build from nothing.
+option(CMAPS_PCH "Precompile each library's common headers" ON)
 if(CMAPS_SANITIZE AND CMAPS_TSAN)
   message(FATAL_ERROR "CMAPS_SANITIZE (ASan) and CMAPS_TSAN cannot be combined")
 endif()

@@ -14,6 +14,7 @@ add_subdirectory(transfer)
 
 cmaps_cc_library(
   NAME cli
+  PCH eigen
   INCLUDE_DIR ${CMAKE_CURRENT_SOURCE_DIR}
   HDRS commands.h pair_list.h stderr_progress.h
   SRCS commands.cc pair_list.cc stderr_progress.cc

@@ -28,7 +28,36 @@ function(cmaps_target_defaults target)
   cmaps_target_sanitizers(${target})
 endfunction()
 
-# cmaps_cc_library(NAME n [HDRS ...] [SRCS ...] [DEPS ...] [INCLUDE_DIR dir] [GENERATED])
+# Precompiled headers (CMAPS_PCH): the headers that nearly every file of a library
+# includes, parsed once per library instead of once per file. Parsing is most of a
+# file's compile time here (docs/RESULTS.md, "Quick start: what the first command
+# costs"). Three sets, named by a library's PCH argument:
+#   base  - the standard containers and Abseil's status and string headers;
+#   eigen - base and Eigen/Core (libraries that depend on Eigen);
+#   grpc  - eigen, gRPC and the generated cmaps.v1 messages and stubs.
+set(CMAPS_PCH_base <algorithm> <cstdint> <memory> <string> <utility> <vector>
+    <absl/status/status.h> <absl/status/statusor.h> <absl/strings/str_cat.h>
+    <absl/strings/str_format.h> <absl/strings/string_view.h>)
+set(CMAPS_PCH_eigen ${CMAPS_PCH_base} <Eigen/Core>)
+set(CMAPS_PCH_grpc ${CMAPS_PCH_eigen} <grpcpp/grpcpp.h> <cmaps/v1/collections.grpc.pb.h>
+    <cmaps/v1/maps.grpc.pb.h> <cmaps/v1/transfer.grpc.pb.h>)
+
+# cmaps_target_pch(target set): precompile the headers of CMAPS_PCH_<set> for target.
+# A library of one or two files gains nothing (the header set is parsed once either
+# way, plus the precompiled file's own compile), so those are left alone.
+function(cmaps_target_pch target set)
+  get_target_property(sources ${target} SOURCES)
+  list(LENGTH sources count)
+  if(CMAPS_PCH AND count GREATER 2)
+    if(NOT DEFINED CMAPS_PCH_${set})
+      message(FATAL_ERROR "${target}: no precompiled header set '${set}'")
+    endif()
+    target_precompile_headers(${target} PRIVATE ${CMAPS_PCH_${set}})
+  endif()
+endfunction()
+
+# cmaps_cc_library(NAME n [HDRS ...] [SRCS ...] [DEPS ...] [INCLUDE_DIR dir] [GENERATED]
+#                  [PCH base|eigen|grpc])
 #   -> target cmaps_n, alias cmaps::n.
 # HDRS are the library's public headers, written as they are included: relative to
 # INCLUDE_DIR (default core/include, so `cmaps/base/progress.h`), which becomes the
@@ -36,8 +65,9 @@ endfunction()
 # Core libraries (the default INCLUDE_DIR) also see core/src privately, for internal/.
 # GENERATED: code from a generator (protoc): its headers are included as system
 # headers and it is compiled without the project's warnings.
+# PCH: the precompiled header set (above; default base).
 function(cmaps_cc_library)
-  cmake_parse_arguments(CC "GENERATED" "NAME;INCLUDE_DIR" "HDRS;SRCS;DEPS" ${ARGN})
+  cmake_parse_arguments(CC "GENERATED" "NAME;INCLUDE_DIR;PCH" "HDRS;SRCS;DEPS" ${ARGN})
   set(target cmaps_${CC_NAME})
   set(include_dir ${PROJECT_SOURCE_DIR}/core/include)
   if(CC_INCLUDE_DIR)
@@ -60,6 +90,10 @@ function(cmaps_cc_library)
       cmaps_target_sanitizers(${target})
     else()
       cmaps_target_defaults(${target})
+      if(NOT CC_PCH)
+        set(CC_PCH base)
+      endif()
+      cmaps_target_pch(${target} ${CC_PCH})
     endif()
     if(NOT CC_INCLUDE_DIR)
       target_include_directories(${target} PRIVATE ${PROJECT_SOURCE_DIR}/core/src)

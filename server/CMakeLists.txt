@@ -2,6 +2,7 @@
 # core library; proto <-> core conversion lives here and nowhere in core.
 cmaps_cc_library(
   NAME server
+  PCH grpc
   INCLUDE_DIR ${CMAKE_CURRENT_SOURCE_DIR}
   HDRS auth.h bounded_summary.h build_job.h build_jobs.h build_upload.h build_watch.h cmaps_server.h
        collection_registry.h collection_store.h collections_service.h dense_map_cache.h

@@ -3,6 +3,7 @@
 # cmaps::load_client holds everything but main, for tests.
 cmaps_cc_library(
   NAME load_client
+  PCH grpc
   INCLUDE_DIR ${CMAKE_CURRENT_SOURCE_DIR}
   HDRS collection_upload.h driver.h histogram.h load_options.h load_run.h
        lookup_checks.h loopback.h map_digests.h proc_stats.h reference.h report.h

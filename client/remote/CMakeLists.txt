@@ -2,6 +2,7 @@
 # (RemoteClient over the generated stubs of cmaps::proto, one file per command).
 cmaps_cc_library(
   NAME cli_remote
+  PCH grpc
   INCLUDE_DIR ${CMAKE_CURRENT_SOURCE_DIR}/..
   HDRS remote/cancel_on_interrupt.h remote/grpc_errors.h remote/remote_client.h
        remote/remote_command.h remote/remote_main.h

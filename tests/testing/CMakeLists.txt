@@ -17,6 +17,7 @@
 # and needs cmaps::initial.
 cmaps_cc_library(
   NAME testing
+  PCH eigen
   INCLUDE_DIR ${PROJECT_SOURCE_DIR}/tests
   HDRS
     testing/meshes.h

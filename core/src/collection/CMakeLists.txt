@@ -1,6 +1,7 @@
 # cmaps::collection: the default collection (generated figures with ground truth).
 cmaps_cc_library(
   NAME collection
+  PCH eigen
   HDRS
     cmaps/collection/default_collection.h
   SRCS

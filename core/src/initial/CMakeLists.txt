@@ -2,6 +2,7 @@
 # construction of the model graph M_init from meshes alone.
 cmaps_cc_library(
   NAME initial
+  PCH eigen
   HDRS
     cmaps/initial/dense_map.h
     cmaps/initial/dense_shape_data.h

@@ -2,6 +2,7 @@
 # and their CSV format, and synthetic (corrupted ground-truth) initial maps.
 cmaps_cc_library(
   NAME maps
+  PCH eigen
   HDRS
     cmaps/maps/corruption.h
     cmaps/maps/initial_map_csv.h

@@ -2,6 +2,7 @@
 # M_seed (MST + greedy), the query index (eq 15), quality (eqs 16-17), snapshot encoding.
 cmaps_cc_library(
   NAME network
+  PCH eigen
   HDRS
     cmaps/network/cycle_errors.h
     cmaps/network/edge_weights.h

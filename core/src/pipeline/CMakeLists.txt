@@ -1,6 +1,7 @@
 # cmaps::pipeline: the whole build job (load .. index) and its snapshot, as library calls.
 cmaps_cc_library(
   NAME pipeline
+  PCH eigen
   HDRS
     cmaps/pipeline/build_pipeline.h
     cmaps/pipeline/build_stages.h

@@ -1,6 +1,7 @@
 # cmaps::shape: geodesics, farthest-point sampling, preprocessing of a shape, kNN graphs.
 cmaps_cc_library(
   NAME shape
+  PCH eigen
   HDRS
     cmaps/shape/farthest_point_sampling.h
     cmaps/shape/geodesic_distance.h

@@ -1,6 +1,7 @@
 # cmaps::store: the snapshot container and the encodings of shapes and the model graph.
 cmaps_cc_library(
   NAME store
+  PCH eigen
   HDRS
     cmaps/store/byte_io.h
     cmaps/store/model_graph_codec.h

@@ -2,6 +2,7 @@
 # optimisation (Sec. 4). Add new sources to SRCS; private helpers live in internal/.
 cmaps_cc_library(
   NAME sync
+  PCH eigen
   HDRS
     cmaps/sync/diffusion.h
     cmaps/sync/joint_optimization.h
