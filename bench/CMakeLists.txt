@@ -45,6 +45,7 @@ cmaps_cc_bench(NAME lookup_floor_bench SRCS lookup_floor_bench.cc
 # Issue 13: sparse keypoint initial maps from ground truth, and two classic
 # permutation-synchronisation methods as references (bench only, not the product).
 cmaps_cc_library(NAME bench_sparse
+  PCH eigen
   INCLUDE_DIR ${PROJECT_SOURCE_DIR}/bench
   HDRS sparse/keypoint_maps.h sparse/permutation_sync.h
   SRCS sparse/keypoint_maps.cc sparse/permutation_sync.cc

@@ -29,12 +29,18 @@ function(cmaps_target_defaults target)
 endfunction()
 
 # Precompiled headers (CMAPS_PCH): the headers that nearly every file of a library
-# includes, parsed once per library instead of once per file. Parsing is most of a
-# file's compile time here (docs/RESULTS.md, "Quick start: what the first command
-# costs"). Three sets, named by a library's PCH argument:
-#   base  - the standard containers and Abseil's status and string headers;
-#   eigen - base and Eigen/Core (libraries that depend on Eigen);
-#   grpc  - eigen, gRPC and the generated cmaps.v1 messages and stubs.
+# includes, parsed once per build instead of once per file (parsing is most of a file's
+# compile time here: docs/RESULTS.md, "Quick start: what the first command costs").
+# The first library that names a set compiles it; every later one reuses that file, so
+# a set's users must be compiled with the same flags (GCC checks, warns through
+# -Winvalid-pch and falls back to the plain headers on a mismatch). Three sets, named by
+# a library's PCH argument:
+#   base  - the standard containers and Abseil's status and string headers, for
+#           libraries built without OpenMP;
+#   eigen - those and Eigen/Core, for libraries built with OpenMP (-fopenmp changes
+#           what Eigen's headers declare);
+#   grpc  - eigen's, gRPC's and the generated cmaps.v1 messages and stubs, for
+#           libraries over gRPC (all built with OpenMP).
 set(CMAPS_PCH_base <algorithm> <cstdint> <memory> <string> <utility> <vector>
     <absl/status/status.h> <absl/status/statusor.h> <absl/strings/str_cat.h>
     <absl/strings/str_format.h> <absl/strings/string_view.h>)
@@ -42,17 +48,20 @@ set(CMAPS_PCH_eigen ${CMAPS_PCH_base} <Eigen/Core>)
 set(CMAPS_PCH_grpc ${CMAPS_PCH_eigen} <grpcpp/grpcpp.h> <cmaps/v1/collections.grpc.pb.h>
     <cmaps/v1/maps.grpc.pb.h> <cmaps/v1/transfer.grpc.pb.h>)
 
-# cmaps_target_pch(target set): precompile the headers of CMAPS_PCH_<set> for target.
-# A library of one or two files gains nothing (the header set is parsed once either
-# way, plus the precompiled file's own compile), so those are left alone.
+# cmaps_target_pch(target set): target uses the precompiled headers of CMAPS_PCH_<set>.
 function(cmaps_target_pch target set)
-  get_target_property(sources ${target} SOURCES)
-  list(LENGTH sources count)
-  if(CMAPS_PCH AND count GREATER 2)
-    if(NOT DEFINED CMAPS_PCH_${set})
-      message(FATAL_ERROR "${target}: no precompiled header set '${set}'")
-    endif()
+  if(NOT CMAPS_PCH)
+    return()
+  endif()
+  if(NOT DEFINED CMAPS_PCH_${set})
+    message(FATAL_ERROR "${target}: no precompiled header set '${set}'")
+  endif()
+  get_property(owner GLOBAL PROPERTY CMAPS_PCH_OWNER_${set})
+  if(owner)
+    target_precompile_headers(${target} REUSE_FROM ${owner})
+  else()
     target_precompile_headers(${target} PRIVATE ${CMAPS_PCH_${set}})
+    set_property(GLOBAL PROPERTY CMAPS_PCH_OWNER_${set} ${target})
   endif()
 endfunction()
 

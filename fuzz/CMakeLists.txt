@@ -8,6 +8,7 @@
 # The seeds are written by cmaps_fuzz_seeds (make_seeds.cc) into build/fuzz/seeds/.
 cmaps_cc_library(
   NAME fuzz_support
+  PCH eigen
   INCLUDE_DIR ${CMAKE_CURRENT_SOURCE_DIR}
   HDRS fuzz_shapes.h with_valid_checksums.h
   SRCS fuzz_shapes.cc with_valid_checksums.cc
@@ -16,6 +17,7 @@ cmaps_cc_library(
 # The served version of the request fuzzer (fuzz_version.h).
 cmaps_cc_library(
   NAME fuzz_server_support
+  PCH grpc
   INCLUDE_DIR ${CMAKE_CURRENT_SOURCE_DIR}
   HDRS fuzz_version.h
   SRCS fuzz_version.cc

@@ -4,7 +4,6 @@
 find_package(ZLIB REQUIRED)
 cmaps_cc_library(
   NAME cli_transfer
-  PCH eigen
   INCLUDE_DIR ${CMAKE_CURRENT_SOURCE_DIR}/..
   HDRS transfer/attribute_colors.h transfer/attribute_readers.h
        transfer/attribute_writers.h transfer/mesh_view.h transfer/picture.h

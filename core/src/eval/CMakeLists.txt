@@ -1,7 +1,6 @@
 # cmaps::eval: ground truth I/O, map errors against it, summaries and curve plots.
 cmaps_cc_library(
   NAME eval
-  PCH eigen
   HDRS
     cmaps/eval/curve_plot.h
     cmaps/eval/error_summary.h

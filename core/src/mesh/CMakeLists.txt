@@ -2,7 +2,6 @@
 # OpenMesh's, which tests/mesh uses as the reference) and validation.
 cmaps_cc_library(
   NAME mesh
-  PCH eigen
   HDRS
     cmaps/mesh/mesh_io.h
     cmaps/mesh/mesh_validation.h
