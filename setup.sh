@@ -15,7 +15,7 @@ if [[ ${1:-} == --product ]]; then
 fi
 
 packages=(
-  build-essential cmake pkg-config
+  build-essential cmake ninja-build pkg-config
   libeigen3-dev libabsl-dev libopenmesh-dev libspectra-dev
   libgrpc++-dev libprotobuf-dev protobuf-compiler protobuf-compiler-grpc
   libgtest-dev libgmock-dev libbenchmark-dev
@@ -34,5 +34,10 @@ if ((${#missing[@]})); then
 fi
 
 jobs=$(nproc 2>/dev/null || echo 2)
-cmake -S . -B build -DCMAKE_BUILD_TYPE=Release "$@" >/dev/null
+# Ninja for a new build directory: it keeps both cores busy across libraries, where
+# make waits for each library to finish (docs/RESULTS.md, "Quick start"). A build
+# directory made earlier keeps its generator (CMake refuses to switch).
+generator=()
+[[ -f build/CMakeCache.txt ]] || generator=(-G Ninja)
+cmake -S . -B build "${generator[@]}" -DCMAKE_BUILD_TYPE=Release "$@" >/dev/null
 cmake --build build -j"${jobs}" "${targets[@]}"

@@ -40,7 +40,8 @@ endfunction()
 #   eigen - those and Eigen/Core, for libraries built with OpenMP (-fopenmp changes
 #           what Eigen's headers declare);
 #   grpc  - eigen's, gRPC's and the generated cmaps.v1 messages and stubs, for
-#           libraries over gRPC (all built with OpenMP).
+#           libraries over gRPC (all built with OpenMP);
+#   none  - no precompiled headers (a library of one file whose flags match no set).
 set(CMAPS_PCH_base <algorithm> <cstdint> <memory> <string> <utility> <vector>
     <absl/status/status.h> <absl/status/statusor.h> <absl/strings/str_cat.h>
     <absl/strings/str_format.h> <absl/strings/string_view.h>)
@@ -50,7 +51,7 @@ set(CMAPS_PCH_grpc ${CMAPS_PCH_eigen} <grpcpp/grpcpp.h> <cmaps/v1/collections.gr
 
 # cmaps_target_pch(target set): target uses the precompiled headers of CMAPS_PCH_<set>.
 function(cmaps_target_pch target set)
-  if(NOT CMAPS_PCH)
+  if(NOT CMAPS_PCH OR set STREQUAL "none")
     return()
   endif()
   if(NOT DEFINED CMAPS_PCH_${set})
@@ -66,7 +67,7 @@ function(cmaps_target_pch target set)
 endfunction()
 
 # cmaps_cc_library(NAME n [HDRS ...] [SRCS ...] [DEPS ...] [INCLUDE_DIR dir] [GENERATED]
-#                  [PCH base|eigen|grpc])
+#                  [PCH base|eigen|grpc|none])
 #   -> target cmaps_n, alias cmaps::n.
 # HDRS are the library's public headers, written as they are included: relative to
 # INCLUDE_DIR (default core/include, so `cmaps/base/progress.h`), which becomes the

@@ -55,6 +55,7 @@ cmaps_cc_library(
 # the server and the remote CLI need (one copy; core stays free of protobuf).
 cmaps_cc_library(
   NAME proto_convert
+  PCH none
   INCLUDE_DIR ${CMAKE_CURRENT_SOURCE_DIR}
   HDRS convert/attribute_kind.h
   SRCS convert/attribute_kind.cc
