@@ -14,6 +14,7 @@
 #include <thread>
 #include <vector>
 
+#include "absl/strings/str_cat.h"
 #include "collection_registry.h"
 #include "collection_store.h"
 #include "server_options.h"
@@ -60,7 +61,9 @@ TEST(BuildJobsTest, RecordsEndAsTheJobsEndedWhenWritesOverlap) {
       std::vector<std::shared_ptr<BuildJob>> started;
       for (int k = 0; k < options.limits.max_queued_builds; ++k) {
         BuildRequest request;
-        request.collection = "c" + std::to_string(k);  // no meshes: fails at once
+        // StrCat, not "c" + std::to_string(k): GCC 12 -O3 reports a false -Wrestrict
+        // there.
+        request.collection = absl::StrCat("c", k);  // no meshes: fails at once
         absl::StatusOr<std::shared_ptr<BuildJob>> job = jobs.Start(std::move(request));
         ASSERT_TRUE(job.ok()) << job.status();
         started.push_back(*job);
