@@ -41,6 +41,8 @@ endfunction()
 #           what Eigen's headers declare);
 #   grpc  - eigen's, gRPC's and the generated cmaps.v1 messages and stubs, for
 #           libraries over gRPC (all built with OpenMP);
+#   tests - eigen's and GoogleTest's, for the test binaries (cmaps_cc_test: all see
+#           Eigen and are built with OpenMP, so that they can share one);
 #   none  - no precompiled headers (a library of one file whose flags match no set).
 set(CMAPS_PCH_base <algorithm> <cstdint> <memory> <string> <utility> <vector>
     <absl/status/status.h> <absl/status/statusor.h> <absl/strings/str_cat.h>
@@ -48,6 +50,7 @@ set(CMAPS_PCH_base <algorithm> <cstdint> <memory> <string> <utility> <vector>
 set(CMAPS_PCH_eigen ${CMAPS_PCH_base} <Eigen/Core>)
 set(CMAPS_PCH_grpc ${CMAPS_PCH_eigen} <grpcpp/grpcpp.h> <cmaps/v1/collections.grpc.pb.h>
     <cmaps/v1/maps.grpc.pb.h> <cmaps/v1/transfer.grpc.pb.h>)
+set(CMAPS_PCH_tests ${CMAPS_PCH_eigen} <gmock/gmock.h> <gtest/gtest.h>)
 
 # cmaps_target_pch(target set): target uses the precompiled headers of CMAPS_PCH_<set>.
 function(cmaps_target_pch target set)
@@ -126,12 +129,14 @@ endfunction()
 function(cmaps_cc_test)
   cmake_parse_arguments(CC "" "NAME" "SRCS;DEPS" ${ARGN})
   add_executable(${CC_NAME} ${CC_SRCS})
-  target_link_libraries(${CC_NAME} PRIVATE ${CC_DEPS} GTest::gmock GTest::gtest_main)
+  target_link_libraries(${CC_NAME} PRIVATE ${CC_DEPS} GTest::gmock GTest::gtest_main
+                                            Eigen3::Eigen OpenMP::OpenMP_CXX)
   target_include_directories(${CC_NAME} PRIVATE ${PROJECT_SOURCE_DIR}/tests ${PROJECT_SOURCE_DIR}/core/src)
   target_compile_definitions(${CC_NAME} PRIVATE
     CMAPS_SHARED_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data")
   set_target_properties(${CC_NAME} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
   cmaps_target_defaults(${CC_NAME})
+  cmaps_target_pch(${CC_NAME} tests)
   # 600 s per test case; 3x under a sanitizer (the whole-suite ASan run on a loaded
   # machine had cases that finish in Release in 1-2 min run past 600 s).
   set(timeout 600)

@@ -200,7 +200,9 @@ TEST(PlyReaderTest, RefusesHeaderCountsTheFileCannotHold) {
   const std::string header_tail =
       "property float x\nproperty float y\nproperty float z\n"
       "element face 1\nproperty list uchar int vertex_indices\nend_header\n";
-  const std::string binary_body = std::string(36, '\0') + "\x03" + std::string(12, '\0');
+  // StrCat, not operator+: GCC 12 -O3 reports a false -Warray-bounds on the sum.
+  const std::string binary_body =
+      absl::StrCat(std::string(36, '\0'), "\x03", std::string(12, '\0'));
   ExpectRefused(LoadBytes("huge.ply",
                           "ply\nformat binary_little_endian 1.0\n"
                           "element vertex 2147483648\n" +
