@@ -11,15 +11,8 @@ namespace cmaps {
 
 absl::StatusOr<std::vector<int>> ReadVts(const std::filesystem::path& path,
                                          int num_vertices) {
-  if (num_vertices < 1) {
-    return absl::InvalidArgumentError(
-        absl::StrCat("reading ", path.string(), ": num_vertices must be positive, got ",
-                     num_vertices));
-  }
-  absl::StatusOr<std::string> text = eval_internal::ReadTextFile(path);
-  if (!text.ok()) return text.status();
   absl::StatusOr<std::vector<long long>> values =
-      eval_internal::ParseIntegerLines(*text, path);
+      eval_internal::ReadIntegerFile(path, num_vertices);
   if (!values.ok()) return values.status();
   if (values->empty()) {
     return absl::InvalidArgumentError(absl::StrCat(path.string(), ": no entries"));

@@ -9,15 +9,8 @@ namespace cmaps {
 
 absl::StatusOr<std::vector<int>> ReadSideLabels(const std::filesystem::path& path,
                                                 int num_vertices) {
-  if (num_vertices < 1) {
-    return absl::InvalidArgumentError(
-        absl::StrCat("reading ", path.string(), ": num_vertices must be positive, got ",
-                     num_vertices));
-  }
-  absl::StatusOr<std::string> text = eval_internal::ReadTextFile(path);
-  if (!text.ok()) return text.status();
   absl::StatusOr<std::vector<long long>> values =
-      eval_internal::ParseIntegerLines(*text, path);
+      eval_internal::ReadIntegerFile(path, num_vertices);
   if (!values.ok()) return values.status();
   std::vector<int> labels(values->size());
   for (size_t v = 0; v < values->size(); ++v) {

@@ -52,6 +52,18 @@ absl::StatusOr<std::vector<long long>> ParseIntegerLines(
   return values;
 }
 
+absl::StatusOr<std::vector<long long>> ReadIntegerFile(const std::filesystem::path& path,
+                                                       int num_vertices) {
+  if (num_vertices < 1) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("reading ", path.string(), ": num_vertices must be positive, got ",
+                     num_vertices));
+  }
+  absl::StatusOr<std::string> text = ReadTextFile(path);
+  if (!text.ok()) return text.status();
+  return ParseIntegerLines(*text, path);
+}
+
 absl::Status WriteTextFileAtomically(const std::filesystem::path& path,
                                      absl::string_view contents) {
   return WriteFileAtomically(path, std::string_view(contents.data(), contents.size()));

@@ -28,7 +28,13 @@ absl::StatusOr<std::string> ReadTextFile(const std::filesystem::path& path);
 absl::StatusOr<std::vector<long long>> ParseIntegerLines(
     absl::string_view text, const std::filesystem::path& path);
 
-// Writes `contents` to `path` through `path`.tmp and a rename.
+// ReadTextFile then ParseIntegerLines, for a file that describes the vertices of a
+// shape of `num_vertices` vertices (InvalidArgument when num_vertices < 1).
+absl::StatusOr<std::vector<long long>> ReadIntegerFile(const std::filesystem::path& path,
+                                                       int num_vertices);
+
+// Writes `contents` to `path` atomically (base/atomic_file.h: a unique temporary file,
+// then a rename).
 absl::Status WriteTextFileAtomically(const std::filesystem::path& path,
                                      absl::string_view contents);
 
