@@ -33,8 +33,8 @@ endfunction()
 # compile time here: docs/RESULTS.md, "Quick start: what the first command costs").
 # The first library that names a set compiles it; every later one reuses that file, so
 # a set's users must be compiled with the same flags (GCC checks, warns through
-# -Winvalid-pch and falls back to the plain headers on a mismatch). Three sets, named by
-# a library's PCH argument:
+# -Winvalid-pch and falls back to the plain headers on a mismatch). The sets, named by a
+# library's PCH argument:
 #   base  - the standard containers and Abseil's status and string headers, for
 #           libraries built without OpenMP;
 #   eigen - those and Eigen/Core, for libraries built with OpenMP (-fopenmp changes
