@@ -4,6 +4,7 @@
 #include "cmaps/initial/dense_map.h"
 
 #include <gtest/gtest.h>
+#include <omp.h>
 
 #include <algorithm>
 #include <numeric>
@@ -149,6 +150,46 @@ TEST(DenseMapTest, FloatDataGiveTheImagesOfTheDoublePrecisionMethod) {
   const auto brute = DenseMapFromSampleMap(source, *ss, target, *ts, sample_map, options);
   ASSERT_TRUE(brute.ok());
   EXPECT_EQ(brute->target_vertices, data->target_vertices);
+}
+
+// The calling thread's OpenMP thread count (omp_set_num_threads, OMP_NUM_THREADS) must
+// not change the map: the server computes dense maps on pool threads set to 1, a
+// client's reference (cmaps-load --verify) on a thread with the machine's count, and
+// the two must agree vertex for vertex (docs/SANITIZERS.md: load_test's map 1 -> 0,
+// a98b14b's Eigen products on the caller's threads). This mesh is too small to show the
+// rounding difference (the same maps without dense_map.cc's ScopedOpenMpThreads, checked
+// under ASan): the test guards the property and that the caller's setting is restored.
+TEST(DenseMapTest, TheCallersOpenMpThreadCountDoesNotChangeTheMap) {
+  const TriangleMesh blob = SymmetricBlob(4);
+  std::vector<int> perm;
+  const Shape source = MakeShape(blob, 100);
+  const Shape target = MakeShape(MovedCopy(blob, false, 1.3, &perm), 100, 5);
+  SpectrumOptions spectrum;
+  spectrum.eigen.num_eigenpairs = 80;
+  spectrum.num_points = 500;
+  auto ss = ComputeShapeSpectrum(source, spectrum);
+  auto ts = ComputeShapeSpectrum(target, spectrum);
+  ASSERT_TRUE(ss.ok() && ts.ok());
+  InitialMap sample_map;
+  for (int s = 0; s < source.num_samples(); ++s) {
+    const int right = target.vertex_to_sample[perm[source.samples[s]]];
+    sample_map.map.push_back(s % 7 == 3 ? (right + 11) % target.num_samples() : right);
+  }
+  DenseMapOptions options;
+  options.zoomout.final_size = 80;
+  const int saved = omp_get_max_threads();
+  std::vector<std::vector<int>> images;
+  for (const int threads : {1, 2, 3}) {
+    omp_set_num_threads(threads);
+    const auto dense =
+        DenseMapFromSampleMap(source, *ss, target, *ts, sample_map, options);
+    EXPECT_EQ(omp_get_max_threads(), threads);
+    ASSERT_TRUE(dense.ok()) << dense.status();
+    images.push_back(dense->target_vertices);
+  }
+  omp_set_num_threads(saved);
+  EXPECT_EQ(images[1], images[0]);
+  EXPECT_EQ(images[2], images[0]);
 }
 
 TEST(DenseMapTest, DataThatDoNotFitTheShapesAreRefused) {
