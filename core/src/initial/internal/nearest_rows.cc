@@ -163,7 +163,9 @@ std::vector<int> NearestRowsFloat(const RowMatrixXf& queries, const RowMatrixXf&
   // Queries padded with zero rows to a multiple of kRows.
   const int padded = (m + kRows - 1) / kRows * kRows;
   std::vector<float> rows(static_cast<size_t>(padded) * k, 0.0f);
-  if (m > 0) std::memcpy(rows.data(), queries.data(), sizeof(float) * m * k);
+  // Not for k == 0: both buffers are then empty and may be null, and memcpy from or to
+  // a null pointer is undefined even for 0 bytes (UBSan: nonnull-attribute).
+  if (m > 0 && k > 0) std::memcpy(rows.data(), queries.data(), sizeof(float) * m * k);
   std::vector<float> best_value(padded, std::numeric_limits<float>::infinity());
   std::vector<int> best_index(padded, 0);
   const int blocks = (padded + kQueryBlock - 1) / kQueryBlock;
