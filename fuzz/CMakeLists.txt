@@ -24,8 +24,8 @@ cmaps_cc_library(
   DEPS cmaps::fuzz_support cmaps::server cmaps::pipeline)
 
 # name -> sources and libraries; the four mesh targets share mesh_fuzzer.cc.
-set(cmaps_fuzz_targets mesh_off mesh_obj mesh_ply mesh_stl initial_map_csv snapshot
-    snapshot_sections shape_codec model_graph_codec network_codec pair_list
+set(cmaps_fuzz_targets mesh_off mesh_obj mesh_ply mesh_stl initial_map_csv ground_truth
+    snapshot snapshot_sections shape_codec model_graph_codec network_codec pair_list
     server_requests)
 set(seeds_dir ${CMAKE_CURRENT_BINARY_DIR}/seeds)
 
@@ -49,6 +49,8 @@ foreach(name ${cmaps_fuzz_targets})
     set(defines)
     if(name STREQUAL "initial_map_csv")
       set(deps cmaps::fuzz_support cmaps::maps)
+    elseif(name STREQUAL "ground_truth")
+      set(deps cmaps::eval)
     elseif(name STREQUAL "shape_codec")
       set(deps cmaps::store)
     elseif(name STREQUAL "model_graph_codec")

@@ -11,6 +11,8 @@
 
 #include "build_upload.h"
 #include "cmaps/base/progress.h"
+#include "cmaps/eval/ground_truth.h"
+#include "cmaps/eval/side_labels.h"
 #include "cmaps/maps/initial_map_csv.h"
 #include "cmaps/mesh/mesh_io.h"
 #include "cmaps/network/network_codec.h"
@@ -72,6 +74,17 @@ void MeshSeeds(const fs::path& out) {
       MeshSeed(out, "mesh_stl", stem + "_binary.stl", test::ToStlBinary(soup));
     }
   }
+}
+
+// A .vts of 1-based ids and a side-label file for the 8 vertices of ground_truth_fuzzer.
+void GroundTruthSeeds(const fs::path& out) {
+  const fs::path dir = out / "ground_truth";
+  fs::create_directories(dir);
+  const std::vector<int> ids = {0, 3, 7, 2};
+  if (!WriteVts(ids, dir / "ids.vts").ok()) Fail("ground-truth .vts seed not written");
+  Write(dir, "labels.txt", "-1\n1\n1\n-1\n-1\n1\n1\n-1\n");
+  if (!ReadVts(dir / "ids.vts", 8).ok()) Fail("ground-truth .vts seed refused");
+  if (!ReadSideLabels(dir / "labels.txt", 8).ok()) Fail("side-label seed refused");
 }
 
 absl::StatusOr<ModelGraph> CsvSeeds(const fs::path& out) {
@@ -217,6 +230,7 @@ int main(int argc, char** argv) {
   const std::filesystem::path out(argv[1]);
   cmaps::fuzz::MeshSeeds(out);
   cmaps::fuzz::PairListSeeds(out);
+  cmaps::fuzz::GroundTruthSeeds(out);
   cmaps::fuzz::ServerRequestSeeds(out);
   const absl::StatusOr<cmaps::ModelGraph> initial = cmaps::fuzz::CsvSeeds(out);
   if (!initial.ok()) {
