@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <system_error>
 
 #include "cmaps/eval/ground_truth.h"
 #include "cmaps/eval/side_labels.h"
@@ -17,11 +18,21 @@ namespace {
 
 constexpr int kVertices = 8;
 
-const std::filesystem::path& InputPath() {
-  static const std::filesystem::path path =
+// The file of this process, removed at exit (libFuzzer and the replay both end through
+// exit(), which runs static destructors).
+struct InputFile {
+  std::filesystem::path path =
       std::filesystem::temp_directory_path() /
       ("cmaps_ground_truth_fuzz_" + std::to_string(::getpid()) + ".txt");
-  return path;
+  ~InputFile() {
+    std::error_code error;
+    std::filesystem::remove(path, error);
+  }
+};
+
+const std::filesystem::path& InputPath() {
+  static const InputFile file;
+  return file.path;
 }
 
 }  // namespace
