@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <numeric>
+#include <utility>
 
 #include "testing/initial_shapes.h"
 
@@ -91,32 +92,53 @@ std::vector<int> ReferenceDenseMap(const Shape& source, const ShapeSpectrum& ss,
   return out;
 }
 
+// A blob and a moved, re-ordered copy with their spectra (80 eigenpairs), and a sample
+// map from the known answer with every 7th sample sent to a wrong one, so that ZoomOut
+// has work to do.
+struct PairWithWrongSamples {
+  Shape source;
+  Shape target;
+  absl::StatusOr<ShapeSpectrum> ss;
+  absl::StatusOr<ShapeSpectrum> ts;
+  InitialMap sample_map;
+};
+
+PairWithWrongSamples MakePairWithWrongSamples() {
+  const TriangleMesh blob = SymmetricBlob(4);
+  std::vector<int> perm;
+  Shape source = MakeShape(blob, 100);
+  Shape target = MakeShape(MovedCopy(blob, false, 1.3, &perm), 100, 5);
+  SpectrumOptions spectrum;
+  spectrum.eigen.num_eigenpairs = 80;
+  spectrum.num_points = 500;
+  InitialMap sample_map;
+  for (int s = 0; s < source.num_samples(); ++s) {
+    const int right = target.vertex_to_sample[perm[source.samples[s]]];
+    sample_map.map.push_back(s % 7 == 3 ? (right + 11) % target.num_samples() : right);
+  }
+  absl::StatusOr<ShapeSpectrum> ss = ComputeShapeSpectrum(source, spectrum);
+  absl::StatusOr<ShapeSpectrum> ts = ComputeShapeSpectrum(target, spectrum);
+  return {std::move(source), std::move(target), std::move(ss), std::move(ts),
+          std::move(sample_map)};
+}
+
 // The per-shape data keep the basis in float and the search runs in float: the images
 // must be those of the double-precision method but for rare near ties, and those a
 // next-door vertex at most.
 TEST(DenseMapTest, FloatDataGiveTheImagesOfTheDoublePrecisionMethod) {
-  const TriangleMesh blob = SymmetricBlob(4);
-  std::vector<int> perm;
-  const Shape source = MakeShape(blob, 100);
-  const Shape target = MakeShape(MovedCopy(blob, false, 1.3, &perm), 100, 5);
-  SpectrumOptions spectrum;
-  spectrum.eigen.num_eigenpairs = 80;
-  spectrum.num_points = 500;
-  auto ss = ComputeShapeSpectrum(source, spectrum);
-  auto ts = ComputeShapeSpectrum(target, spectrum);
-  ASSERT_TRUE(ss.ok() && ts.ok());
-  InitialMap sample_map;
-  for (int s = 0; s < source.num_samples(); ++s) {
-    // Every 7th sample sent to a wrong one, so that ZoomOut has work to do.
-    const int right = target.vertex_to_sample[perm[source.samples[s]]];
-    sample_map.map.push_back(s % 7 == 3 ? (right + 11) % target.num_samples() : right);
-  }
+  const PairWithWrongSamples pair = MakePairWithWrongSamples();
+  ASSERT_TRUE(pair.ss.ok() && pair.ts.ok());
+  const Shape& source = pair.source;
+  const Shape& target = pair.target;
+  const ShapeSpectrum& ss = *pair.ss;
+  const ShapeSpectrum& ts = *pair.ts;
+  const InitialMap& sample_map = pair.sample_map;
   DenseMapOptions options;
   options.zoomout.final_size = 80;
-  const auto data = DenseMapFromSampleMap(source, *ss, target, *ts, sample_map, options);
+  const auto data = DenseMapFromSampleMap(source, ss, target, ts, sample_map, options);
   ASSERT_TRUE(data.ok()) << data.status();
   const std::vector<int> reference =
-      ReferenceDenseMap(source, *ss, target, *ts, sample_map, options);
+      ReferenceDenseMap(source, ss, target, ts, sample_map, options);
   ASSERT_EQ(data->target_vertices.size(), reference.size());
   int same = 0;
   double distance = 0.0;
@@ -134,20 +156,20 @@ TEST(DenseMapTest, FloatDataGiveTheImagesOfTheDoublePrecisionMethod) {
   EXPECT_LT(distance / reference.size(), 1e-3);  // mean edge length ~0.045
   // The data of both spectra give exactly the same map as the spectra.
   const auto from_data =
-      DenseMapFromSampleMap(source, DenseShapeDataFromSpectrum(*ss, 80), target,
-                            DenseShapeDataFromSpectrum(*ts, 80), sample_map, options);
+      DenseMapFromSampleMap(source, DenseShapeDataFromSpectrum(ss, 80), target,
+                            DenseShapeDataFromSpectrum(ts, 80), sample_map, options);
   ASSERT_TRUE(from_data.ok());
   EXPECT_EQ(from_data->target_vertices, data->target_vertices);
   // More threads, the same map.
   options.num_threads = 2;
   const auto threaded =
-      DenseMapFromSampleMap(source, *ss, target, *ts, sample_map, options);
+      DenseMapFromSampleMap(source, ss, target, ts, sample_map, options);
   ASSERT_TRUE(threaded.ok());
   EXPECT_EQ(threaded->target_vertices, data->target_vertices);
   // The brute-force final search, the same map as the pruned one.
   options.num_threads = 1;
   options.pruned_search = false;
-  const auto brute = DenseMapFromSampleMap(source, *ss, target, *ts, sample_map, options);
+  const auto brute = DenseMapFromSampleMap(source, ss, target, ts, sample_map, options);
   ASSERT_TRUE(brute.ok());
   EXPECT_EQ(brute->target_vertices, data->target_vertices);
 }
@@ -160,29 +182,20 @@ TEST(DenseMapTest, FloatDataGiveTheImagesOfTheDoublePrecisionMethod) {
 // rounding difference (the same maps without dense_map.cc's ScopedOpenMpThreads, checked
 // under ASan): the test guards the property and that the caller's setting is restored.
 TEST(DenseMapTest, TheCallersOpenMpThreadCountDoesNotChangeTheMap) {
-  const TriangleMesh blob = SymmetricBlob(4);
-  std::vector<int> perm;
-  const Shape source = MakeShape(blob, 100);
-  const Shape target = MakeShape(MovedCopy(blob, false, 1.3, &perm), 100, 5);
-  SpectrumOptions spectrum;
-  spectrum.eigen.num_eigenpairs = 80;
-  spectrum.num_points = 500;
-  auto ss = ComputeShapeSpectrum(source, spectrum);
-  auto ts = ComputeShapeSpectrum(target, spectrum);
-  ASSERT_TRUE(ss.ok() && ts.ok());
-  InitialMap sample_map;
-  for (int s = 0; s < source.num_samples(); ++s) {
-    const int right = target.vertex_to_sample[perm[source.samples[s]]];
-    sample_map.map.push_back(s % 7 == 3 ? (right + 11) % target.num_samples() : right);
-  }
+  const PairWithWrongSamples pair = MakePairWithWrongSamples();
+  ASSERT_TRUE(pair.ss.ok() && pair.ts.ok());
+  const Shape& source = pair.source;
+  const Shape& target = pair.target;
+  const ShapeSpectrum& ss = *pair.ss;
+  const ShapeSpectrum& ts = *pair.ts;
+  const InitialMap& sample_map = pair.sample_map;
   DenseMapOptions options;
   options.zoomout.final_size = 80;
   const int saved = omp_get_max_threads();
   std::vector<std::vector<int>> images;
   for (const int threads : {1, 2, 3}) {
     omp_set_num_threads(threads);
-    const auto dense =
-        DenseMapFromSampleMap(source, *ss, target, *ts, sample_map, options);
+    const auto dense = DenseMapFromSampleMap(source, ss, target, ts, sample_map, options);
     EXPECT_EQ(omp_get_max_threads(), threads);
     ASSERT_TRUE(dense.ok()) << dense.status();
     images.push_back(dense->target_vertices);
