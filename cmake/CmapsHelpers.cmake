@@ -131,6 +131,9 @@ function(cmaps_cc_test)
   add_executable(${CC_NAME} ${CC_SRCS})
   target_link_libraries(${CC_NAME} PRIVATE ${CC_DEPS} GTest::gmock GTest::gtest_main
                                             Eigen3::Eigen OpenMP::OpenMP_CXX)
+  # -pthread in every test: gRPC's targets add it to the tests that use them, and clang
+  # refuses a precompiled header built with other thread flags (GCC does not mind).
+  target_compile_options(${CC_NAME} PRIVATE -pthread)
   target_include_directories(${CC_NAME} PRIVATE ${PROJECT_SOURCE_DIR}/tests ${PROJECT_SOURCE_DIR}/core/src)
   target_compile_definitions(${CC_NAME} PRIVATE
     CMAPS_SHARED_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data")
