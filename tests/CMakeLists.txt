@@ -23,3 +23,4 @@ target_compile_definitions(options_test PRIVATE CMAPS_SOURCE_DIR="${PROJECT_SOUR
 add_subdirectory(python)
 add_subdirectory(load)
 add_subdirectory(deploy)
+add_subdirectory(tools)
