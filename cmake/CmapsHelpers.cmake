@@ -20,12 +20,13 @@ function(cmaps_target_sanitizers target)
   elseif(CMAPS_TSAN)
     target_compile_options(${target} PRIVATE -fsanitize=thread -fno-omit-frame-pointer)
     target_link_options(${target} PRIVATE -fsanitize=thread)
-    # Every program gets the happens-before edges of Abseil's locks, which gRPC uses
-    # and Debian builds without TSan (tools/tsan/absl_sync_annotations.cc). -rdynamic:
-    # its definitions must be in the dynamic symbol table to interpose the library's.
+    # Every program gets the happens-before edges of Abseil's locks and gRPC's
+    # completions, which Debian builds without TSan (tools/tsan/). -rdynamic: their
+    # definitions must be in the dynamic symbol table to interpose the libraries'.
     get_target_property(type ${target} TYPE)
     if(type STREQUAL "EXECUTABLE")
-      target_sources(${target} PRIVATE ${PROJECT_SOURCE_DIR}/tools/tsan/absl_sync_annotations.cc)
+      target_sources(${target} PRIVATE ${PROJECT_SOURCE_DIR}/tools/tsan/absl_sync_annotations.cc
+                                       ${PROJECT_SOURCE_DIR}/tools/tsan/grpc_completion_annotations.cc)
       target_link_libraries(${target} PRIVATE absl::synchronization ${CMAKE_DL_LIBS})
       target_link_options(${target} PRIVATE -rdynamic)
     endif()

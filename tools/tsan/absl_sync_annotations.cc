@@ -19,17 +19,15 @@
 //     (HasBeenNotified is not annotated: its atomic has no address to pair with here).
 // Release / acquire is the happens-before a mutex gives; TSan's lock-order checks are not
 // modelled (readers also order each other, which can only hide races between two reads).
-// Atomics inside gRPC's own libraries stay invisible: a report with a gRPC frame is still
-// to be read with docs/SANITIZERS.md.
-#include <dlfcn.h>
+// gRPC's hand-offs through its own atomics (its completion queues) are annotated in
+// grpc_completion_annotations.cc.
 #include <sanitizer/tsan_interface.h>
 
-#include <cstdio>
-#include <cstdlib>
 #include <string>
 
 #include "absl/synchronization/mutex.h"
 #include "absl/synchronization/notification.h"
+#include "real_symbol.h"
 
 namespace {
 
@@ -42,14 +40,8 @@ namespace {
 template <typename Function>
 Function Real(const char* rest, bool konst = false) {
   const std::string ns = CMAPS_STRINGIFY(ABSL_OPTION_INLINE_NAMESPACE_NAME);
-  const std::string name = std::string(konst ? "_ZNK" : "_ZN") + "4absl" +
-                           std::to_string(ns.size()) + ns + rest;
-  void* symbol = dlsym(RTLD_NEXT, name.c_str());
-  if (symbol == nullptr) {
-    std::fprintf(stderr, "tsan absl annotations: %s not found in Abseil\n", name.c_str());
-    std::abort();
-  }
-  return reinterpret_cast<Function>(symbol);
+  return cmaps::tsan::RealSymbol<Function>(std::string(konst ? "_ZNK" : "_ZN") + "4absl" +
+                                           std::to_string(ns.size()) + ns + rest);
 }
 
 using MutexFn = void (*)(absl::Mutex*);

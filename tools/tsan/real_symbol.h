@@ -1,0 +1,28 @@
+// The next definition of a symbol after the program's own (dlsym RTLD_NEXT): what the
+// TSan annotations of this folder forward to after interposing a library's function.
+#ifndef CMAPS_TOOLS_TSAN_REAL_SYMBOL_H_
+#define CMAPS_TOOLS_TSAN_REAL_SYMBOL_H_
+
+#include <dlfcn.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <string>
+
+namespace cmaps::tsan {
+
+// Aborts with the name when no library defines it (a library version these annotations
+// were not written for).
+template <typename Function>
+Function RealSymbol(const std::string& name) {
+  void* symbol = dlsym(RTLD_NEXT, name.c_str());
+  if (symbol == nullptr) {
+    std::fprintf(stderr, "cmaps tsan annotations: %s not found\n", name.c_str());
+    std::abort();
+  }
+  return reinterpret_cast<Function>(symbol);
+}
+
+}  // namespace cmaps::tsan
+
+#endif  // CMAPS_TOOLS_TSAN_REAL_SYMBOL_H_
