@@ -13,10 +13,16 @@
 //   - completing it (grpc_cq_end_op, on the completing thread, before the callback is
 //     run or queued) acquires the tag, and releases it again for the thread that takes
 //     the event from the queue;
-//   - taking an event (grpc_completion_queue_next, _pluck) acquires its tag.
+//   - taking an event (grpc_completion_queue_next, _pluck) acquires its tag;
+//   - a server call's OnDone and OnCancel run after the last decrement of its counters
+//     (callbacks_outstanding_, on_cancel_conditions_remaining_: acq_rel atomics), some
+//     of which are compiled into libgrpc++ and so invisible: the functions that run
+//     them (ScheduleOnDone, CallOnCancel) acquire the counter, and with it every
+//     decrement the program's own copy of gRPC's headers made.
 // Writes made after an operation was started are not covered: they still race with its
 // completion, as they should.
 #include <grpc/grpc.h>
+#include <grpcpp/support/server_callback.h>
 #include <sanitizer/tsan_interface.h>
 
 #include <utility>
@@ -116,3 +122,21 @@ grpc_event grpc_completion_queue_pluck(grpc_completion_queue* cq, void* tag,
 }
 
 }  // extern "C"
+
+namespace grpc::internal {
+
+void ServerCallbackCall::ScheduleOnDone(bool inline_ondone) {
+  static const auto real = RealSymbol<void (*)(ServerCallbackCall*, bool)>(
+      "_ZN4grpc8internal18ServerCallbackCall14ScheduleOnDoneEb");
+  __tsan_acquire(&callbacks_outstanding_);
+  real(this, inline_ondone);
+}
+
+void ServerCallbackCall::CallOnCancel(ServerReactor* reactor) {
+  static const auto real = RealSymbol<void (*)(ServerCallbackCall*, ServerReactor*)>(
+      "_ZN4grpc8internal18ServerCallbackCall12CallOnCancelEPNS0_13ServerReactorE");
+  __tsan_acquire(&on_cancel_conditions_remaining_);
+  real(this, reactor);
+}
+
+}  // namespace grpc::internal
