@@ -4,12 +4,14 @@
 // are synchronised by the two classic references (bench/sparse/permutation_sync.h:
 // spectral, Pachauri et al. 2013; projected power method) and by cmaps (the build's
 // stages after preprocessing, pipeline/build_pipeline.h BuildMaps, from the same maps
-// snapped to samples as the CSV importer does), once with the sparse-map step off (the
-// pipeline before issue 13) and once as configured by default.
+// snapped to samples as the CSV importer does), with the sparse-map step off (the
+// pipeline before issue 13), as configured by default, and with the step's
+// complete_graph (every ordered pair read back from its synchronisation).
 //
 //   sparse_maps_bench [--collection DIR] [--shapes N | --class PREFIX] [--samples M]
 //       [--keypoints K] [--random 0.3,0.5,0.7] [--flip F] [--pairs all,knn:6]
-//       [--seed S] [--methods input,spectral,power,cmaps-off,cmaps] [--help]
+//       [--seed S] [--methods input,spectral,power,cmaps-off,cmaps,cmaps-complete]
+//       [--help]
 //
 // Errors: mean geodesic error / sqrt(area) over every template point of every ordered
 // pair (../shared/data protocol). The references' and the input's keypoint maps are
@@ -31,6 +33,8 @@
 #include "absl/strings/ascii.h"
 #include "absl/strings/match.h"
 #include "absl/strings/numbers.h"
+#include "absl/strings/str_cat.h"
+#include "absl/strings/str_join.h"
 #include "absl/strings/str_split.h"
 #include "absl/strings/string_view.h"
 #include "bench_flags.h"
@@ -80,7 +84,8 @@ struct Flags {
   double flip = 0.2;
   std::vector<int> degrees = {0, 6};  // 0: all pairs
   uint64_t seed = 1;
-  std::vector<std::string> methods = {"input", "spectral", "power", "cmaps-off", "cmaps"};
+  std::vector<std::string> methods = {"input",     "spectral", "power",
+                                      "cmaps-off", "cmaps",    "cmaps-complete"};
   bool Has(absl::string_view method) const {
     return std::find(methods.begin(), methods.end(), method) != methods.end();
   }
@@ -98,7 +103,9 @@ constexpr char kUsage[] =
     "  --pairs all|knn:K,...         pair graphs: all ordered pairs or valence about K "
     "(all,knn:6)\n"
     "  --seed S                      seed (1)\n"
-    "  --methods M,M,...             of input,spectral,power,cmaps-off,cmaps (all)\n";
+    "  --methods M,M,...             of input,spectral,power,cmaps-off,cmaps,\n"
+    "                                cmaps-complete (all; the last: the sparse step's\n"
+    "                                complete_graph, every pair read back)\n";
 
 bool BadList(const char* flag, const std::string& value, const char* expected) {
   std::fprintf(stderr, "%s: --%s must be %s, got '%s'\n", kProgram, flag, expected,
@@ -137,15 +144,15 @@ bool ReadPairs(const cmaps::cli::ParsedFlags& flags, std::vector<int>* degrees) 
 // --methods M,M,...: each one of kMethods.
 bool ReadMethods(const cmaps::cli::ParsedFlags& flags,
                  std::vector<std::string>* methods) {
-  static const std::vector<std::string> kMethods = {"input", "spectral", "power",
-                                                    "cmaps-off", "cmaps"};
+  const std::vector<std::string> known = Flags().methods;  // the default: all of them
   const std::optional<std::string> value = flags.Get("methods");
   if (!value) return true;
   *methods = absl::StrSplit(*value, ',');
   for (const std::string& method : *methods) {
-    if (std::find(kMethods.begin(), kMethods.end(), method) == kMethods.end()) {
-      return BadList("methods", *value,
-                     "of input,spectral,power,cmaps-off,cmaps separated by commas");
+    if (std::find(known.begin(), known.end(), method) == known.end()) {
+      return BadList(
+          "methods", *value,
+          absl::StrCat("of ", absl::StrJoin(known, ","), " separated by commas").c_str());
     }
   }
   return true;
@@ -296,9 +303,9 @@ int main(int argc, char** argv) {
       100.0 * flags.flip, static_cast<unsigned long long>(flags.seed));
   std::printf(
       "\n| pairs | random | input | spectral | power | cmaps (sparse step off) | cmaps "
-      "| seconds: spectral / power / cmaps sync | cmaps bases "
+      "| cmaps (complete graph) | seconds: spectral / power / cmaps sync | cmaps bases "
       "|\n|---|---|---|---|---|---|"
-      "---|---|---|\n");
+      "---|---|---|---|\n");
   for (const int degree : flags.degrees) {
     for (const double random : flags.random) {
       cmaps::bench::KeypointMapsOptions options;
@@ -309,7 +316,7 @@ int main(int argc, char** argv) {
       absl::StatusOr<std::vector<KeypointMap>> maps =
           cmaps::bench::MakeKeypointMaps(*keypoints, options);
       if (!maps.ok()) return Fail(maps.status());
-      Cell input, spectral, power, plain, cmaps_cell;
+      Cell input, spectral, power, plain, cmaps_cell, complete;
       const auto evaluate = [&](const std::vector<KeypointMap>& m, Cell& cell) {
         absl::StatusOr<cmaps::bench::KeypointMapsAccuracy> accuracy =
             cmaps::bench::EvaluateKeypointMaps(collection.shapes, truth, *keypoints, m);
@@ -336,14 +343,21 @@ int main(int argc, char** argv) {
         power.note = std::to_string(sync->iterations);
         if (absl::Status s = evaluate(AllPairMaps(*sync), power); !s.ok()) return Fail(s);
       }
-      for (const bool sparse_step : {false, true}) {
-        Cell& cell = sparse_step ? cmaps_cell : plain;
-        if (!flags.Has(sparse_step ? "cmaps" : "cmaps-off")) continue;
+      struct Variant {
+        const char* method;
+        Cell* cell;
+      };
+      for (const Variant& v :
+           {Variant{"cmaps-off", &plain}, Variant{"cmaps", &cmaps_cell},
+            Variant{"cmaps-complete", &complete}}) {
+        Cell& cell = *v.cell;
+        if (!flags.Has(v.method)) continue;
         absl::StatusOr<cmaps::ModelGraph> graph =
             ToModelGraph(collection.shapes, ToVertexMaps(*keypoints, *maps));
         if (!graph.ok()) return Fail(graph.status());
         cmaps::ConsistentMapsOptions maps_options;
-        if (!sparse_step) maps_options.sparse.mode = cmaps::SparseMapsMode::kOff;
+        if (v.cell == &plain) maps_options.sparse.mode = cmaps::SparseMapsMode::kOff;
+        maps_options.sparse.complete_graph = v.cell == &complete;
         cmaps::NullProgress progress;
         cmaps::BuildSummary summary;
         if (absl::Status s = cmaps::BuildMaps(collection, *std::move(graph), maps_options,
@@ -364,10 +378,11 @@ int main(int argc, char** argv) {
       std::printf("| %s | %.0f%%",
                   degree == 0 ? "all" : ("knn:" + std::to_string(degree)).c_str(),
                   100.0 * random);
-      for (const Cell* cell : {&input, &spectral, &power, &plain, &cmaps_cell})
+      for (const Cell* cell : {&input, &spectral, &power, &plain, &cmaps_cell, &complete})
         Print(*cell);
-      std::printf(" | %.2f / %.2f / %.2f | %s / %s |\n", spectral.seconds, power.seconds,
-                  cmaps_cell.seconds, plain.note.c_str(), cmaps_cell.note.c_str());
+      std::printf(" | %.2f / %.2f / %.2f | %s / %s / %s |\n", spectral.seconds,
+                  power.seconds, cmaps_cell.seconds, plain.note.c_str(),
+                  cmaps_cell.note.c_str(), complete.note.c_str());
       std::fflush(stdout);
     }
   }

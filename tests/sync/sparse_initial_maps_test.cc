@@ -69,6 +69,53 @@ TEST(SparseInitialMapsTest, SparseNoisyMapsBecomeCompleteAndRight) {
       << "before " << before << "; " << summary.BriefReport();
 }
 
+// The maps of `graph` between shapes at most 2 apart on a ring of the shapes (a sparse
+// graph of valence 4, i -> i +- 1, i +- 2 mod n).
+ModelGraph Band(const ModelGraph& graph, const test::Collection& c) {
+  const int n = graph.num_shapes();
+  ModelGraph band(n);
+  for (const InitialMap& map : graph.maps()) {
+    const int step = (map.target - map.source + n) % n;
+    if (std::min(step, n - step) <= 2) {
+      EXPECT_TRUE(band.AddMap(map, Samples(c)).ok());
+    }
+  }
+  return band;
+}
+
+// With complete_graph the pairs the user did not give are read back from the
+// synchronisation too: from 4n maps, all n (n - 1), right almost everywhere
+// (judged against the collection's ground truth).
+TEST(SparseInitialMapsTest, CompleteGraphReadsBackThePairsNotGiven) {
+  const test::Collection c = test::MakeCollection(8, 60, 0.002, 6);
+  const ModelGraph band = Band(SparseGraph(c, 20, 0.2, 6), c);
+  ASSERT_EQ(band.maps().size(), 32u);
+  SparseMapsOptions options;
+  options.complete_graph = true;
+  SparseMapsSummary summary;
+  absl::StatusOr<ModelGraph> prepared =
+      PrepareSparseInitialMaps(band, c.shapes, 0.03, options, &summary);
+  ASSERT_TRUE(prepared.ok()) << prepared.status();
+  ASSERT_EQ(prepared->maps().size(), 8u * 7u) << summary.BriefReport();
+  for (const InitialMap& given : band.maps()) {
+    const InitialMap* kept = prepared->Find(given.source, given.target);
+    ASSERT_NE(kept, nullptr);
+    EXPECT_EQ(kept->weight, given.weight);
+  }
+  ModelGraph added(8);
+  for (const InitialMap& map : prepared->maps()) {
+    EXPECT_EQ(std::count(map.map.begin(), map.map.end(), kUnmapped), 0);
+    if (band.Find(map.source, map.target) == nullptr) {
+      EXPECT_EQ(map.weight, 1.0);  // the median of the given weights
+      ASSERT_TRUE(added.AddMap(map, Samples(c)).ok());
+    }
+  }
+  EXPECT_GT(Correct(c, added), 0.9) << summary.BriefReport();
+
+  options.synchronize = false;  // nothing to read the other pairs from
+  EXPECT_FALSE(PrepareSparseInitialMaps(band, c.shapes, 0.03, options).ok());
+}
+
 TEST(SparseInitialMapsTest, DenseMapsAndModeOffPassUnchanged) {
   const test::Collection c = test::MakeCollection(4, 30, 0.0, 7);
   const ModelGraph sparse = SparseGraph(c, 10, 0.3, 7);

@@ -51,12 +51,15 @@ ActiveSamples FindActive(const ModelGraph& graph,
   return active;
 }
 
+// Over the maps with at least one row (an empty map is a pair to read back only).
 int MedianMappedRows(const ModelGraph& graph) {
   std::vector<int> rows;
   for (const InitialMap& map : graph.maps()) {
-    rows.push_back(static_cast<int>(std::count_if(map.map.begin(), map.map.end(),
-                                                  [](int t) { return t != kUnmapped; })));
+    const int mapped = static_cast<int>(std::count_if(
+        map.map.begin(), map.map.end(), [](int t) { return t != kUnmapped; }));
+    if (mapped > 0) rows.push_back(mapped);
   }
+  if (rows.empty()) return 0;
   std::nth_element(rows.begin(), rows.begin() + rows.size() / 2, rows.end());
   return rows[rows.size() / 2];
 }

@@ -82,6 +82,31 @@ absl::StatusOr<std::vector<SynchronizedMap>> Anchors(
   return anchors;
 }
 
+// With complete_graph: `initial` and an empty map (no correspondence, the median
+// weight) for every ordered pair it lacks, which step 2 then reads back; `weights`
+// gets an empty entry for each. Otherwise `initial`.
+ModelGraph PairsToRead(const ModelGraph& initial, const std::vector<int>& samples,
+                       const SparseMapsOptions& options,
+                       std::vector<std::vector<double>>& weights) {
+  if (!options.complete_graph) return initial;
+  std::vector<double> given;
+  for (const InitialMap& map : initial.maps()) given.push_back(map.weight);
+  std::nth_element(given.begin(), given.begin() + given.size() / 2, given.end());
+  const double median = given[given.size() / 2];
+  ModelGraph all = initial;
+  const int n = initial.num_shapes();
+  for (int i = 0; i < n; ++i) {
+    for (int j = 0; j < n; ++j) {
+      if (i == j || initial.Find(i, j) != nullptr) continue;
+      // Cannot fail: the pair is new and the map fits its source.
+      all.AddMap(InitialMap{i, j, median, PointMap(samples[i], kUnmapped)}, samples)
+          .IgnoreError();
+      weights.emplace_back();
+    }
+  }
+  return all;
+}
+
 bool HasAnchor(const SynchronizedMap& map) {
   return std::any_of(map.image.begin(), map.image.end(),
                      [](int t) { return t != kUnmapped; });
@@ -98,6 +123,9 @@ absl::Status SparseMapsOptions::Validate() const {
   }
   if (!(min_weight >= 0.0 && min_weight < 1.0)) {
     return absl::InvalidArgumentError("min_weight must be in [0, 1)");
+  }
+  if (complete_graph && !synchronize) {
+    return absl::InvalidArgumentError("complete_graph needs synchronize");
   }
   CMAPS_RETURN_IF_ERROR(sync.Validate());
   return extension.Validate();
@@ -133,28 +161,36 @@ absl::StatusOr<ModelGraph> PrepareSparseInitialMaps(const ModelGraph& initial,
     out.applied = false;
     return initial;
   }
-  CMAPS_ASSIGN_OR_RETURN(const std::vector<std::vector<double>> weights,
+  std::vector<int> samples;
+  for (const Shape& shape : shapes) samples.push_back(shape.num_samples());
+  CMAPS_ASSIGN_OR_RETURN(std::vector<std::vector<double>> weights,
                          ConsistencyWeights(initial, shapes, sigma, options));
+  const ModelGraph pairs = PairsToRead(initial, samples, options, weights);
   CMAPS_ASSIGN_OR_RETURN(const std::vector<SynchronizedMap> anchors,
-                         Anchors(initial, shapes, weights, options, out));
+                         Anchors(pairs, shapes, weights, options, out));
 
-  const int count = static_cast<int>(initial.maps().size());
+  const int count = static_cast<int>(pairs.maps().size());
   std::vector<absl::StatusOr<PointMap>> extended(count, absl::UnknownError("not run"));
+  std::vector<char> left_out(count, 0);
 #pragma omp parallel for schedule(dynamic)
   for (int m = 0; m < count; ++m) {
-    const InitialMap& map = initial.maps()[m];
-    // A map the synchronisation emptied falls back to its own rows.
+    const InitialMap& map = pairs.maps()[m];
+    // A map the synchronisation emptied falls back to its own rows; a pair that
+    // complete_graph added has none and is left out.
     const bool own = !HasAnchor(anchors[m]);
+    if (own && m >= static_cast<int>(initial.maps().size())) {
+      left_out[m] = 1;
+      continue;
+    }
     extended[m] =
         ExtendFromAnchors(own ? map.map : anchors[m].image,
                           own ? std::vector<double>() : anchors[m].confidence,
                           shapes[map.source], shapes[map.target], options.extension);
   }
-  std::vector<int> samples;
-  for (const Shape& shape : shapes) samples.push_back(shape.num_samples());
   ModelGraph prepared(initial.num_shapes());
   for (int m = 0; m < count; ++m) {
-    const InitialMap& map = initial.maps()[m];
+    const InitialMap& map = pairs.maps()[m];
+    if (left_out[m]) continue;
     if (!extended[m].ok()) {
       return absl::Status(extended[m].status().code(),
                           absl::StrCat("extending map ", map.source, " -> ", map.target,

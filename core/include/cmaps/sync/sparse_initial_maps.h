@@ -11,7 +11,9 @@
 //   3. spreads every synchronised map to all source samples from its anchors
 //      (anchor_extension.h),
 // and hands the resulting complete maps, on the same pairs and with the same weights,
-// to the paper's pipeline. Maps that already cover their shapes (the built-in
+// to the paper's pipeline (with complete_graph, on every ordered pair: step 2 places
+// every shape's samples in one universe, so it can read back the pairs the user did
+// not give too). Maps that already cover their shapes (the built-in
 // matcher's, dense user maps) are left alone: in kAuto mode the step runs only when
 // the median coverage of the maps is below sparse_coverage.
 #ifndef CMAPS_SYNC_SPARSE_INITIAL_MAPS_H_
@@ -43,6 +45,9 @@ struct SparseMapsOptions {
   // Correspondences whose step-1 weight is below this are dropped, in [0, 1).
   double min_weight = 0.0;
   bool synchronize = true;  // step 2 (off: the weighted input maps go to 3)
+  // Read every ordered pair back from step 2, not only the given ones; the added maps
+  // weigh the median of the given weights. Needs synchronize.
+  bool complete_graph = false;
   PermutationSyncOptions sync;
   AnchorExtensionOptions extension;
   absl::Status Validate() const;
@@ -57,7 +62,8 @@ struct SparseMapsSummary {
 };
 
 // `initial` itself when the step does not apply, else the prepared maps (same pairs,
-// same weights, every source sample mapped). sigma: the collection's (for step 1).
+// same weights, every source sample mapped; with complete_graph also every other pair
+// that step 2 maps). sigma: the collection's (for step 1).
 // Fails (InvalidArgument) on bad options or shapes that do not fit the graph, and
 // passes on the steps' errors.
 absl::StatusOr<ModelGraph> PrepareSparseInitialMaps(const ModelGraph& initial,
