@@ -5,12 +5,12 @@
 // spectral, Pachauri et al. 2013; projected power method) and by cmaps (the build's
 // stages after preprocessing, pipeline/build_pipeline.h BuildMaps, from the same maps
 // snapped to samples as the CSV importer does), with the sparse-map step off (the
-// pipeline before issue 13), as configured by default, and with the step's
-// complete_graph (every ordered pair read back from its synchronisation).
+// pipeline before issue 13), with the step on the given pairs only, and as configured
+// by default (up to 24 shapes the step reads every ordered pair back).
 //
 //   sparse_maps_bench [--collection DIR] [--shapes N | --class PREFIX] [--samples M]
 //       [--keypoints K] [--random 0.3,0.5,0.7] [--flip F] [--pairs all,knn:6]
-//       [--seed S] [--methods input,spectral,power,cmaps-off,cmaps,cmaps-complete]
+//       [--seed S] [--methods input,spectral,power,cmaps-off,cmaps-given,cmaps]
 //       [--help]
 //
 // Errors: mean geodesic error / sqrt(area) over every template point of every ordered
@@ -84,8 +84,8 @@ struct Flags {
   double flip = 0.2;
   std::vector<int> degrees = {0, 6};  // 0: all pairs
   uint64_t seed = 1;
-  std::vector<std::string> methods = {"input",     "spectral", "power",
-                                      "cmaps-off", "cmaps",    "cmaps-complete"};
+  std::vector<std::string> methods = {"input",     "spectral",    "power",
+                                      "cmaps-off", "cmaps-given", "cmaps"};
   bool Has(absl::string_view method) const {
     return std::find(methods.begin(), methods.end(), method) != methods.end();
   }
@@ -103,9 +103,9 @@ constexpr char kUsage[] =
     "  --pairs all|knn:K,...         pair graphs: all ordered pairs or valence about K "
     "(all,knn:6)\n"
     "  --seed S                      seed (1)\n"
-    "  --methods M,M,...             of input,spectral,power,cmaps-off,cmaps,\n"
-    "                                cmaps-complete (all; the last: the sparse step's\n"
-    "                                complete_graph, every pair read back)\n";
+    "  --methods M,M,...             of input,spectral,power,cmaps-off,cmaps-given,\n"
+    "                                cmaps (all; cmaps-given: the sparse step on the\n"
+    "                                given pairs only, complete_graph_max_shapes 0)\n";
 
 bool BadList(const char* flag, const std::string& value, const char* expected) {
   std::fprintf(stderr, "%s: --%s must be %s, got '%s'\n", kProgram, flag, expected,
@@ -302,8 +302,9 @@ int main(int argc, char** argv) {
       flags.collection.filename().string().c_str(), n, flags.samples, flags.keypoints,
       100.0 * flags.flip, static_cast<unsigned long long>(flags.seed));
   std::printf(
-      "\n| pairs | random | input | spectral | power | cmaps (sparse step off) | cmaps "
-      "| cmaps (complete graph) | seconds: spectral / power / cmaps sync | cmaps bases "
+      "\n| pairs | random | input | spectral | power | cmaps (sparse step off) "
+      "| cmaps (given pairs) | cmaps | seconds: spectral / power / cmaps sync | cmaps "
+      "bases "
       "|\n|---|---|---|---|---|---|"
       "---|---|---|---|\n");
   for (const int degree : flags.degrees) {
@@ -316,7 +317,7 @@ int main(int argc, char** argv) {
       absl::StatusOr<std::vector<KeypointMap>> maps =
           cmaps::bench::MakeKeypointMaps(*keypoints, options);
       if (!maps.ok()) return Fail(maps.status());
-      Cell input, spectral, power, plain, cmaps_cell, complete;
+      Cell input, spectral, power, plain, given, cmaps_cell;
       const auto evaluate = [&](const std::vector<KeypointMap>& m, Cell& cell) {
         absl::StatusOr<cmaps::bench::KeypointMapsAccuracy> accuracy =
             cmaps::bench::EvaluateKeypointMaps(collection.shapes, truth, *keypoints, m);
@@ -348,8 +349,8 @@ int main(int argc, char** argv) {
         Cell* cell;
       };
       for (const Variant& v :
-           {Variant{"cmaps-off", &plain}, Variant{"cmaps", &cmaps_cell},
-            Variant{"cmaps-complete", &complete}}) {
+           {Variant{"cmaps-off", &plain}, Variant{"cmaps-given", &given},
+            Variant{"cmaps", &cmaps_cell}}) {
         Cell& cell = *v.cell;
         if (!flags.Has(v.method)) continue;
         absl::StatusOr<cmaps::ModelGraph> graph =
@@ -357,7 +358,7 @@ int main(int argc, char** argv) {
         if (!graph.ok()) return Fail(graph.status());
         cmaps::ConsistentMapsOptions maps_options;
         if (v.cell == &plain) maps_options.sparse.mode = cmaps::SparseMapsMode::kOff;
-        maps_options.sparse.complete_graph = v.cell == &complete;
+        if (v.cell == &given) maps_options.sparse.complete_graph_max_shapes = 0;
         cmaps::NullProgress progress;
         cmaps::BuildSummary summary;
         if (absl::Status s = cmaps::BuildMaps(collection, *std::move(graph), maps_options,
@@ -378,11 +379,11 @@ int main(int argc, char** argv) {
       std::printf("| %s | %.0f%%",
                   degree == 0 ? "all" : ("knn:" + std::to_string(degree)).c_str(),
                   100.0 * random);
-      for (const Cell* cell : {&input, &spectral, &power, &plain, &cmaps_cell, &complete})
+      for (const Cell* cell : {&input, &spectral, &power, &plain, &given, &cmaps_cell})
         Print(*cell);
       std::printf(" | %.2f / %.2f / %.2f | %s / %s / %s |\n", spectral.seconds,
                   power.seconds, cmaps_cell.seconds, plain.note.c_str(),
-                  cmaps_cell.note.c_str(), complete.note.c_str());
+                  given.note.c_str(), cmaps_cell.note.c_str());
       std::fflush(stdout);
     }
   }

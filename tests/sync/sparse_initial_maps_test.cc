@@ -83,15 +83,16 @@ ModelGraph Band(const ModelGraph& graph, const test::Collection& c) {
   return band;
 }
 
-// With complete_graph the pairs the user did not give are read back from the
-// synchronisation too: from 4n maps, all n (n - 1), right almost everywhere
-// (judged against the collection's ground truth).
-TEST(SparseInitialMapsTest, CompleteGraphReadsBackThePairsNotGiven) {
+// In a collection of up to complete_graph_max_shapes shapes the pairs the user did not
+// give are read back from the synchronisation too: from 4n maps, all n (n - 1), right
+// almost everywhere (judged against the collection's ground truth). Above it, or
+// without the synchronisation, only the given pairs.
+TEST(SparseInitialMapsTest, SmallCollectionsGetEveryPairFromTheSynchronisation) {
   const test::Collection c = test::MakeCollection(8, 60, 0.002, 6);
   const ModelGraph band = Band(SparseGraph(c, 20, 0.2, 6), c);
   ASSERT_EQ(band.maps().size(), 32u);
   SparseMapsOptions options;
-  options.complete_graph = true;
+  options.complete_graph_max_shapes = 8;
   SparseMapsSummary summary;
   absl::StatusOr<ModelGraph> prepared =
       PrepareSparseInitialMaps(band, c.shapes, 0.03, options, &summary);
@@ -112,8 +113,15 @@ TEST(SparseInitialMapsTest, CompleteGraphReadsBackThePairsNotGiven) {
   }
   EXPECT_GT(Correct(c, added), 0.9) << summary.BriefReport();
 
+  options.complete_graph_max_shapes = 7;
+  prepared = PrepareSparseInitialMaps(band, c.shapes, 0.03, options);
+  ASSERT_TRUE(prepared.ok()) << prepared.status();
+  EXPECT_EQ(prepared->maps().size(), band.maps().size());
+  options.complete_graph_max_shapes = 8;
   options.synchronize = false;  // nothing to read the other pairs from
-  EXPECT_FALSE(PrepareSparseInitialMaps(band, c.shapes, 0.03, options).ok());
+  prepared = PrepareSparseInitialMaps(band, c.shapes, 0.03, options);
+  ASSERT_TRUE(prepared.ok()) << prepared.status();
+  EXPECT_EQ(prepared->maps().size(), band.maps().size());
 }
 
 TEST(SparseInitialMapsTest, DenseMapsAndModeOffPassUnchanged) {

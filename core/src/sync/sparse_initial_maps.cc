@@ -82,13 +82,15 @@ absl::StatusOr<std::vector<SynchronizedMap>> Anchors(
   return anchors;
 }
 
-// With complete_graph: `initial` and an empty map (no correspondence, the median
-// weight) for every ordered pair it lacks, which step 2 then reads back; `weights`
-// gets an empty entry for each. Otherwise `initial`.
+// Up to complete_graph_max_shapes shapes: `initial` and an empty map (no
+// correspondence, the median weight) for every ordered pair it lacks, which step 2
+// then reads back; `weights` gets an empty entry for each. Otherwise `initial`.
 ModelGraph PairsToRead(const ModelGraph& initial, const std::vector<int>& samples,
                        const SparseMapsOptions& options,
                        std::vector<std::vector<double>>& weights) {
-  if (!options.complete_graph) return initial;
+  if (!options.synchronize || initial.num_shapes() > options.complete_graph_max_shapes) {
+    return initial;
+  }
   std::vector<double> given;
   for (const InitialMap& map : initial.maps()) given.push_back(map.weight);
   std::nth_element(given.begin(), given.begin() + given.size() / 2, given.end());
@@ -124,8 +126,8 @@ absl::Status SparseMapsOptions::Validate() const {
   if (!(min_weight >= 0.0 && min_weight < 1.0)) {
     return absl::InvalidArgumentError("min_weight must be in [0, 1)");
   }
-  if (complete_graph && !synchronize) {
-    return absl::InvalidArgumentError("complete_graph needs synchronize");
+  if (complete_graph_max_shapes < 0) {
+    return absl::InvalidArgumentError("complete_graph_max_shapes must be >= 0");
   }
   CMAPS_RETURN_IF_ERROR(sync.Validate());
   return extension.Validate();
@@ -175,8 +177,8 @@ absl::StatusOr<ModelGraph> PrepareSparseInitialMaps(const ModelGraph& initial,
 #pragma omp parallel for schedule(dynamic)
   for (int m = 0; m < count; ++m) {
     const InitialMap& map = pairs.maps()[m];
-    // A map the synchronisation emptied falls back to its own rows; a pair that
-    // complete_graph added has none and is left out.
+    // A map the synchronisation emptied falls back to its own rows; a pair added by
+    // PairsToRead has none and is left out.
     const bool own = !HasAnchor(anchors[m]);
     if (own && m >= static_cast<int>(initial.maps().size())) {
       left_out[m] = 1;

@@ -11,11 +11,12 @@
 //   3. spreads every synchronised map to all source samples from its anchors
 //      (anchor_extension.h),
 // and hands the resulting complete maps, on the same pairs and with the same weights,
-// to the paper's pipeline (with complete_graph, on every ordered pair: step 2 places
-// every shape's samples in one universe, so it can read back the pairs the user did
-// not give too). Maps that already cover their shapes (the built-in
-// matcher's, dense user maps) are left alone: in kAuto mode the step runs only when
-// the median coverage of the maps is below sparse_coverage.
+// to the paper's pipeline; in collections of up to complete_graph_max_shapes shapes,
+// on every ordered pair (step 2 places every shape's samples in one universe, so it
+// reads back the pairs the user did not give too; the built-in matcher's model graph
+// is complete up to the same size, initial_maps.h). Maps that already cover their shapes
+// (the built-in matcher's, dense user maps) are left alone: in kAuto mode the step runs
+// only when the median coverage of the maps is below sparse_coverage.
 #ifndef CMAPS_SYNC_SPARSE_INITIAL_MAPS_H_
 #define CMAPS_SYNC_SPARSE_INITIAL_MAPS_H_
 
@@ -45,9 +46,10 @@ struct SparseMapsOptions {
   // Correspondences whose step-1 weight is below this are dropped, in [0, 1).
   double min_weight = 0.0;
   bool synchronize = true;  // step 2 (off: the weighted input maps go to 3)
-  // Read every ordered pair back from step 2, not only the given ones; the added maps
-  // weigh the median of the given weights. Needs synchronize.
-  bool complete_graph = false;
+  // n <= this (and synchronize): every ordered pair read back from step 2, not only
+  // the given ones; the added maps weigh the median of the given weights. 0: never.
+  // Measured in docs/RESULTS.md ("Sparse keypoint maps", complete graph).
+  int complete_graph_max_shapes = 24;
   PermutationSyncOptions sync;
   AnchorExtensionOptions extension;
   absl::Status Validate() const;
@@ -62,8 +64,8 @@ struct SparseMapsSummary {
 };
 
 // `initial` itself when the step does not apply, else the prepared maps (same pairs,
-// same weights, every source sample mapped; with complete_graph also every other pair
-// that step 2 maps). sigma: the collection's (for step 1).
+// same weights, every source sample mapped; up to complete_graph_max_shapes shapes
+// also every other pair that step 2 maps). sigma: the collection's (for step 1).
 // Fails (InvalidArgument) on bad options or shapes that do not fit the graph, and
 // passes on the steps' errors.
 absl::StatusOr<ModelGraph> PrepareSparseInitialMaps(const ModelGraph& initial,
