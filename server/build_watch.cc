@@ -10,9 +10,8 @@ bool IsFinal(v1::JobState state) {
 
 }  // namespace
 
-BuildWatch::BuildWatch(grpc::CallbackServerContext* context,
-                       std::shared_ptr<BuildJob> job)
-    : context_(context), job_(std::move(job)), link_(std::make_shared<Link>()) {
+BuildWatch::BuildWatch(std::shared_ptr<BuildJob> job)
+    : job_(std::move(job)), link_(std::make_shared<Link>()) {
   std::lock_guard lock(link_->mutex);
   link_->watch = this;
   job_->Subscribe(link_);

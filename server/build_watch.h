@@ -14,7 +14,7 @@ namespace cmaps::server {
 
 class BuildWatch final : public grpc::ServerWriteReactor<v1::BuildEvent> {
  public:
-  BuildWatch(grpc::CallbackServerContext* context, std::shared_ptr<BuildJob> job);
+  explicit BuildWatch(std::shared_ptr<BuildJob> job);
 
  private:
   // What the job holds a weak reference to: it outlives the reactor's deletion safely
@@ -31,7 +31,6 @@ class BuildWatch final : public grpc::ServerWriteReactor<v1::BuildEvent> {
   // link_->mutex held: writes the job's state if it changed since the last write.
   void MaybeWrite();
 
-  grpc::CallbackServerContext* const context_;
   const std::shared_ptr<BuildJob> job_;
   const std::shared_ptr<Link> link_;
   v1::BuildEvent event_;

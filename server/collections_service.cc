@@ -23,7 +23,7 @@ grpc::ServerWriteReactor<v1::BuildEvent>* CollectionsService::WatchBuild(
   }
   absl::StatusOr<std::shared_ptr<BuildJob>> job = service_.jobs->Find(request->job_id());
   if (!job.ok()) return new RefusedWrite<v1::BuildEvent>(ToGrpcStatus(job.status()));
-  return new BuildWatch(context, *std::move(job));
+  return new BuildWatch(*std::move(job));
 }
 
 grpc::ServerUnaryReactor* CollectionsService::CancelBuild(

@@ -31,17 +31,13 @@
 
 namespace {
 
-#define CMAPS_STRINGIFY_(x) #x
-#define CMAPS_STRINGIFY(x) CMAPS_STRINGIFY_(x)
-
 // The library's definition of absl::<inline namespace>::<rest>, by its mangled name
 // (`rest` is the Itanium mangling after the namespace, with NS0_ for the namespace;
 // `konst` for a const member function).
 template <typename Function>
 Function Real(const char* rest, bool konst = false) {
-  const std::string ns = CMAPS_STRINGIFY(ABSL_OPTION_INLINE_NAMESPACE_NAME);
-  return cmaps::tsan::RealSymbol<Function>(std::string(konst ? "_ZNK" : "_ZN") + "4absl" +
-                                           std::to_string(ns.size()) + ns + rest);
+  return cmaps::tsan::RealSymbol<Function>(std::string(konst ? "_ZNK" : "_ZN") +
+                                           cmaps::tsan::MangledAbsl() + rest);
 }
 
 using MutexFn = void (*)(absl::Mutex*);

@@ -51,14 +51,10 @@ void Acquire(void* tag) {
   if (tag != nullptr) __tsan_acquire(tag);
 }
 
-#define CMAPS_STRINGIFY_(x) #x
-#define CMAPS_STRINGIFY(x) CMAPS_STRINGIFY_(x)
-
 // grpc_cq_end_op's mangled name, whose absl::Status carries Abseil's inline namespace.
 std::string EndOpName() {
-  const std::string ns = CMAPS_STRINGIFY(ABSL_OPTION_INLINE_NAMESPACE_NAME);
-  return "_Z14grpc_cq_end_opP21grpc_completion_queuePvN4absl" +
-         std::to_string(ns.size()) + ns + "6StatusEPFvS1_P18grpc_cq_completionES1_S6_b";
+  return "_Z14grpc_cq_end_opP21grpc_completion_queuePvN" + cmaps::tsan::MangledAbsl() +
+         "6StatusEPFvS1_P18grpc_cq_completionES1_S6_b";
 }
 
 }  // namespace

@@ -9,7 +9,19 @@
 #include <cstdlib>
 #include <string>
 
+#include "absl/base/options.h"
+
 namespace cmaps::tsan {
+
+#define CMAPS_TSAN_STRINGIFY_(x) #x
+#define CMAPS_TSAN_STRINGIFY(x) CMAPS_TSAN_STRINGIFY_(x)
+
+// "absl::<inline namespace>" as the Itanium ABI mangles it inside a name (e.g.
+// "4absl7debian3"): Abseil's symbols carry the namespace the library was built with.
+inline std::string MangledAbsl() {
+  const std::string ns = CMAPS_TSAN_STRINGIFY(ABSL_OPTION_INLINE_NAMESPACE_NAME);
+  return "4absl" + std::to_string(ns.size()) + ns;
+}
 
 // Aborts with the name when no library defines it (a library version these annotations
 // were not written for).
