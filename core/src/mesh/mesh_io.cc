@@ -11,6 +11,7 @@
 #include "cmaps/base/file_error.h"
 #include "cmaps/base/input_file.h"
 #include "cmaps/base/status_macros.h"
+#include "mesh/internal/file_checks.h"
 #include "mesh/internal/mesh_builder.h"
 #include "mesh/internal/obj_reader.h"
 #include "mesh/internal/off_reader.h"
@@ -20,6 +21,10 @@
 
 namespace cmaps {
 namespace {
+
+using mesh_internal::CheckOptions;
+using mesh_internal::CheckSize;
+using mesh_internal::InFile;
 
 using ReaderFn = absl::Status (*)(absl::string_view, mesh_internal::MeshBuilder*);
 
@@ -36,29 +41,6 @@ ReaderFn ReaderFor(const std::filesystem::path& name) {
 absl::Status UnknownExtension(const std::string& file) {
   return absl::InvalidArgumentError(absl::StrCat(
       file, ": unknown mesh format (extension must be .off, .ply, .obj or .stl)"));
-}
-
-absl::Status InFile(const std::string& file, const absl::Status& status) {
-  return absl::Status(status.code(), absl::StrCat(file, ": ", status.message()));
-}
-
-absl::Status CheckOptions(const MeshLoadOptions& options) {
-  if (absl::Status s = options.Validate(); !s.ok()) {
-    return absl::InvalidArgumentError(absl::StrCat("MeshLoadOptions: ", s.message()));
-  }
-  return absl::OkStatus();
-}
-
-absl::Status CheckSize(const std::string& file, uint64_t bytes,
-                       const MeshLoadOptions& options) {
-  if (bytes == 0)
-    return absl::InvalidArgumentError(absl::StrCat(file, ": the file is empty"));
-  if (bytes > static_cast<uint64_t>(options.max_file_bytes)) {
-    return absl::ResourceExhaustedError(
-        absl::StrCat(file, ": ", bytes,
-                     " bytes, more than max_file_bytes = ", options.max_file_bytes));
-  }
-  return absl::OkStatus();
 }
 
 }  // namespace
