@@ -3,6 +3,8 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <cstdint>
 #include <cstring>
 #include <string>
 
@@ -55,8 +57,40 @@ TEST(PlyColorsTest, RefusesFilesWithoutColorsOrTruncated) {
       "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nend_header\n0\n";
   EXPECT_THAT(ReadPlyColors("n.ply", no_colors).status().message(),
               HasSubstr("no red, green and blue"));
-  EXPECT_THAT(ReadPlyColors("t.ply", Header("ascii") + "0 0 0 1 2\n").status().message(),
-              HasSubstr("truncated"));
+  // Refused from the header's count before reading (core's PLY parser checks it).
+  EXPECT_THAT(
+      ReadPlyColors("t.ply", Header("ascii") + "0 0 0 1 2\n").status().message(),
+      HasSubstr("t.ply: header declares 2 vertices but the file can hold at most 0"));
+  const std::string cut = Header("ascii") + "0 0 0 255 0 51 255\n1.000 2.000 3.000 0\n";
+  EXPECT_THAT(ReadPlyColors("c.ply", cut).status().message(),
+              HasSubstr("c.ply: truncated: the file ends in vertex 1 of 2"));
+  const std::string two =
+      "ply\nformat ascii 1.0\nelement vertex 1\nproperty uchar red\nproperty uchar r\n"
+      "property uchar green\nproperty uchar blue\nend_header\n1 2 3 4\n";
+  EXPECT_THAT(ReadPlyColors("two.ply", two).status().message(),
+              HasSubstr("two properties of one colour (red and r)"));
+}
+
+TEST(PlyColorsTest, ScalesEachTypeToZeroOne) {
+  const std::string ply =
+      "ply\nformat binary_big_endian 1.0\nelement vertex 2\nproperty ushort r\n"
+      "property float diffuse_green\nproperty double b\nend_header\n";
+  std::string body;
+  const uint16_t reds[2] = {65535, 13107};
+  const float greens[2] = {0.5f, -1.f};
+  const double blues[2] = {2.0, std::nan("")};
+  for (int v = 0; v < 2; ++v) {  // big endian by hand
+    for (int k = 1; k >= 0; --k) body += static_cast<char>(reds[v] >> (8 * k));
+    uint32_t g;
+    std::memcpy(&g, &greens[v], 4);
+    for (int k = 3; k >= 0; --k) body += static_cast<char>(g >> (8 * k));
+    uint64_t b;
+    std::memcpy(&b, &blues[v], 8);
+    for (int k = 7; k >= 0; --k) body += static_cast<char>(b >> (8 * k));
+  }
+  const absl::StatusOr<AttributeChannel> colors = ReadPlyColors("s.ply", ply + body);
+  ASSERT_TRUE(colors.ok()) << colors.status();
+  EXPECT_THAT(colors->values, ElementsAre(1.0, 0.5, 1.0, 0.2, 0.0, 0.0));
 }
 
 constexpr char kObj[] =
