@@ -86,28 +86,6 @@ absl::Status ParseProperty(const std::vector<absl::string_view>& words, int line
 
 }  // namespace
 
-int SizeOf(PlyType type) {
-  switch (type) {
-    case PlyType::kInt8:
-    case PlyType::kUint8:
-      return 1;
-    case PlyType::kInt16:
-    case PlyType::kUint16:
-      return 2;
-    case PlyType::kInt32:
-    case PlyType::kUint32:
-    case PlyType::kFloat32:
-      return 4;
-    case PlyType::kFloat64:
-      return 8;
-  }
-  return 8;
-}
-
-bool IsInteger(PlyType type) {
-  return type != PlyType::kFloat32 && type != PlyType::kFloat64;
-}
-
 absl::Status ParsePlyHeader(absl::string_view data, PlyHeader* header) {
   size_t pos = 0;
   int line = 0;

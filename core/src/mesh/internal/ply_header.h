@@ -18,8 +18,28 @@ namespace cmaps::mesh_internal {
 
 using PlyType = PlyScalarType;
 
-int SizeOf(PlyType type);
-bool IsInteger(PlyType type);
+// Inline: the binary body reader asks once per value.
+inline int SizeOf(PlyType type) {
+  switch (type) {
+    case PlyType::kInt8:
+    case PlyType::kUint8:
+      return 1;
+    case PlyType::kInt16:
+    case PlyType::kUint16:
+      return 2;
+    case PlyType::kInt32:
+    case PlyType::kUint32:
+    case PlyType::kFloat32:
+      return 4;
+    case PlyType::kFloat64:
+      return 8;
+  }
+  return 8;
+}
+
+inline bool IsInteger(PlyType type) {
+  return type != PlyType::kFloat32 && type != PlyType::kFloat64;
+}
 
 struct PlyHeaderProperty {
   std::string name;
