@@ -16,8 +16,10 @@
 
 namespace cmaps::cli {
 
-// PLY vertex colours (properties red/green/blue, ascii or binary): a kColor channel
-// "color" in [0, 1] (8-bit values / 255, 16-bit / 65535, floats clamped).
+// PLY vertex colours (properties red/green/blue, r/g/b or diffuse_red/..., one of each;
+// read by core's PLY parser, cmaps/mesh/ply_properties.h, with its limits and errors):
+// a kColor channel "color" in [0, 1] (8-bit values / 255, 16-bit / 65535, others
+// clamped; NaN gives 0).
 absl::StatusOr<AttributeChannel> ReadPlyColors(const std::filesystem::path& path,
                                                absl::string_view bytes);
 
