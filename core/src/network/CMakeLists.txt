@@ -19,6 +19,7 @@ cmaps_cc_library(
     cycle_errors.cc
     network_codec.cc
     internal/target_column.cc
+    internal/base_column.cc
     internal/quality_terms.cc
     internal/seed_search.cc
   DEPS

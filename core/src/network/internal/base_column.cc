@@ -1,0 +1,216 @@
+// Reverse multi-source Dijkstra stored at base points; see the header.
+#include "network/internal/base_column.h"
+
+#include <algorithm>
+#include <functional>
+#include <limits>
+
+namespace cmaps::network_internal {
+namespace {
+constexpr float kInf = std::numeric_limits<float>::infinity();
+// std::push_heap with std::greater gives a min-heap (as in TargetColumn).
+using Greater = std::greater<std::pair<float, int>>;
+}  // namespace
+
+ColumnScratch::ColumnScratch(const VertexLayout& layout) {
+  const size_t nv = layout.num_vertices();
+  before_at.assign(nv, 0);
+  during_at.assign(nv, 0);
+  tie_at.assign(nv, 0);
+  pending_at.assign(nv, 0);
+  before.resize(nv);
+  during.resize(nv);
+  pending.resize(nv);
+  base_at.assign(layout.num_base_points(), 0);
+  base_before.resize(layout.num_base_points());
+}
+
+void ColumnScratch::NextEpoch() {
+  if (++epoch != 0) return;
+  for (auto* v : {&before_at, &during_at, &tie_at, &pending_at, &base_at}) {
+    std::fill(v->begin(), v->end(), 0);
+  }
+  epoch = 1;
+}
+
+size_t ColumnScratch::MemoryBytes() const {
+  return (before_at.capacity() + during_at.capacity() + tie_at.capacity() +
+          pending_at.capacity() + base_at.capacity()) *
+             sizeof(uint32_t) +
+         (before.capacity() + during.capacity() + base_before.capacity()) *
+             sizeof(ColumnValue) +
+         (pending.capacity() + read.capacity()) * sizeof(int) +
+         heap.capacity() * sizeof(std::pair<float, int>);
+}
+
+BaseColumn::BaseColumn(const VertexLayout& layout, int target)
+    : layout_(layout), target_(target) {
+  distance_.assign(layout.num_base_points(), kInf);
+  image_.assign(layout.num_base_points(), kUnmapped);
+}
+
+size_t BaseColumn::MemoryBytes() const {
+  return distance_.capacity() * sizeof(float) + image_.capacity() * sizeof(int) +
+         log_.capacity() * sizeof(Change);
+}
+
+template <class BaseValue>
+ColumnValue BaseColumn::Derive(const GreedyGraph& graph, int v, int skip,
+                               BaseValue base) const {
+  ColumnValue best{kInf, kUnmapped};
+  float best_base = kInf;
+  int best_vertex = 0;
+  const std::span<const BaseOutEdge> out = graph.out_edges(v);
+  for (const BaseOutEdge& e : out.first(out.size() - skip)) {
+    const ColumnValue u = base(e.base_point);
+    const float d = u.distance + e.weight;
+    if (d < best.distance) {
+      best = {d, u.image};
+      best_base = u.distance;
+      best_vertex = layout_.base_point_vertex(e.base_point);
+    } else if (d == best.distance && d < kInf) {
+      const int vertex = layout_.base_point_vertex(e.base_point);
+      if (u.distance < best_base || (u.distance == best_base && vertex < best_vertex)) {
+        best = {d, u.image};
+        best_base = u.distance;
+        best_vertex = vertex;
+      }
+    }
+  }
+  return best;
+}
+
+ColumnValue BaseColumn::Value(const GreedyGraph& graph, int v) const {
+  const int bp = layout_.base_point(v);
+  if (bp >= 0) return {distance_[bp], image_[bp]};
+  if (layout_.shape_of(v) == target_) return {0.0f, v - layout_.offset(target_)};
+  return Derive(graph, v, 0, [this](int u) {
+    return ColumnValue{distance_[u], image_[u]};
+  });
+}
+
+ColumnValue BaseColumn::Get(const GreedyGraph& graph, ColumnScratch& s, int v,
+                            bool fresh) {
+  const int bp = layout_.base_point(v);
+  if (bp >= 0) return {distance_[bp], image_[bp]};
+  if (s.during_at[v] == s.epoch) return s.during[v];
+  if (layout_.shape_of(v) == target_) return {0.0f, v - layout_.offset(target_)};
+  if (fresh) return {kInf, kUnmapped};
+  if (s.before_at[v] != s.epoch) {
+    const int skip = s.pending_at[v] == s.epoch ? s.pending[v] : 0;
+    s.before[v] = Derive(graph, v, skip, [&](int u) {
+      return s.base_at[u] == s.epoch ? s.base_before[u]
+                                     : ColumnValue{distance_[u], image_[u]};
+    });
+    s.before_at[v] = s.epoch;
+    s.read.push_back(v);
+  }
+  return s.before[v];
+}
+
+void BaseColumn::Set(ColumnScratch& s, int v, float d, int image, bool log) {
+  if (const int bp = layout_.base_point(v); bp >= 0) {
+    if (log && s.base_at[bp] != s.epoch) {
+      s.base_at[bp] = s.epoch;
+      s.base_before[bp] = {distance_[bp], image_[bp]};
+      log_.push_back({bp, s.base_before[bp]});
+    }
+    distance_[bp] = d;
+    image_[bp] = image;
+  } else {
+    s.during[v] = {d, image};
+    s.during_at[v] = s.epoch;
+  }
+  s.heap.emplace_back(d, v);
+  std::push_heap(s.heap.begin(), s.heap.end(), Greater());
+}
+
+void BaseColumn::Solve(const GreedyGraph& graph, ColumnScratch& s) {
+  s.NextEpoch();
+  std::fill(distance_.begin(), distance_.end(), kInf);
+  std::fill(image_.begin(), image_.end(), kUnmapped);
+  log_.clear();
+  s.heap.clear();
+  const int begin = layout_.offset(target_), m = layout_.num_samples(target_);
+  if (const int rank = layout_.base_rank(target_); rank >= 0) {
+    for (int t = 0; t < m; ++t) {
+      distance_[layout_.base_point_of(rank, t)] = 0.0f;
+      image_[layout_.base_point_of(rank, t)] = t;
+    }
+  }
+  for (int v = begin; v < begin + m; ++v) s.heap.emplace_back(0.0f, v);
+  std::make_heap(s.heap.begin(), s.heap.end(), Greater());
+  Propagate(graph, s, /*fresh=*/true);
+}
+
+void BaseColumn::Propagate(const GreedyGraph& graph, ColumnScratch& s, bool fresh) {
+  while (!s.heap.empty()) {
+    std::pop_heap(s.heap.begin(), s.heap.end(), Greater());
+    const auto [d, v] = s.heap.back();
+    s.heap.pop_back();
+    const ColumnValue at = Get(graph, s, v, fresh);
+    if (d > at.distance) continue;  // stale entry
+    for (const InEdge& e : graph.in_edges(v)) {
+      const float nd = d + e.weight;
+      const float old = Get(graph, s, e.from, fresh).distance;
+      if (nd < old) {
+        Set(s, e.from, nd, at.image, /*log=*/!fresh);
+      } else if (!fresh && nd == old) {
+        s.tie_at[e.from] = s.epoch;  // read only for non-base vertices
+      }
+    }
+  }
+}
+
+void BaseColumn::AddEdges(const GreedyGraph& graph, std::span<const GraphEdge> added,
+                          ColumnScratch& s, std::vector<std::pair<int, int>>* changed) {
+  s.NextEpoch();
+  s.heap.clear();
+  s.read.clear();
+  const size_t logged = log_.size();
+  for (const GraphEdge& e : added) {
+    if (layout_.base_point(e.from) >= 0) continue;
+    if (s.pending_at[e.from] != s.epoch) {
+      s.pending_at[e.from] = s.epoch;
+      s.pending[e.from] = 0;
+    }
+    ++s.pending[e.from];
+  }
+  for (const GraphEdge& e : added) {
+    const ColumnValue to = Get(graph, s, e.to, false);
+    const float from = Get(graph, s, e.from, false).distance;
+    const float d = to.distance + e.weight;
+    if (d < from) {
+      Set(s, e.from, d, to.image, /*log=*/true);
+    } else if (d == from) {
+      s.tie_at[e.from] = s.epoch;
+    }
+  }
+  Propagate(graph, s, /*fresh=*/false);
+
+  changed->clear();
+  for (size_t k = logged; k < log_.size(); ++k) {
+    const Change& c = log_[k];
+    if (image_[c.base_point] != c.before.image) {
+      changed->push_back({layout_.base_point_vertex(c.base_point), c.before.image});
+    }
+  }
+  // A non-base vertex whose distance did not decrease keeps its image unless a changed
+  // base point now ties with it (flagged by the relaxation).
+  for (int v : s.read) {
+    if (s.during_at[v] != s.epoch && s.tie_at[v] != s.epoch) continue;
+    const int before = s.before[v].image;
+    if (Value(graph, v).image != before) changed->push_back({v, before});
+  }
+  std::sort(changed->begin(), changed->end());
+}
+
+void BaseColumn::Undo() {
+  for (auto it = log_.rbegin(); it != log_.rend(); ++it) {
+    distance_[it->base_point] = it->before.distance;
+    image_[it->base_point] = it->before.image;
+  }
+  log_.clear();
+}
+
+}  // namespace cmaps::network_internal
