@@ -1,6 +1,8 @@
 // Incremental evaluation of candidate map pairs for M_seed; see seed_search.h.
 #include "network/internal/seed_search.h"
 
+#include <omp.h>
+
 #include <algorithm>
 #include <cmath>
 
@@ -14,7 +16,7 @@ SeedSearch::SeedSearch(std::span<const Shape> shapes, const VertexLayout& layout
       options_(options),
       n_(layout.num_shapes()),
       knn_(layout.num_shapes()),
-      graph_(layout.num_vertices()),
+      graph_(layout),
       // Thread start-up and barriers cost more than small problems (a few ms per
       // region on a loaded machine).
       parallel_(static_cast<int64_t>(layout.num_vertices()) * layout.num_shapes() >=
@@ -29,7 +31,7 @@ SeedSearch::SeedSearch(std::span<const Shape> shapes, const VertexLayout& layout
     }
   }
   columns_.reserve(n_);
-  for (int j = 0; j < n_; ++j) columns_.emplace_back(layout_, j, /*track_next=*/false);
+  for (int j = 0; j < n_; ++j) columns_.emplace_back(layout_, j);
   int64_t total_two = 0, total_three = 0;
   two_ = ChooseCycles(n_, 2, options_.max_sampled_cycles, options_.seed, &total_two);
   three_ = ChooseCycles(n_, 3, options_.max_sampled_cycles, options_.seed, &total_three);
@@ -38,13 +40,33 @@ SeedSearch::SeedSearch(std::span<const Shape> shapes, const VertexLayout& layout
 }
 
 size_t SeedSearch::MemoryBytes() const {
-  size_t bytes = 0;
-  for (const TargetColumn& c : columns_) bytes += c.MemoryBytes();
+  size_t bytes = graph_.MemoryBytes();
+  for (const BaseColumn& c : columns_) bytes += c.MemoryBytes();
+  for (const auto& s : scratch_) bytes += s->MemoryBytes();
   return bytes + map_sums_.capacity() * sizeof(TermSum);
 }
 
-std::span<const int> SeedSearch::Phi(int i, int j) const {
-  return columns_[j].image().subspan(layout_.offset(i), layout_.num_samples(i));
+void SeedSearch::EnsureScratch(int threads) {
+  while (static_cast<int>(scratch_.size()) < threads) {
+    scratch_.push_back(std::make_unique<ColumnScratch>(layout_));
+  }
+}
+
+PointMap SeedSearch::Map(int i, int j) const {
+  PointMap map(layout_.num_samples(i));
+  const int offset = layout_.offset(i);
+  for (int s = 0; s < layout_.num_samples(i); ++s) {
+    map[s] = columns_[j].Image(graph_, offset + s);
+  }
+  return map;
+}
+
+TermSum SeedSearch::CycleSum(const Cycle& c) const {
+  const PointMap first = Map(c.a, c.b);
+  if (c.c < 0) {
+    return CycleTerms(shapes_[c.a].distances, first, Map(c.b, c.a), {}, sigma_);
+  }
+  return CycleTerms(shapes_[c.a].distances, first, Map(c.b, c.c), Map(c.c, c.a), sigma_);
 }
 
 SeedCriteria SeedSearch::Criteria(const std::vector<TermSum>& maps,
@@ -74,7 +96,8 @@ SeedCriteria SeedSearch::Criteria(const std::vector<TermSum>& maps,
 void SeedSearch::NeighborDelta(int i, int j, std::span<const std::pair<int, int>> changed,
                                TermSum* sum) const {
   const int offset = layout_.offset(i);
-  const std::span<const int> phi = Phi(i, j);
+  const BaseColumn& column = columns_[j];
+  auto phi = [&](int s) { return column.Image(graph_, offset + s); };
   // old[s]: image before the update for changed samples, kNotChanged otherwise.
   constexpr int kNotChanged = -2;
   std::vector<int> old(layout_.num_samples(i), kNotChanged);
@@ -98,46 +121,49 @@ void SeedSearch::NeighborDelta(int i, int j, std::span<const std::pair<int, int>
     sum->sum -= std::abs(static_cast<double>(di(s, nb)) - dj(ts, tn)) * inv;
     sum->count -= 1;
   };
-  auto before = [&](int s) { return old[s] != kNotChanged ? old[s] : phi[s]; };
   for (const auto& entry : changed) {
     const int s = entry.first - offset;
+    const int now = phi(s);
     // Edges (s, nb): every one touches a changed sample.
     for (int nb : knn_[i].neighbors(s)) {
-      untermed(s, nb, before(s), before(nb));
-      term(s, nb, phi[s], phi[nb]);
+      const int nb_now = phi(nb);
+      untermed(s, nb, old[s], old[nb] != kNotChanged ? old[nb] : nb_now);
+      term(s, nb, now, nb_now);
     }
     // Edges (r, s) from unchanged r (changed r were counted by their own out-edges).
     for (int r : reverse_[i][s]) {
       if (old[r] != kNotChanged) continue;
-      untermed(r, s, phi[r], before(s));
-      term(r, s, phi[r], phi[s]);
+      const int r_now = phi(r);
+      untermed(r, s, r_now, old[s]);
+      term(r, s, r_now, now);
     }
   }
 }
 
 void SeedSearch::Start(std::span<const GraphEdge> tree_edges) {
   for (const GraphEdge& e : tree_edges) graph_.Add(e);
-#pragma omp parallel for schedule(dynamic, 1) if (parallel_)
-  for (int j = 0; j < n_; ++j) columns_[j].Solve(graph_);
+#pragma omp parallel if (parallel_)
+  {
+#pragma omp single
+    EnsureScratch(omp_get_num_threads());
+    ColumnScratch& scratch = *scratch_[omp_get_thread_num()];
+#pragma omp for schedule(dynamic, 1)
+    for (int j = 0; j < n_; ++j) columns_[j].Solve(graph_, scratch);
+  }
   map_sums_.assign(static_cast<size_t>(n_) * n_, TermSum());
 #pragma omp parallel for schedule(dynamic, 1) if (parallel_)
   for (int ij = 0; ij < n_ * n_; ++ij) {
     const int i = ij / n_, j = ij % n_;
     if (i == j) continue;
     map_sums_[ij] = NeighborTerms(shapes_[i].distances, knn_[i], shapes_[j].distances,
-                                  Phi(i, j), sigma_);
+                                  Map(i, j), sigma_);
   }
-  const PhiView phi = [this](int i, int j) { return Phi(i, j); };
   two_sums_.resize(two_.size());
   three_sums_.resize(three_.size());
 #pragma omp parallel for schedule(dynamic, 16) if (parallel_)
-  for (size_t k = 0; k < two_.size(); ++k) {
-    two_sums_[k] = EvaluateCycle(shapes_, phi, two_[k], sigma_);
-  }
+  for (size_t k = 0; k < two_.size(); ++k) two_sums_[k] = CycleSum(two_[k]);
 #pragma omp parallel for schedule(dynamic, 16) if (parallel_)
-  for (size_t k = 0; k < three_.size(); ++k) {
-    three_sums_[k] = EvaluateCycle(shapes_, phi, three_[k], sigma_);
-  }
+  for (size_t k = 0; k < three_.size(); ++k) three_sums_[k] = CycleSum(three_[k]);
   criteria_ = Criteria(map_sums_, two_sums_, three_sums_);
 }
 
@@ -145,50 +171,44 @@ SeedSearch::Outcome SeedSearch::Try(std::span<const GraphEdge> edges) {
   for (const GraphEdge& e : edges) graph_.Add(e);
   std::vector<char> affected(static_cast<size_t>(n_) * n_, 0);
   std::vector<TermSum> maps = map_sums_;
-#pragma omp parallel for schedule(dynamic, 1) if (parallel_)
-  for (int j = 0; j < n_; ++j) {
-    TargetColumn& column = columns_[j];
-    column.AddEdges(graph_, edges, /*log=*/true);
-    // Samples whose image in S_j changed, with the image they had before (the first
-    // log entry of a vertex holds it), grouped by shape as vertex ids are.
-    std::vector<std::pair<int, int>> changed;  // (vertex, old image)
-    for (const TargetColumn::Change& c : column.log())
-      changed.push_back({c.vertex, c.image});
-    std::stable_sort(changed.begin(), changed.end(),
-                     [](const auto& a, const auto& b) { return a.first < b.first; });
-    changed.erase(
-        std::unique(changed.begin(), changed.end(),
-                    [](const auto& a, const auto& b) { return a.first == b.first; }),
-        changed.end());
-    std::erase_if(changed,
-                  [&](const auto& c) { return column.image()[c.first] == c.second; });
-    // Column j only writes the entries (i, j): no race.
-    for (size_t begin = 0; begin < changed.size();) {
-      const int i = layout_.shape_of(changed[begin].first);
-      size_t end = begin;
-      while (end < changed.size() && layout_.shape_of(changed[end].first) == i) ++end;
-      affected[static_cast<size_t>(i) * n_ + j] = 1;
-      NeighborDelta(i, j, std::span(changed).subspan(begin, end - begin),
-                    &maps[static_cast<size_t>(i) * n_ + j]);
-      begin = end;
+#pragma omp parallel if (parallel_)
+  {
+#pragma omp single
+    EnsureScratch(omp_get_num_threads());
+    ColumnScratch& scratch = *scratch_[omp_get_thread_num()];
+    // Samples whose image in S_j changed, with the image they had before, sorted by
+    // vertex (so grouped by shape).
+    std::vector<std::pair<int, int>> changed;
+#pragma omp for schedule(dynamic, 1)
+    for (int j = 0; j < n_; ++j) {
+      columns_[j].AddEdges(graph_, edges, scratch, &changed);
+      // Column j only writes the entries (i, j): no race.
+      for (size_t begin = 0; begin < changed.size();) {
+        const int i = layout_.shape_of(changed[begin].first);
+        size_t end = begin;
+        while (end < changed.size() && layout_.shape_of(changed[end].first) == i) ++end;
+        affected[static_cast<size_t>(i) * n_ + j] = 1;
+        NeighborDelta(i, j, std::span(changed).subspan(begin, end - begin),
+                      &maps[static_cast<size_t>(i) * n_ + j]);
+        begin = end;
+      }
     }
   }
   bool any_change = false;
   for (char a : affected) any_change |= a != 0;
   auto hit = [&](int a, int b) { return affected[static_cast<size_t>(a) * n_ + b] != 0; };
-  const PhiView phi = [this](int i, int j) { return Phi(i, j); };
   std::vector<TermSum> two = two_sums_, three = three_sums_;
   if (any_change) {
 #pragma omp parallel for schedule(dynamic, 16) if (parallel_)
     for (size_t k = 0; k < two_.size(); ++k) {
       const Cycle& c = two_[k];
-      if (hit(c.a, c.b) || hit(c.b, c.a)) two[k] = EvaluateCycle(shapes_, phi, c, sigma_);
+      if (hit(c.a, c.b) || hit(c.b, c.a)) two[k] = CycleSum(c);
     }
 #pragma omp parallel for schedule(dynamic, 16) if (parallel_)
     for (size_t k = 0; k < three_.size(); ++k) {
       const Cycle& c = three_[k];
       if (hit(c.a, c.b) || hit(c.b, c.c) || hit(c.c, c.a)) {
-        three[k] = EvaluateCycle(shapes_, phi, c, sigma_);
+        three[k] = CycleSum(c);
       }
     }
   }
@@ -203,7 +223,7 @@ SeedSearch::Outcome SeedSearch::Try(std::span<const GraphEdge> edges) {
     outcome = Outcome::kRefusedNeighbor;
   }
   if (outcome == Outcome::kAccepted) {
-    for (TargetColumn& c : columns_) c.ClearLog();
+    for (BaseColumn& c : columns_) c.ClearLog();
     map_sums_ = std::move(maps);
     two_sums_ = std::move(two);
     three_sums_ = std::move(three);
@@ -212,7 +232,7 @@ SeedSearch::Outcome SeedSearch::Try(std::span<const GraphEdge> edges) {
   }
 #pragma omp parallel for schedule(dynamic, 1) if (parallel_)
   for (int j = 0; j < n_; ++j) columns_[j].Undo();
-  for (auto it = edges.rbegin(); it != edges.rend(); ++it) graph_.RemoveLast(it->to);
+  for (auto it = edges.rbegin(); it != edges.rend(); ++it) graph_.RemoveLast(*it);
   return outcome;
 }
 

@@ -1,16 +1,20 @@
 // State of the greedy augmentation of M_seed (Sec. 5.3): the distance columns of G for
-// every target shape, the per-map neighbour sums and the sampled cycles, all updated
-// incrementally when a candidate map pair is tried, and restored when it is refused.
+// every target shape (at base points only: n |B| M entries, see base_column.h), the
+// per-map neighbour sums and the sampled cycles, all updated incrementally when a
+// candidate map pair is tried, and restored when it is refused.
 #ifndef CMAPS_NETWORK_INTERNAL_SEED_SEARCH_H_
 #define CMAPS_NETWORK_INTERNAL_SEED_SEARCH_H_
 
+#include <memory>
 #include <span>
 #include <vector>
 
+#include "cmaps/maps/point_map.h"
 #include "cmaps/network/network.h"
 #include "cmaps/shape/knn_graph.h"
+#include "network/internal/base_column.h"
+#include "network/internal/greedy_graph.h"
 #include "network/internal/quality_terms.h"
-#include "network/internal/target_column.h"
 
 namespace cmaps::network_internal {
 
@@ -37,14 +41,21 @@ class SeedSearch {
   int num_two_cycles() const { return static_cast<int>(two_.size()); }
   int num_three_cycles() const { return static_cast<int>(three_.size()); }
   bool cycles_sampled() const { return sampled_; }
+  // Columns, scratch, per-map sums and the graph's edge lists.
   size_t MemoryBytes() const;
 
+  // phi_ij on every sample of S_i in the current state (i != j): what the criteria
+  // measure. For tests and for the cycle terms.
+  PointMap Map(int i, int j) const;
+
  private:
-  std::span<const int> Phi(int i, int j) const;
   // Adds to *sum the change of the neighbour terms of phi_ij when the samples in
   // `changed` (global vertex, previous image) took their current images.
   void NeighborDelta(int i, int j, std::span<const std::pair<int, int>> changed,
                      TermSum* sum) const;
+  TermSum CycleSum(const Cycle& c) const;
+  // At least `threads` scratch buffers (called by one thread of a parallel region).
+  void EnsureScratch(int threads);
   SeedCriteria Criteria(const std::vector<TermSum>& maps, const std::vector<TermSum>& two,
                         const std::vector<TermSum>& three) const;
 
@@ -56,9 +67,10 @@ class SeedSearch {
   std::vector<KnnGraph> knn_;
   // reverse_[i][n]: the samples s of S_i with n among their neighbours in knn_[i].
   std::vector<std::vector<std::vector<int>>> reverse_;
-  ReverseGraph graph_;
+  GreedyGraph graph_;
   bool parallel_;
-  std::vector<TargetColumn> columns_;
+  std::vector<BaseColumn> columns_;
+  std::vector<std::unique_ptr<ColumnScratch>> scratch_;  // one per OpenMP thread
   // n x n sums of the neighbour terms per map. Updated by differences over the edges of
   // A_i touching the samples whose image changed, so `max` is not maintained here (the
   // acceptance rule only uses the means).
