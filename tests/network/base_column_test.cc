@@ -1,7 +1,7 @@
 // BaseColumn (distances of G to one shape stored at base points only) against a plain
-// reverse Dijkstra over every vertex of G written here, and against the full-column
-// TargetColumn it replaces, through a sequence of candidate pairs added, kept or undone
-// as the greedy of Sec. 5.3 does.
+// reverse Dijkstra over every vertex of G (test::ReverseDijkstra), and against the
+// full-column TargetColumn it replaces, through a sequence of candidate pairs added, kept
+// or undone as the greedy of Sec. 5.3 does.
 #include "network/internal/base_column.h"
 
 #include <gtest/gtest.h>
@@ -17,62 +17,12 @@
 
 #include "network/internal/greedy_graph.h"
 #include "network/internal/target_column.h"
+#include "testing/network_collections.h"
 
 namespace cmaps::network_internal {
 namespace {
 
 constexpr float kInf = std::numeric_limits<float>::infinity();
-
-// Reverse Dijkstra over all vertices of G from the samples of S_j, in float as G's
-// weights are, and for every vertex the set of images of all its shortest paths.
-struct Reference {
-  std::vector<float> distance;
-  std::vector<std::set<int>> images;
-};
-
-Reference Brute(const VertexLayout& layout, const std::vector<GraphEdge>& edges, int j) {
-  const int nv = layout.num_vertices();
-  std::vector<std::vector<std::pair<int, float>>> in(nv), out(nv);
-  for (const GraphEdge& e : edges) {
-    in[e.to].push_back({e.from, e.weight});
-    out[e.from].push_back({e.to, e.weight});
-  }
-  Reference r;
-  r.distance.assign(nv, kInf);
-  r.images.resize(nv);
-  using Item = std::pair<float, int>;
-  std::priority_queue<Item, std::vector<Item>, std::greater<Item>> heap;
-  for (int s = 0; s < layout.num_samples(j); ++s) {
-    r.distance[layout.vertex(j, s)] = 0.0f;
-    heap.push({0.0f, layout.vertex(j, s)});
-  }
-  std::vector<int> settled;
-  while (!heap.empty()) {
-    const auto [d, v] = heap.top();
-    heap.pop();
-    if (d > r.distance[v]) continue;
-    settled.push_back(v);
-    for (const auto& [from, w] : in[v]) {
-      if (d + w < r.distance[from]) {
-        r.distance[from] = d + w;
-        heap.push({r.distance[from], from});
-      }
-    }
-  }
-  // In settling order every optimal successor comes first (weights > 0).
-  for (int v : settled) {
-    if (layout.shape_of(v) == j) {
-      r.images[v] = {v - layout.offset(j)};
-      continue;
-    }
-    for (const auto& [to, w] : out[v]) {
-      if (r.distance[to] + w == r.distance[v]) {
-        r.images[v].insert(r.images[to].begin(), r.images[to].end());
-      }
-    }
-  }
-  return r;
-}
 
 // A random G of Sec. 5's shape: every pair (b, j) of M_B gives base -> shape edges (X)
 // and shape -> base edges (Y), some unmapped. quantised: weights in {1, 2, 3} (ties
@@ -150,7 +100,7 @@ void RunSteps(std::mt19937_64& rng, const RandomG& g, int start, Counts* total) 
   Counts& counts = *total;
   auto check = [&](const char* when) {
     for (int j = 0; j < n; ++j) {
-      const Reference ref = Brute(layout, kept, j);
+      const test::ReverseReference ref = test::ReverseDijkstra(layout, kept, j);
       for (int v = 0; v < nv; ++v) {
         SCOPED_TRACE(testing::Message() << when << " column " << j << " vertex " << v);
         const ColumnValue got = columns[j].Value(graph, v);

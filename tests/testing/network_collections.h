@@ -1,7 +1,8 @@
 // Test helpers for the network area: hand-made shapes (random points with exact
 // Euclidean distances), base maps from a known ground truth with controlled errors, and a
 // plain forward Dijkstra over G built directly from the map pairs (the brute force that
-// the query index is checked against).
+// the query index is checked against), and a plain reverse Dijkstra with the images of
+// every shortest path (what the greedy's columns are checked against).
 #ifndef CMAPS_TESTS_TESTING_NETWORK_COLLECTIONS_H_
 #define CMAPS_TESTS_TESTING_NETWORK_COLLECTIONS_H_
 
@@ -11,6 +12,7 @@
 #include <numeric>
 #include <queue>
 #include <random>
+#include <set>
 #include <vector>
 
 #include "cmaps/maps/point_map.h"
@@ -193,6 +195,59 @@ struct BruteGraph {
     return d;
   }
 };
+
+// Reverse Dijkstra over every vertex of G from the samples of S_j, in float as G's
+// weights are (what the greedy's columns compute), and for every vertex the set of images
+// of all its shortest paths (more than one at a tie).
+struct ReverseReference {
+  std::vector<float> distance;
+  std::vector<std::set<int>> images;
+};
+
+inline ReverseReference ReverseDijkstra(const VertexLayout& layout,
+                                        const std::vector<GraphEdge>& edges, int j) {
+  const int nv = layout.num_vertices();
+  std::vector<std::vector<std::pair<int, float>>> in(nv), out(nv);
+  for (const GraphEdge& e : edges) {
+    in[e.to].push_back({e.from, e.weight});
+    out[e.from].push_back({e.to, e.weight});
+  }
+  ReverseReference r;
+  r.distance.assign(nv, std::numeric_limits<float>::infinity());
+  r.images.resize(nv);
+  using Item = std::pair<float, int>;
+  std::priority_queue<Item, std::vector<Item>, std::greater<Item>> heap;
+  for (int s = 0; s < layout.num_samples(j); ++s) {
+    r.distance[layout.vertex(j, s)] = 0.0f;
+    heap.push({0.0f, layout.vertex(j, s)});
+  }
+  std::vector<int> settled;
+  while (!heap.empty()) {
+    const auto [d, v] = heap.top();
+    heap.pop();
+    if (d > r.distance[v]) continue;
+    settled.push_back(v);
+    for (const auto& [from, w] : in[v]) {
+      if (d + w < r.distance[from]) {
+        r.distance[from] = d + w;
+        heap.push({r.distance[from], from});
+      }
+    }
+  }
+  // In settling order every optimal successor comes first (weights > 0).
+  for (int v : settled) {
+    if (layout.shape_of(v) == j) {
+      r.images[v] = {v - layout.offset(j)};
+      continue;
+    }
+    for (const auto& [to, w] : out[v]) {
+      if (r.distance[to] + w == r.distance[v]) {
+        r.images[v].insert(r.images[to].begin(), r.images[to].end());
+      }
+    }
+  }
+  return r;
+}
 
 }  // namespace cmaps::test
 
