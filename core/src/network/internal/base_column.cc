@@ -89,6 +89,22 @@ ColumnValue BaseColumn::Value(const GreedyGraph& graph, int v) const {
   });
 }
 
+void BaseColumn::Map(const GreedyGraph& graph, int i, std::span<int> out) const {
+  const int m = layout_.num_samples(i);
+  if (const int rank = layout_.base_rank(i); rank >= 0) {
+    const int begin = layout_.base_point_of(rank, 0);
+    std::copy(image_.begin() + begin, image_.begin() + begin + m, out.begin());
+    return;
+  }
+  if (i == target_) {
+    for (int s = 0; s < m; ++s) out[s] = s;
+    return;
+  }
+  const auto current = [this](int u) { return ColumnValue{distance_[u], image_[u]}; };
+  const int offset = layout_.offset(i);
+  for (int s = 0; s < m; ++s) out[s] = Derive(graph, offset + s, 0, current).image;
+}
+
 ColumnValue BaseColumn::Get(const GreedyGraph& graph, ColumnScratch& s, int v,
                             bool fresh) {
   const int bp = layout_.base_point(v);

@@ -78,6 +78,8 @@ class BaseColumn {
   // must be the one the column was last updated with).
   ColumnValue Value(const GreedyGraph& graph, int v) const;
   int Image(const GreedyGraph& graph, int v) const { return Value(graph, v).image; }
+  // Image() of every sample of shape i, into out (M_i entries).
+  void Map(const GreedyGraph& graph, int i, std::span<int> out) const;
   size_t MemoryBytes() const;
 
  private:

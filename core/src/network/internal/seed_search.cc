@@ -54,10 +54,7 @@ void SeedSearch::EnsureScratch(int threads) {
 
 PointMap SeedSearch::Map(int i, int j) const {
   PointMap map(layout_.num_samples(i));
-  const int offset = layout_.offset(i);
-  for (int s = 0; s < layout_.num_samples(i); ++s) {
-    map[s] = columns_[j].Image(graph_, offset + s);
-  }
+  columns_[j].Map(graph_, i, map);
   return map;
 }
 
