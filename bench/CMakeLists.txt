@@ -25,6 +25,8 @@ cmaps_cc_bench(NAME matcher_bench SRCS matcher_bench.cc
   DEPS cmaps::initial cmaps::collection cmaps::shape cmaps::mesh cmaps::command_line)
 # Point lookups, whole maps, network + index build time and memory on synthetic networks.
 cmaps_cc_bench(NAME network_bench SRCS network_bench.cc DEPS cmaps::network benchmark::benchmark)
+# The network stage alone at any n (a driver printing figures and checksums of the result).
+cmaps_cc_bench(NAME network_scale SRCS network_scale.cc DEPS cmaps::network cmaps::command_line)
 # The whole build pipeline on a benchmark collection (FAUST-20 by default, from
 # corrupted ground-truth maps or the built-in matcher): stage times, memory, accuracy.
 cmaps_cc_bench(NAME collection_bench SRCS collection_bench.cc

@@ -37,12 +37,32 @@ SeedSearch::SeedSearch(std::span<const Shape> shapes, const VertexLayout& layout
   three_ = ChooseCycles(n_, 3, options_.max_sampled_cycles, options_.seed, &total_three);
   sampled_ = static_cast<int64_t>(two_.size()) < total_two ||
              static_cast<int64_t>(three_.size()) < total_three;
+  cycle_slot_.assign(static_cast<size_t>(n_) * n_, -1);
+  int slots = 0;
+  auto use = [&](int i, int j) {
+    int& slot = cycle_slot_[static_cast<size_t>(i) * n_ + j];
+    if (slot < 0) slot = slots++;
+  };
+  for (const Cycle& c : two_) {
+    use(c.a, c.b);
+    use(c.b, c.a);
+  }
+  for (const Cycle& c : three_) {
+    use(c.a, c.b);
+    use(c.b, c.c);
+    use(c.c, c.a);
+  }
+  cycle_maps_.resize(slots);
+  changed_.resize(n_);
 }
 
 size_t SeedSearch::MemoryBytes() const {
   size_t bytes = graph_.MemoryBytes();
   for (const BaseColumn& c : columns_) bytes += c.MemoryBytes();
   for (const auto& s : scratch_) bytes += s->MemoryBytes();
+  bytes += cycle_slot_.capacity() * sizeof(int);
+  for (const PointMap& m : cycle_maps_) bytes += m.capacity() * sizeof(int);
+  for (const auto& c : changed_) bytes += c.capacity() * sizeof(std::pair<int, int>);
   return bytes + map_sums_.capacity() * sizeof(TermSum);
 }
 
@@ -59,11 +79,12 @@ PointMap SeedSearch::Map(int i, int j) const {
 }
 
 TermSum SeedSearch::CycleSum(const Cycle& c) const {
-  const PointMap first = Map(c.a, c.b);
   if (c.c < 0) {
-    return CycleTerms(shapes_[c.a].distances, first, Map(c.b, c.a), {}, sigma_);
+    return CycleTerms(shapes_[c.a].distances, CycleMap(c.a, c.b), CycleMap(c.b, c.a), {},
+                      sigma_);
   }
-  return CycleTerms(shapes_[c.a].distances, first, Map(c.b, c.c), Map(c.c, c.a), sigma_);
+  return CycleTerms(shapes_[c.a].distances, CycleMap(c.a, c.b), CycleMap(c.b, c.c),
+                    CycleMap(c.c, c.a), sigma_);
 }
 
 SeedCriteria SeedSearch::Criteria(const std::vector<TermSum>& maps,
@@ -147,6 +168,11 @@ void SeedSearch::Start(std::span<const GraphEdge> tree_edges) {
 #pragma omp for schedule(dynamic, 1)
     for (int j = 0; j < n_; ++j) columns_[j].Solve(graph_, scratch);
   }
+#pragma omp parallel for schedule(dynamic, 16) if (parallel_)
+  for (int ij = 0; ij < n_ * n_; ++ij) {
+    if (const int slot = cycle_slot_[ij]; slot >= 0)
+      cycle_maps_[slot] = Map(ij / n_, ij % n_);
+  }
   map_sums_.assign(static_cast<size_t>(n_) * n_, TermSum());
 #pragma omp parallel for schedule(dynamic, 1) if (parallel_)
   for (int ij = 0; ij < n_ * n_; ++ij) {
@@ -173,20 +199,26 @@ SeedSearch::Outcome SeedSearch::Try(std::span<const GraphEdge> edges) {
 #pragma omp single
     EnsureScratch(omp_get_num_threads());
     ColumnScratch& scratch = *scratch_[omp_get_thread_num()];
-    // Samples whose image in S_j changed, with the image they had before, sorted by
-    // vertex (so grouped by shape).
-    std::vector<std::pair<int, int>> changed;
 #pragma omp for schedule(dynamic, 1)
     for (int j = 0; j < n_; ++j) {
+      // Samples whose image in S_j changed, with the image they had before, sorted by
+      // vertex (so grouped by shape).
+      std::vector<std::pair<int, int>>& changed = changed_[j];
       columns_[j].AddEdges(graph_, edges, scratch, &changed);
       // Column j only writes the entries (i, j): no race.
       for (size_t begin = 0; begin < changed.size();) {
         const int i = layout_.shape_of(changed[begin].first);
         size_t end = begin;
         while (end < changed.size() && layout_.shape_of(changed[end].first) == i) ++end;
-        affected[static_cast<size_t>(i) * n_ + j] = 1;
-        NeighborDelta(i, j, std::span(changed).subspan(begin, end - begin),
-                      &maps[static_cast<size_t>(i) * n_ + j]);
+        const size_t ij = static_cast<size_t>(i) * n_ + j;
+        affected[ij] = 1;
+        NeighborDelta(i, j, std::span(changed).subspan(begin, end - begin), &maps[ij]);
+        if (const int slot = cycle_slot_[ij]; slot >= 0) {
+          for (size_t k = begin; k < end; ++k) {
+            const int v = changed[k].first;
+            cycle_maps_[slot][v - layout_.offset(i)] = columns_[j].Image(graph_, v);
+          }
+        }
         begin = end;
       }
     }
@@ -228,7 +260,15 @@ SeedSearch::Outcome SeedSearch::Try(std::span<const GraphEdge> edges) {
     return outcome;
   }
 #pragma omp parallel for schedule(dynamic, 1) if (parallel_)
-  for (int j = 0; j < n_; ++j) columns_[j].Undo();
+  for (int j = 0; j < n_; ++j) {
+    columns_[j].Undo();
+    for (const auto& [v, before] : changed_[j]) {
+      const int i = layout_.shape_of(v);
+      if (const int slot = cycle_slot_[static_cast<size_t>(i) * n_ + j]; slot >= 0) {
+        cycle_maps_[slot][v - layout_.offset(i)] = before;
+      }
+    }
+  }
   for (auto it = edges.rbegin(); it != edges.rend(); ++it) graph_.RemoveLast(*it);
   return outcome;
 }

@@ -54,6 +54,9 @@ class SeedSearch {
   void NeighborDelta(int i, int j, std::span<const std::pair<int, int>> changed,
                      TermSum* sum) const;
   TermSum CycleSum(const Cycle& c) const;
+  const PointMap& CycleMap(int i, int j) const {
+    return cycle_maps_[cycle_slot_[static_cast<size_t>(i) * n_ + j]];
+  }
   // At least `threads` scratch buffers (called by one thread of a parallel region).
   void EnsureScratch(int threads);
   SeedCriteria Criteria(const std::vector<TermSum>& maps, const std::vector<TermSum>& two,
@@ -77,6 +80,12 @@ class SeedSearch {
   std::vector<TermSum> map_sums_;
   std::vector<Cycle> two_, three_;
   std::vector<TermSum> two_sums_, three_sums_;
+  // The maps that the sampled cycles read, kept whole (at most 5 max_sampled_cycles of
+  // them, whatever n): cycle_slot_[i * n + j] is phi_ij's index in cycle_maps_, or -1.
+  // Updated from the changed samples of each column and restored on refusal.
+  std::vector<int> cycle_slot_;
+  std::vector<PointMap> cycle_maps_;
+  std::vector<std::vector<std::pair<int, int>>> changed_;  // per column, last Try
   bool sampled_ = false;
   SeedCriteria criteria_;
 };
