@@ -3,10 +3,11 @@
 // summary, the greedy's memory and CPU, and a checksum of M_seed and of every phi_ij of
 // the result, so that two builds of the code can be compared for the same network.
 //
-//   build/bench/network_scale --shapes 100 [--candidates K]
+//   build/bench/network_scale --shapes 100 [--candidates K] [--relax]
 //
-// --candidates K stops the greedy after K candidates (default: all of them). Run it
-// under /usr/bin/time -v for the process's CPU and peak memory.
+// --candidates K stops the greedy after K candidates (default: all of them); --relax
+// sets NetworkOptions::relax_cycle_bound. Run it under /usr/bin/time -v for the
+// process's CPU and peak memory.
 #include <cstdint>
 #include <cstdio>
 
@@ -22,7 +23,7 @@ uint64_t Mix(uint64_t h, uint64_t v) { return (h ^ v) * 0x100000001B3ULL; }
 
 int main(int argc, char** argv) {
   const std::optional<cmaps::cli::ParsedFlags> flags = cmaps::bench::ParseBenchFlags(
-      kProgram, argc, argv, {{"shapes", true}, {"candidates", true}});
+      kProgram, argc, argv, {{"shapes", true}, {"candidates", true}, {"relax", false}});
   if (!flags) return 2;
   int n = 100, candidates = -1;
   if (!cmaps::bench::ReadInt(kProgram, *flags, "shapes", 3, 5000, &n) ||
@@ -32,6 +33,7 @@ int main(int argc, char** argv) {
   cmaps::bench::Instance inst = cmaps::bench::MakeInstance(n);
   cmaps::NetworkOptions options;
   options.max_candidates = candidates;
+  options.relax_cycle_bound = flags->Has("relax");
   cmaps::NetworkSummary summary;
   absl::StatusOr<cmaps::Network> network =
       cmaps::BuildNetwork(inst.shapes, inst.bases, inst.sigma, options, &summary);

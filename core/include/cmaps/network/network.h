@@ -97,9 +97,11 @@ struct NetworkSummary {
   double total_seconds = 0.0;
   double cpu_seconds = 0.0;         // process CPU time over the build (all threads)
   double greedy_cpu_seconds = 0.0;  // process CPU time of the augmentation loop
-  size_t greedy_bytes = 0;          // distance columns kept during the greedy
-  size_t network_bytes = 0;         // Network::MemoryBytes of the result
-  int pairs_reused = 0;             // weights taken from a NetworkCache
+  // State of the greedy: distance columns (at base points), their scratch, per-map
+  // sums, the sampled cycles' maps and G's edge lists.
+  size_t greedy_bytes = 0;
+  size_t network_bytes = 0;  // Network::MemoryBytes of the result
+  int pairs_reused = 0;      // weights taken from a NetworkCache
   std::string BriefReport() const;
 };
 

@@ -12,46 +12,28 @@ constexpr float kInf = std::numeric_limits<float>::infinity();
 using Greater = std::greater<std::pair<float, int>>;
 }  // namespace
 
-ColumnScratch::ColumnScratch(const VertexLayout& layout) {
-  const size_t nv = layout.num_vertices();
-  before_at.assign(nv, 0);
-  during_at.assign(nv, 0);
-  tie_at.assign(nv, 0);
-  pending_at.assign(nv, 0);
-  before.resize(nv);
-  during.resize(nv);
-  pending.resize(nv);
-  base_at.assign(layout.num_base_points(), 0);
-  base_before.resize(layout.num_base_points());
-}
+ColumnScratch::ColumnScratch(const VertexLayout& layout)
+    : vertex(layout.num_vertices()), base(layout.num_base_points()) {}
 
 void ColumnScratch::NextEpoch() {
   if (++epoch != 0) return;
-  for (auto* v : {&before_at, &during_at, &tie_at, &pending_at, &base_at}) {
-    std::fill(v->begin(), v->end(), 0);
-  }
+  std::fill(vertex.begin(), vertex.end(), Vertex());
+  std::fill(base.begin(), base.end(), Base());
   epoch = 1;
 }
 
 size_t ColumnScratch::MemoryBytes() const {
-  return (before_at.capacity() + during_at.capacity() + tie_at.capacity() +
-          pending_at.capacity() + base_at.capacity()) *
-             sizeof(uint32_t) +
-         (before.capacity() + during.capacity() + base_before.capacity()) *
-             sizeof(ColumnValue) +
-         (pending.capacity() + read.capacity()) * sizeof(int) +
-         heap.capacity() * sizeof(std::pair<float, int>);
+  return vertex.capacity() * sizeof(Vertex) + base.capacity() * sizeof(Base) +
+         read.capacity() * sizeof(int) + heap.capacity() * sizeof(std::pair<float, int>);
 }
 
 BaseColumn::BaseColumn(const VertexLayout& layout, int target)
     : layout_(layout), target_(target) {
-  distance_.assign(layout.num_base_points(), kInf);
-  image_.assign(layout.num_base_points(), kUnmapped);
+  value_.assign(layout.num_base_points(), {kInf, kUnmapped});
 }
 
 size_t BaseColumn::MemoryBytes() const {
-  return distance_.capacity() * sizeof(float) + image_.capacity() * sizeof(int) +
-         log_.capacity() * sizeof(Change);
+  return value_.capacity() * sizeof(ColumnValue) + log_.capacity() * sizeof(Change);
 }
 
 template <class BaseValue>
@@ -82,25 +64,23 @@ ColumnValue BaseColumn::Derive(const GreedyGraph& graph, int v, int skip,
 
 ColumnValue BaseColumn::Value(const GreedyGraph& graph, int v) const {
   const int bp = layout_.base_point(v);
-  if (bp >= 0) return {distance_[bp], image_[bp]};
+  if (bp >= 0) return value_[bp];
   if (layout_.shape_of(v) == target_) return {0.0f, v - layout_.offset(target_)};
-  return Derive(graph, v, 0, [this](int u) {
-    return ColumnValue{distance_[u], image_[u]};
-  });
+  return Derive(graph, v, 0, [this](int u) { return value_[u]; });
 }
 
 void BaseColumn::Map(const GreedyGraph& graph, int i, std::span<int> out) const {
   const int m = layout_.num_samples(i);
   if (const int rank = layout_.base_rank(i); rank >= 0) {
     const int begin = layout_.base_point_of(rank, 0);
-    std::copy(image_.begin() + begin, image_.begin() + begin + m, out.begin());
+    for (int s = 0; s < m; ++s) out[s] = value_[begin + s].image;
     return;
   }
   if (i == target_) {
     for (int s = 0; s < m; ++s) out[s] = s;
     return;
   }
-  const auto current = [this](int u) { return ColumnValue{distance_[u], image_[u]}; };
+  const auto current = [this](int u) { return value_[u]; };
   const int offset = layout_.offset(i);
   for (int s = 0; s < m; ++s) out[s] = Derive(graph, offset + s, 0, current).image;
 }
@@ -108,34 +88,34 @@ void BaseColumn::Map(const GreedyGraph& graph, int i, std::span<int> out) const 
 ColumnValue BaseColumn::Get(const GreedyGraph& graph, ColumnScratch& s, int v,
                             bool fresh) {
   const int bp = layout_.base_point(v);
-  if (bp >= 0) return {distance_[bp], image_[bp]};
-  if (s.during_at[v] == s.epoch) return s.during[v];
+  if (bp >= 0) return value_[bp];
+  ColumnScratch::Vertex& x = s.vertex[v];
+  if (x.during_at == s.epoch) return x.during;
   if (layout_.shape_of(v) == target_) return {0.0f, v - layout_.offset(target_)};
   if (fresh) return {kInf, kUnmapped};
-  if (s.before_at[v] != s.epoch) {
-    const int skip = s.pending_at[v] == s.epoch ? s.pending[v] : 0;
-    s.before[v] = Derive(graph, v, skip, [&](int u) {
-      return s.base_at[u] == s.epoch ? s.base_before[u]
-                                     : ColumnValue{distance_[u], image_[u]};
+  if (x.before_at != s.epoch) {
+    const int skip = x.pending_at == s.epoch ? x.pending : 0;
+    x.before = Derive(graph, v, skip, [&](int u) {
+      const ColumnScratch::Base& b = s.base[u];
+      return b.at == s.epoch ? b.before : value_[u];
     });
-    s.before_at[v] = s.epoch;
+    x.before_at = s.epoch;
     s.read.push_back(v);
   }
-  return s.before[v];
+  return x.before;
 }
 
 void BaseColumn::Set(ColumnScratch& s, int v, float d, int image, bool log) {
   if (const int bp = layout_.base_point(v); bp >= 0) {
-    if (log && s.base_at[bp] != s.epoch) {
-      s.base_at[bp] = s.epoch;
-      s.base_before[bp] = {distance_[bp], image_[bp]};
-      log_.push_back({bp, s.base_before[bp]});
+    if (ColumnScratch::Base& b = s.base[bp]; log && b.at != s.epoch) {
+      b.at = s.epoch;
+      b.before = value_[bp];
+      log_.push_back({bp, b.before});
     }
-    distance_[bp] = d;
-    image_[bp] = image;
+    value_[bp] = {d, image};
   } else {
-    s.during[v] = {d, image};
-    s.during_at[v] = s.epoch;
+    s.vertex[v].during = {d, image};
+    s.vertex[v].during_at = s.epoch;
   }
   s.heap.emplace_back(d, v);
   std::push_heap(s.heap.begin(), s.heap.end(), Greater());
@@ -143,16 +123,12 @@ void BaseColumn::Set(ColumnScratch& s, int v, float d, int image, bool log) {
 
 void BaseColumn::Solve(const GreedyGraph& graph, ColumnScratch& s) {
   s.NextEpoch();
-  std::fill(distance_.begin(), distance_.end(), kInf);
-  std::fill(image_.begin(), image_.end(), kUnmapped);
+  std::fill(value_.begin(), value_.end(), ColumnValue{kInf, kUnmapped});
   log_.clear();
   s.heap.clear();
   const int begin = layout_.offset(target_), m = layout_.num_samples(target_);
   if (const int rank = layout_.base_rank(target_); rank >= 0) {
-    for (int t = 0; t < m; ++t) {
-      distance_[layout_.base_point_of(rank, t)] = 0.0f;
-      image_[layout_.base_point_of(rank, t)] = t;
-    }
+    for (int t = 0; t < m; ++t) value_[layout_.base_point_of(rank, t)] = {0.0f, t};
   }
   for (int v = begin; v < begin + m; ++v) s.heap.emplace_back(0.0f, v);
   std::make_heap(s.heap.begin(), s.heap.end(), Greater());
@@ -172,7 +148,7 @@ void BaseColumn::Propagate(const GreedyGraph& graph, ColumnScratch& s, bool fres
       if (nd < old) {
         Set(s, e.from, nd, at.image, /*log=*/!fresh);
       } else if (!fresh && nd == old) {
-        s.tie_at[e.from] = s.epoch;  // read only for non-base vertices
+        s.vertex[e.from].tie_at = s.epoch;  // read only for non-base vertices
       }
     }
   }
@@ -186,11 +162,12 @@ void BaseColumn::AddEdges(const GreedyGraph& graph, std::span<const GraphEdge> a
   const size_t logged = log_.size();
   for (const GraphEdge& e : added) {
     if (layout_.base_point(e.from) >= 0) continue;
-    if (s.pending_at[e.from] != s.epoch) {
-      s.pending_at[e.from] = s.epoch;
-      s.pending[e.from] = 0;
+    ColumnScratch::Vertex& x = s.vertex[e.from];
+    if (x.pending_at != s.epoch) {
+      x.pending_at = s.epoch;
+      x.pending = 0;
     }
-    ++s.pending[e.from];
+    ++x.pending;
   }
   for (const GraphEdge& e : added) {
     const ColumnValue to = Get(graph, s, e.to, false);
@@ -199,7 +176,7 @@ void BaseColumn::AddEdges(const GreedyGraph& graph, std::span<const GraphEdge> a
     if (d < from) {
       Set(s, e.from, d, to.image, /*log=*/true);
     } else if (d == from) {
-      s.tie_at[e.from] = s.epoch;
+      s.vertex[e.from].tie_at = s.epoch;
     }
   }
   Propagate(graph, s, /*fresh=*/false);
@@ -207,15 +184,16 @@ void BaseColumn::AddEdges(const GreedyGraph& graph, std::span<const GraphEdge> a
   changed->clear();
   for (size_t k = logged; k < log_.size(); ++k) {
     const Change& c = log_[k];
-    if (image_[c.base_point] != c.before.image) {
+    if (value_[c.base_point].image != c.before.image) {
       changed->push_back({layout_.base_point_vertex(c.base_point), c.before.image});
     }
   }
   // A non-base vertex whose distance did not decrease keeps its image unless a changed
   // base point now ties with it (flagged by the relaxation).
   for (int v : s.read) {
-    if (s.during_at[v] != s.epoch && s.tie_at[v] != s.epoch) continue;
-    const int before = s.before[v].image;
+    const ColumnScratch::Vertex& x = s.vertex[v];
+    if (x.during_at != s.epoch && x.tie_at != s.epoch) continue;
+    const int before = x.before.image;
     if (Value(graph, v).image != before) changed->push_back({v, before});
   }
   std::sort(changed->begin(), changed->end());
@@ -223,8 +201,7 @@ void BaseColumn::AddEdges(const GreedyGraph& graph, std::span<const GraphEdge> a
 
 void BaseColumn::Undo() {
   for (auto it = log_.rbegin(); it != log_.rend(); ++it) {
-    distance_[it->base_point] = it->before.distance;
-    image_[it->base_point] = it->before.image;
+    value_[it->base_point] = it->before;
   }
   log_.clear();
 }

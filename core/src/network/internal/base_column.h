@@ -45,16 +45,23 @@ struct ColumnScratch {
   size_t MemoryBytes() const;
 
   uint32_t epoch = 0;
-  // Per vertex (used for non-base vertices): the value before the update (computed when
-  // first read), the value set during the update, a relaxation that tied with the value,
-  // the number of out-edges that the update added.
-  std::vector<uint32_t> before_at, during_at, tie_at, pending_at;
-  std::vector<ColumnValue> before, during;
-  std::vector<int> pending;
+  // Per vertex (used for non-base vertices), side by side for one cache line per
+  // vertex: the value before the update (computed when first read), the value set
+  // during the update, a relaxation that tied with the value, the number of out-edges
+  // that the update added. A field counts when its stamp equals `epoch`.
+  struct Vertex {
+    uint32_t before_at = 0, during_at = 0, tie_at = 0, pending_at = 0;
+    ColumnValue before{}, during{};
+    int pending = 0;
+  };
+  std::vector<Vertex> vertex;
   std::vector<int> read;  // non-base vertices whose value before was computed
   // Per base point: its value before the update, once changed.
-  std::vector<uint32_t> base_at;
-  std::vector<ColumnValue> base_before;
+  struct Base {
+    uint32_t at = 0;
+    ColumnValue before{};
+  };
+  std::vector<Base> base;
   std::vector<std::pair<float, int>> heap;  // min-heap on distance
 };
 
@@ -99,9 +106,8 @@ class BaseColumn {
 
   const VertexLayout& layout_;
   int target_;
-  std::vector<float> distance_;  // per base point
-  std::vector<int> image_;       // per base point
-  std::vector<Change> log_;      // first change of each base point since ClearLog
+  std::vector<ColumnValue> value_;  // per base point
+  std::vector<Change> log_;         // first change of each base point since ClearLog
 };
 
 }  // namespace cmaps::network_internal

@@ -112,10 +112,17 @@ SeedCriteria SeedSearch::Criteria(const std::vector<TermSum>& maps,
 }
 
 void SeedSearch::NeighborDelta(int i, int j, std::span<const std::pair<int, int>> changed,
-                               TermSum* sum) const {
+                               TermSum* sum, PointMap* cycle_map) const {
   const int offset = layout_.offset(i);
   const BaseColumn& column = columns_[j];
-  auto phi = [&](int s) { return column.Image(graph_, offset + s); };
+  // Current images, each derived once (a non-base sample's costs its out-edges).
+  constexpr int kUnknown = -3;
+  std::vector<int> current(layout_.num_samples(i), kUnknown);
+  auto phi = [&](int s) {
+    int& t = current[s];
+    if (t == kUnknown) t = column.Image(graph_, offset + s);
+    return t;
+  };
   // old[s]: image before the update for changed samples, kNotChanged otherwise.
   constexpr int kNotChanged = -2;
   std::vector<int> old(layout_.num_samples(i), kNotChanged);
@@ -142,6 +149,7 @@ void SeedSearch::NeighborDelta(int i, int j, std::span<const std::pair<int, int>
   for (const auto& entry : changed) {
     const int s = entry.first - offset;
     const int now = phi(s);
+    if (cycle_map != nullptr) (*cycle_map)[s] = now;
     // Edges (s, nb): every one touches a changed sample.
     for (int nb : knn_[i].neighbors(s)) {
       const int nb_now = phi(nb);
@@ -212,13 +220,9 @@ SeedSearch::Outcome SeedSearch::Try(std::span<const GraphEdge> edges) {
         while (end < changed.size() && layout_.shape_of(changed[end].first) == i) ++end;
         const size_t ij = static_cast<size_t>(i) * n_ + j;
         affected[ij] = 1;
-        NeighborDelta(i, j, std::span(changed).subspan(begin, end - begin), &maps[ij]);
-        if (const int slot = cycle_slot_[ij]; slot >= 0) {
-          for (size_t k = begin; k < end; ++k) {
-            const int v = changed[k].first;
-            cycle_maps_[slot][v - layout_.offset(i)] = columns_[j].Image(graph_, v);
-          }
-        }
+        const int slot = cycle_slot_[ij];
+        NeighborDelta(i, j, std::span(changed).subspan(begin, end - begin), &maps[ij],
+                      slot >= 0 ? &cycle_maps_[slot] : nullptr);
         begin = end;
       }
     }

@@ -50,9 +50,10 @@ class SeedSearch {
 
  private:
   // Adds to *sum the change of the neighbour terms of phi_ij when the samples in
-  // `changed` (global vertex, previous image) took their current images.
+  // `changed` (global vertex, previous image) took their current images, and writes
+  // those images into *cycle_map when not null.
   void NeighborDelta(int i, int j, std::span<const std::pair<int, int>> changed,
-                     TermSum* sum) const;
+                     TermSum* sum, PointMap* cycle_map) const;
   TermSum CycleSum(const Cycle& c) const;
   const PointMap& CycleMap(int i, int j) const {
     return cycle_maps_[cycle_slot_[static_cast<size_t>(i) * n_ + j]];
