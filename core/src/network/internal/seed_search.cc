@@ -53,7 +53,7 @@ SeedSearch::SeedSearch(std::span<const Shape> shapes, const VertexLayout& layout
     use(c.c, c.a);
   }
   cycle_maps_.resize(slots);
-  changed_.resize(n_);
+  cycle_undo_.resize(n_);
 }
 
 size_t SeedSearch::MemoryBytes() const {
@@ -62,7 +62,7 @@ size_t SeedSearch::MemoryBytes() const {
   for (const auto& s : scratch_) bytes += s->MemoryBytes();
   bytes += cycle_slot_.capacity() * sizeof(int);
   for (const PointMap& m : cycle_maps_) bytes += m.capacity() * sizeof(int);
-  for (const auto& c : changed_) bytes += c.capacity() * sizeof(std::pair<int, int>);
+  for (const auto& u : cycle_undo_) bytes += u.capacity() * sizeof(CycleUndo);
   return bytes + map_sums_.capacity() * sizeof(TermSum);
 }
 
@@ -207,12 +207,13 @@ SeedSearch::Outcome SeedSearch::Try(std::span<const GraphEdge> edges) {
 #pragma omp single
     EnsureScratch(omp_get_num_threads());
     ColumnScratch& scratch = *scratch_[omp_get_thread_num()];
+    // Samples whose image in S_j changed, with the image they had before, sorted by
+    // vertex (so grouped by shape); one buffer per thread.
+    std::vector<std::pair<int, int>> changed;
 #pragma omp for schedule(dynamic, 1)
     for (int j = 0; j < n_; ++j) {
-      // Samples whose image in S_j changed, with the image they had before, sorted by
-      // vertex (so grouped by shape).
-      std::vector<std::pair<int, int>>& changed = changed_[j];
       columns_[j].AddEdges(graph_, edges, scratch, &changed);
+      cycle_undo_[j].clear();
       // Column j only writes the entries (i, j): no race.
       for (size_t begin = 0; begin < changed.size();) {
         const int i = layout_.shape_of(changed[begin].first);
@@ -223,6 +224,12 @@ SeedSearch::Outcome SeedSearch::Try(std::span<const GraphEdge> edges) {
         const int slot = cycle_slot_[ij];
         NeighborDelta(i, j, std::span(changed).subspan(begin, end - begin), &maps[ij],
                       slot >= 0 ? &cycle_maps_[slot] : nullptr);
+        if (slot >= 0) {
+          for (size_t k = begin; k < end; ++k) {
+            cycle_undo_[j].push_back(
+                {slot, changed[k].first - layout_.offset(i), changed[k].second});
+          }
+        }
         begin = end;
       }
     }
@@ -266,12 +273,7 @@ SeedSearch::Outcome SeedSearch::Try(std::span<const GraphEdge> edges) {
 #pragma omp parallel for schedule(dynamic, 1) if (parallel_)
   for (int j = 0; j < n_; ++j) {
     columns_[j].Undo();
-    for (const auto& [v, before] : changed_[j]) {
-      const int i = layout_.shape_of(v);
-      if (const int slot = cycle_slot_[static_cast<size_t>(i) * n_ + j]; slot >= 0) {
-        cycle_maps_[slot][v - layout_.offset(i)] = before;
-      }
-    }
+    for (const CycleUndo& u : cycle_undo_[j]) cycle_maps_[u.slot][u.sample] = u.before;
   }
   for (auto it = edges.rbegin(); it != edges.rend(); ++it) graph_.RemoveLast(*it);
   return outcome;

@@ -86,7 +86,11 @@ class SeedSearch {
   // Updated from the changed samples of each column and restored on refusal.
   std::vector<int> cycle_slot_;
   std::vector<PointMap> cycle_maps_;
-  std::vector<std::vector<std::pair<int, int>>> changed_;  // per column, last Try
+  // Per column, the images of cycle_maps_ that the last Try changed, as they were.
+  struct CycleUndo {
+    int slot, sample, before;
+  };
+  std::vector<std::vector<CycleUndo>> cycle_undo_;
   bool sampled_ = false;
   SeedCriteria criteria_;
 };
