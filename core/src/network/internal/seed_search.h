@@ -1,16 +1,20 @@
 // State of the greedy augmentation of M_seed (Sec. 5.3): the distance columns of G for
-// every target shape, the per-map neighbour sums and the sampled cycles, all updated
-// incrementally when a candidate map pair is tried, and restored when it is refused.
+// every target shape (at base points only: n |B| M entries, see base_column.h), the
+// per-map neighbour sums and the sampled cycles, all updated incrementally when a
+// candidate map pair is tried, and restored when it is refused.
 #ifndef CMAPS_NETWORK_INTERNAL_SEED_SEARCH_H_
 #define CMAPS_NETWORK_INTERNAL_SEED_SEARCH_H_
 
+#include <memory>
 #include <span>
 #include <vector>
 
+#include "cmaps/maps/point_map.h"
 #include "cmaps/network/network.h"
 #include "cmaps/shape/knn_graph.h"
+#include "network/internal/base_column.h"
+#include "network/internal/greedy_graph.h"
 #include "network/internal/quality_terms.h"
-#include "network/internal/target_column.h"
 
 namespace cmaps::network_internal {
 
@@ -37,14 +41,25 @@ class SeedSearch {
   int num_two_cycles() const { return static_cast<int>(two_.size()); }
   int num_three_cycles() const { return static_cast<int>(three_.size()); }
   bool cycles_sampled() const { return sampled_; }
+  // Columns, scratch, per-map sums and the graph's edge lists.
   size_t MemoryBytes() const;
 
+  // phi_ij on every sample of S_i in the current state (i != j): what the criteria
+  // measure. For tests and for the cycle terms.
+  PointMap Map(int i, int j) const;
+
  private:
-  std::span<const int> Phi(int i, int j) const;
   // Adds to *sum the change of the neighbour terms of phi_ij when the samples in
-  // `changed` (global vertex, previous image) took their current images.
+  // `changed` (global vertex, previous image) took their current images, and writes
+  // those images into *cycle_map when not null.
   void NeighborDelta(int i, int j, std::span<const std::pair<int, int>> changed,
-                     TermSum* sum) const;
+                     TermSum* sum, PointMap* cycle_map) const;
+  TermSum CycleSum(const Cycle& c) const;
+  const PointMap& CycleMap(int i, int j) const {
+    return cycle_maps_[cycle_slot_[static_cast<size_t>(i) * n_ + j]];
+  }
+  // At least `threads` scratch buffers (called by one thread of a parallel region).
+  void EnsureScratch(int threads);
   SeedCriteria Criteria(const std::vector<TermSum>& maps, const std::vector<TermSum>& two,
                         const std::vector<TermSum>& three) const;
 
@@ -56,15 +71,26 @@ class SeedSearch {
   std::vector<KnnGraph> knn_;
   // reverse_[i][n]: the samples s of S_i with n among their neighbours in knn_[i].
   std::vector<std::vector<std::vector<int>>> reverse_;
-  ReverseGraph graph_;
+  GreedyGraph graph_;
   bool parallel_;
-  std::vector<TargetColumn> columns_;
+  std::vector<BaseColumn> columns_;
+  std::vector<std::unique_ptr<ColumnScratch>> scratch_;  // one per OpenMP thread
   // n x n sums of the neighbour terms per map. Updated by differences over the edges of
   // A_i touching the samples whose image changed, so `max` is not maintained here (the
   // acceptance rule only uses the means).
   std::vector<TermSum> map_sums_;
   std::vector<Cycle> two_, three_;
   std::vector<TermSum> two_sums_, three_sums_;
+  // The maps that the sampled cycles read, kept whole (at most 5 max_sampled_cycles of
+  // them, whatever n): cycle_slot_[i * n + j] is phi_ij's index in cycle_maps_, or -1.
+  // Updated from the changed samples of each column and restored on refusal.
+  std::vector<int> cycle_slot_;
+  std::vector<PointMap> cycle_maps_;
+  // Per column, the images of cycle_maps_ that the last Try changed, as they were.
+  struct CycleUndo {
+    int slot, sample, before;
+  };
+  std::vector<std::vector<CycleUndo>> cycle_undo_;
   bool sampled_ = false;
   SeedCriteria criteria_;
 };
