@@ -94,47 +94,43 @@ std::vector<int> ReferenceDenseMap(const Shape& source, const ShapeSpectrum& ss,
 
 // A blob and a moved, re-ordered copy with their spectra (80 eigenpairs), and a sample
 // map from the known answer with every 7th sample sent to a wrong one, so that ZoomOut
-// has work to do.
-struct PairWithWrongSamples {
+// has work to do; the dense maps refine to 80 functions.
+class DenseMapOfAPairTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    const TriangleMesh blob = SymmetricBlob(4);
+    std::vector<int> perm;
+    source = MakeShape(blob, 100);
+    target = MakeShape(MovedCopy(blob, false, 1.3, &perm), 100, 5);
+    SpectrumOptions spectrum;
+    spectrum.eigen.num_eigenpairs = 80;
+    spectrum.num_points = 500;
+    for (int s = 0; s < source.num_samples(); ++s) {
+      const int right = target.vertex_to_sample[perm[source.samples[s]]];
+      sample_map.map.push_back(s % 7 == 3 ? (right + 11) % target.num_samples() : right);
+    }
+    absl::StatusOr<ShapeSpectrum> source_spectrum =
+        ComputeShapeSpectrum(source, spectrum);
+    absl::StatusOr<ShapeSpectrum> target_spectrum =
+        ComputeShapeSpectrum(target, spectrum);
+    ASSERT_TRUE(source_spectrum.ok() && target_spectrum.ok());
+    ss = *std::move(source_spectrum);
+    ts = *std::move(target_spectrum);
+    options.zoomout.final_size = 80;
+  }
+
   Shape source;
   Shape target;
-  absl::StatusOr<ShapeSpectrum> ss;
-  absl::StatusOr<ShapeSpectrum> ts;
+  ShapeSpectrum ss;
+  ShapeSpectrum ts;
   InitialMap sample_map;
+  DenseMapOptions options;
 };
-
-PairWithWrongSamples MakePairWithWrongSamples() {
-  const TriangleMesh blob = SymmetricBlob(4);
-  std::vector<int> perm;
-  Shape source = MakeShape(blob, 100);
-  Shape target = MakeShape(MovedCopy(blob, false, 1.3, &perm), 100, 5);
-  SpectrumOptions spectrum;
-  spectrum.eigen.num_eigenpairs = 80;
-  spectrum.num_points = 500;
-  InitialMap sample_map;
-  for (int s = 0; s < source.num_samples(); ++s) {
-    const int right = target.vertex_to_sample[perm[source.samples[s]]];
-    sample_map.map.push_back(s % 7 == 3 ? (right + 11) % target.num_samples() : right);
-  }
-  absl::StatusOr<ShapeSpectrum> ss = ComputeShapeSpectrum(source, spectrum);
-  absl::StatusOr<ShapeSpectrum> ts = ComputeShapeSpectrum(target, spectrum);
-  return {std::move(source), std::move(target), std::move(ss), std::move(ts),
-          std::move(sample_map)};
-}
 
 // The per-shape data keep the basis in float and the search runs in float: the images
 // must be those of the double-precision method but for rare near ties, and those a
 // next-door vertex at most.
-TEST(DenseMapTest, FloatDataGiveTheImagesOfTheDoublePrecisionMethod) {
-  const PairWithWrongSamples pair = MakePairWithWrongSamples();
-  ASSERT_TRUE(pair.ss.ok() && pair.ts.ok());
-  const Shape& source = pair.source;
-  const Shape& target = pair.target;
-  const ShapeSpectrum& ss = *pair.ss;
-  const ShapeSpectrum& ts = *pair.ts;
-  const InitialMap& sample_map = pair.sample_map;
-  DenseMapOptions options;
-  options.zoomout.final_size = 80;
+TEST_F(DenseMapOfAPairTest, FloatDataGiveTheImagesOfTheDoublePrecisionMethod) {
   const auto data = DenseMapFromSampleMap(source, ss, target, ts, sample_map, options);
   ASSERT_TRUE(data.ok()) << data.status();
   const std::vector<int> reference =
@@ -181,16 +177,7 @@ TEST(DenseMapTest, FloatDataGiveTheImagesOfTheDoublePrecisionMethod) {
 // a98b14b's Eigen products on the caller's threads). This mesh is too small to show the
 // rounding difference (the same maps without dense_map.cc's ScopedOpenMpThreads, checked
 // under ASan): the test guards the property and that the caller's setting is restored.
-TEST(DenseMapTest, TheCallersOpenMpThreadCountDoesNotChangeTheMap) {
-  const PairWithWrongSamples pair = MakePairWithWrongSamples();
-  ASSERT_TRUE(pair.ss.ok() && pair.ts.ok());
-  const Shape& source = pair.source;
-  const Shape& target = pair.target;
-  const ShapeSpectrum& ss = *pair.ss;
-  const ShapeSpectrum& ts = *pair.ts;
-  const InitialMap& sample_map = pair.sample_map;
-  DenseMapOptions options;
-  options.zoomout.final_size = 80;
+TEST_F(DenseMapOfAPairTest, TheCallersOpenMpThreadCountDoesNotChangeTheMap) {
   const int saved = omp_get_max_threads();
   std::vector<std::vector<int>> images;
   for (const int threads : {1, 2, 3}) {
