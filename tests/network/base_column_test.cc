@@ -196,33 +196,33 @@ TEST(BaseColumnTest, HandBuiltGraph) {
   EXPECT_EQ(column.Value(graph, 4).distance, kInf);
 }
 
-TEST(BaseColumnTest, MatchesAFullDijkstraThroughAddsAndUndos) {
-  std::mt19937_64 rng(7);
+// 30 random graphs of 2-7 shapes with `samples` samples and 1-3 bases, each through a
+// random number of its candidate pairs (RunSteps checks every step).
+Counts RunRandomGraphs(uint64_t seed, int samples, bool quantised) {
+  std::mt19937_64 rng(seed);
   Counts total;
   for (int trial = 0; trial < 30; ++trial) {
     SCOPED_TRACE(trial);
     const int n = 2 + static_cast<int>(rng() % 6);
     const int bases = 1 + static_cast<int>(rng() % std::min(n, 3));
-    const RandomG g = MakeG(rng, n, 8, bases, /*quantised=*/false);
+    const RandomG g = MakeG(rng, n, samples, bases, quantised);
     RunSteps(rng, g, static_cast<int>(rng() % (g.pairs.size() + 1)), &total);
-    if (HasFatalFailure()) return;
+    if (::testing::Test::HasFatalFailure()) break;
   }
+  return total;
+}
+
+TEST(BaseColumnTest, MatchesAFullDijkstraThroughAddsAndUndos) {
+  const Counts total = RunRandomGraphs(7, 8, /*quantised=*/false);
+  if (HasFatalFailure()) return;
   EXPECT_GT(total.checked, 10000);
   // Random float weights: no tie, so the images are those of TargetColumn everywhere.
   EXPECT_EQ(total.tied, 0);
 }
 
 TEST(BaseColumnTest, TiesGiveAShortestPathImage) {
-  std::mt19937_64 rng(11);
-  Counts total;
-  for (int trial = 0; trial < 30; ++trial) {
-    SCOPED_TRACE(trial);
-    const int n = 2 + static_cast<int>(rng() % 6);
-    const int bases = 1 + static_cast<int>(rng() % std::min(n, 3));
-    const RandomG g = MakeG(rng, n, 6, bases, /*quantised=*/true);
-    RunSteps(rng, g, static_cast<int>(rng() % (g.pairs.size() + 1)), &total);
-    if (HasFatalFailure()) return;
-  }
+  const Counts total = RunRandomGraphs(11, 6, /*quantised=*/true);
+  if (HasFatalFailure()) return;
   EXPECT_GT(total.tied, 300);  // the test does reach ties
   std::cout << total.tied << " tied of " << total.checked << " vertex values, "
             << total.differ_from_target_column
