@@ -59,12 +59,10 @@ absl::StatusOr<std::vector<std::vector<double>>> ConsistencyWeights(
 // The anchors of every map: synchronised (step 2), or the input's rows that kept a
 // weight.
 absl::StatusOr<std::vector<SynchronizedMap>> Anchors(
-    const ModelGraph& graph, std::span<const Shape> shapes,
+    const ModelGraph& graph, const std::vector<int>& samples,
     const std::vector<std::vector<double>>& weights, const SparseMapsOptions& options,
     SparseMapsSummary& summary) {
   if (options.synchronize) {
-    std::vector<int> samples;
-    for (const Shape& shape : shapes) samples.push_back(shape.num_samples());
     return SynchronizePartialMaps(graph, samples, weights, options.sync, &summary.sync);
   }
   std::vector<SynchronizedMap> anchors;
@@ -169,21 +167,19 @@ absl::StatusOr<ModelGraph> PrepareSparseInitialMaps(const ModelGraph& initial,
                          ConsistencyWeights(initial, shapes, sigma, options));
   const ModelGraph pairs = PairsToRead(initial, samples, options, weights);
   CMAPS_ASSIGN_OR_RETURN(const std::vector<SynchronizedMap> anchors,
-                         Anchors(pairs, shapes, weights, options, out));
+                         Anchors(pairs, samples, weights, options, out));
 
+  // A map the synchronisation emptied falls back to its own rows; a pair added by
+  // PairsToRead (after the given ones) has none and is left out.
+  const int given = static_cast<int>(initial.maps().size());
+  const auto left_out = [&](int m) { return m >= given && !HasAnchor(anchors[m]); };
   const int count = static_cast<int>(pairs.maps().size());
   std::vector<absl::StatusOr<PointMap>> extended(count, absl::UnknownError("not run"));
-  std::vector<char> left_out(count, 0);
 #pragma omp parallel for schedule(dynamic)
   for (int m = 0; m < count; ++m) {
+    if (left_out(m)) continue;
     const InitialMap& map = pairs.maps()[m];
-    // A map the synchronisation emptied falls back to its own rows; a pair added by
-    // PairsToRead has none and is left out.
     const bool own = !HasAnchor(anchors[m]);
-    if (own && m >= static_cast<int>(initial.maps().size())) {
-      left_out[m] = 1;
-      continue;
-    }
     extended[m] =
         ExtendFromAnchors(own ? map.map : anchors[m].image,
                           own ? std::vector<double>() : anchors[m].confidence,
@@ -191,8 +187,8 @@ absl::StatusOr<ModelGraph> PrepareSparseInitialMaps(const ModelGraph& initial,
   }
   ModelGraph prepared(initial.num_shapes());
   for (int m = 0; m < count; ++m) {
+    if (left_out(m)) continue;
     const InitialMap& map = pairs.maps()[m];
-    if (left_out[m]) continue;
     if (!extended[m].ok()) {
       return absl::Status(extended[m].status().code(),
                           absl::StrCat("extending map ", map.source, " -> ", map.target,
