@@ -344,21 +344,26 @@ int main(int argc, char** argv) {
         power.note = std::to_string(sync->iterations);
         if (absl::Status s = evaluate(AllPairMaps(*sync), power); !s.ok()) return Fail(s);
       }
+      // cmaps without the sparse step, with it on the given pairs, and as by default.
       struct Variant {
         const char* method;
         Cell* cell;
+        cmaps::SparseMapsMode mode;
+        int complete_graph_max_shapes;
       };
+      const int every_pair = cmaps::SparseMapsOptions().complete_graph_max_shapes;
       for (const Variant& v :
-           {Variant{"cmaps-off", &plain}, Variant{"cmaps-given", &given},
-            Variant{"cmaps", &cmaps_cell}}) {
+           {Variant{"cmaps-off", &plain, cmaps::SparseMapsMode::kOff, every_pair},
+            Variant{"cmaps-given", &given, cmaps::SparseMapsMode::kAuto, 0},
+            Variant{"cmaps", &cmaps_cell, cmaps::SparseMapsMode::kAuto, every_pair}}) {
         Cell& cell = *v.cell;
         if (!flags.Has(v.method)) continue;
         absl::StatusOr<cmaps::ModelGraph> graph =
             ToModelGraph(collection.shapes, ToVertexMaps(*keypoints, *maps));
         if (!graph.ok()) return Fail(graph.status());
         cmaps::ConsistentMapsOptions maps_options;
-        if (v.cell == &plain) maps_options.sparse.mode = cmaps::SparseMapsMode::kOff;
-        if (v.cell == &given) maps_options.sparse.complete_graph_max_shapes = 0;
+        maps_options.sparse.mode = v.mode;
+        maps_options.sparse.complete_graph_max_shapes = v.complete_graph_max_shapes;
         cmaps::NullProgress progress;
         cmaps::BuildSummary summary;
         if (absl::Status s = cmaps::BuildMaps(collection, *std::move(graph), maps_options,
