@@ -116,11 +116,23 @@ void CheckGreedy(const Collection& c, const std::vector<BaseMaps>& bases,
   for (const Shape& s : c.shapes) {
     quality_knn.emplace_back(s.distances, options.quality_neighbors);
   }
-  int64_t total_two = 0, total_three = 0;
-  const std::vector<Cycle> two =
-      ChooseCycles(n, 2, options.max_sampled_cycles, options.seed, &total_two);
-  const std::vector<Cycle> three =
-      ChooseCycles(n, 3, options.max_sampled_cycles, options.seed, &total_three);
+  // The criteria measure the maps into T and the cycles among T.
+  const std::vector<int>& targets = search.targets();
+  const int t = static_cast<int>(targets.size());
+  const int bound = std::max(4, options.greedy_target_budget / n);
+  EXPECT_EQ(t, options.greedy_target_budget == 0 ? n : std::min(n, bound));
+  EXPECT_TRUE(std::is_sorted(targets.begin(), targets.end()));
+  EXPECT_EQ(std::adjacent_find(targets.begin(), targets.end()), targets.end());
+  auto among_targets = [&](int length) {
+    int64_t total = 0;
+    std::vector<Cycle> cycles =
+        ChooseCycles(t, length, options.max_sampled_cycles, options.seed, &total);
+    for (Cycle& y : cycles) {
+      y = {targets[y.a], targets[y.b], y.c < 0 ? -1 : targets[y.c]};
+    }
+    return cycles;
+  };
+  const std::vector<Cycle> two = among_targets(2), three = among_targets(3);
 
   using Maps = std::vector<std::vector<PointMap>>;
   // The criteria evaluated from scratch on `phi`.
@@ -128,7 +140,7 @@ void CheckGreedy(const Collection& c, const std::vector<BaseMaps>& bases,
     SeedCriteria want;
     double sum = 0.0;
     for (int i = 0; i < n; ++i) {
-      for (int j = 0; j < n; ++j) {
+      for (int j : targets) {
         if (i == j) continue;
         const double m = NeighborTerms(c.shapes[i].distances, quality_knn[i],
                                        c.shapes[j].distances, phi[i][j], sigma)
@@ -137,7 +149,7 @@ void CheckGreedy(const Collection& c, const std::vector<BaseMaps>& bases,
         want.neighbor = std::max(want.neighbor, m);
       }
     }
-    if (!options.compare_max_neighbor_quality) want.neighbor = sum / (n * (n - 1));
+    if (!options.compare_max_neighbor_quality) want.neighbor = sum / (t * (n - 1));
     for (const Cycle& y : two) {
       want.cycle = std::max(want.cycle, CycleTerms(c.shapes[y.a].distances, phi[y.a][y.b],
                                                    phi[y.b][y.a], {}, sigma)
@@ -166,7 +178,7 @@ void CheckGreedy(const Collection& c, const std::vector<BaseMaps>& bases,
   // Checks the search's maps (G = `kept`) and its criteria; returns the criteria.
   auto check = [&]() -> SeedCriteria {
     Maps phi(n, std::vector<PointMap>(n));
-    for (int j = 0; j < n; ++j) {
+    for (int j : targets) {
       const test::ReverseReference ref = test::ReverseDijkstra(layout, kept, j);
       for (int i = 0; i < n; ++i) {
         if (i == j) continue;
@@ -267,6 +279,49 @@ TEST(SeedSearchTest, GeneratedCollectionWithSeveralBases) {
               << tally.tied << " tied images\n";
   }
   EXPECT_GT(accepted, 0);
+}
+
+TEST(SeedSearchTest, CriteriaOnSampledTargets) {
+  // 12 shapes, 3 bases, the criteria measured on the maps into 60 / 12 = 5 of them.
+  const Collection c = MakeCollection(12, 24, 0.02, 70, /*vary_sizes=*/true);
+  std::vector<BaseMaps> bases = MakeBaseMaps(c, {2}, 0.0, 0.0, 71);
+  for (int j = 0; j < 12; ++j) {
+    if (j != 2) test::ScrambleRegion(c, &bases[0], j, 0.25, 72 + j);
+  }
+  for (BaseMaps& b : MakeBaseMaps(c, {5, 9}, 0.05, 0.02, 90))
+    bases.push_back(std::move(b));
+  NetworkOptions options;
+  options.greedy_target_budget = 60;
+  options.relax_cycle_bound = true;
+  Tally tally;
+  CheckGreedy(c, bases, options, &tally);
+  EXPECT_EQ(tally.tried, 3 * 11 - 11);
+  EXPECT_GT(tally.accepted, 0);
+  std::cout << tally.tried << " tried, " << tally.accepted << " accepted, " << tally.tied
+            << " tied images\n";
+}
+
+TEST(ChooseTargetsTest, EveryShapeUpToTheBoundThenADistinctSample) {
+  const std::vector<int> all = {0, 1, 2, 3, 4, 5};
+  EXPECT_EQ(ChooseTargets(6, 0, 1), all);
+  EXPECT_EQ(ChooseTargets(6, 36, 1), all);  // 36 / 6 = 6 targets
+  EXPECT_EQ(ChooseTargets(6, 35, 1).size(), 5u);
+  EXPECT_EQ(ChooseTargets(6, 1, 1).size(), 4u);  // never fewer than 4
+  EXPECT_EQ(ChooseTargets(2400, 2400, 1).size(), 4u);
+  EXPECT_EQ(ChooseTargets(100, 2400, 1).size(), 24u);
+  std::vector<int> hits(50, 0);
+  for (uint64_t seed = 0; seed < 200; ++seed) {
+    const std::vector<int> t = ChooseTargets(50, 500, seed);
+    ASSERT_EQ(t.size(), 10u);
+    ASSERT_TRUE(std::is_sorted(t.begin(), t.end()));
+    ASSERT_EQ(std::adjacent_find(t.begin(), t.end()), t.end());
+    for (int j : t) ++hits.at(j);
+  }
+  // Uniform: each shape is drawn 200 * 10 / 50 = 40 times on average.
+  for (int j = 0; j < 50; ++j) EXPECT_GT(hits[j], 15) << j;
+  for (int j = 0; j < 50; ++j) EXPECT_LT(hits[j], 70) << j;
+  EXPECT_EQ(ChooseTargets(50, 500, 7), ChooseTargets(50, 500, 7));
+  EXPECT_NE(ChooseTargets(50, 500, 7), ChooseTargets(50, 500, 8));
 }
 
 }  // namespace

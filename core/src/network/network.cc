@@ -52,6 +52,9 @@ absl::Status NetworkOptions::Validate() const {
   if (max_sampled_cycles < 1) {
     return absl::InvalidArgumentError("max_sampled_cycles must be >= 1");
   }
+  if (greedy_target_budget < 0) {
+    return absl::InvalidArgumentError("greedy_target_budget must be >= 0");
+  }
   if (max_candidates < -1)
     return absl::InvalidArgumentError("max_candidates must be >= -1");
   return absl::OkStatus();

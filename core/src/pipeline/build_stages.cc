@@ -24,10 +24,13 @@
 #include "cmaps/store/byte_io.h"
 #include "cmaps/store/model_graph_codec.h"
 #include "cmaps/store/shape_codec.h"
+#include "pipeline/internal/shared_cache.h"
 #include "pipeline/internal/work_dir.h"
 
 namespace cmaps {
 namespace {
+
+using pipeline_internal::SharedCache;
 
 using pipeline_internal::SectionOrEmpty;
 using pipeline_internal::WorkDir;
@@ -122,35 +125,6 @@ absl::Status RunUnits(const std::vector<int>& units, int num_threads,
   if (progress.Cancelled()) return absl::CancelledError("build cancelled");
   return absl::OkStatus();
 }
-
-// Caches records that several units of a shard read (the shapes and spectra of the
-// pairs it matches), dropping each when the shard's last unit that needs it is done.
-template <typename T>
-class SharedCache {
- public:
-  using Load = std::function<absl::StatusOr<T>(int key)>;
-  explicit SharedCache(Load load) : load_(std::move(load)) {}
-  void Expect(int key) { ++uses_[key]; }
-  absl::StatusOr<std::shared_ptr<const T>> Get(int key) {
-    std::lock_guard lock(mutex_);
-    auto it = values_.find(key);
-    if (it != values_.end()) return it->second;
-    CMAPS_ASSIGN_OR_RETURN(T value, load_(key));
-    auto shared = std::make_shared<const T>(std::move(value));
-    values_.emplace(key, shared);
-    return shared;
-  }
-  void Release(int key) {
-    std::lock_guard lock(mutex_);
-    if (--uses_[key] <= 0) values_.erase(key);
-  }
-
- private:
-  Load load_;
-  std::mutex mutex_;
-  std::map<int, int> uses_;
-  std::map<int, std::shared_ptr<const T>> values_;
-};
 
 // One staged build: the work directory and what the stages read from it.
 class StagedBuild {
@@ -378,11 +352,16 @@ class StagedBuild {
     CMAPS_ASSIGN_OR_RETURN(const auto edges, ModelGraphEdges(valid));
     const std::vector<int> units = ShardUnits(static_cast<int>(edges.size()), shard);
     report->units = static_cast<int>(edges.size());
-    SharedCache<Shape> shapes([&](int c) { return ReadShape(valid[c]); });
-    SharedCache<ShapeSpectrum> spectra([&](int c) -> absl::StatusOr<ShapeSpectrum> {
-      CMAPS_ASSIGN_OR_RETURN(const std::shared_ptr<const Shape> shape, shapes.Get(c));
-      return ReadSpectrum(valid[c], *shape);
-    });
+    // Every thread holds two of each; the rest keep a shape's run of source edges and
+    // its most recent targets at hand.
+    const int capacity = 2 * threads() + 16;
+    SharedCache<Shape> shapes([&](int c) { return ReadShape(valid[c]); }, capacity);
+    SharedCache<ShapeSpectrum> spectra(
+        [&](int c) -> absl::StatusOr<ShapeSpectrum> {
+          CMAPS_ASSIGN_OR_RETURN(const std::shared_ptr<const Shape> shape, shapes.Get(c));
+          return ReadSpectrum(valid[c], *shape);
+        },
+        capacity);
     for (const int p : units) {
       for (const int c : {edges[p].first, edges[p].second}) {
         shapes.Expect(c);

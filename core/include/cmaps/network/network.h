@@ -53,8 +53,13 @@ struct NetworkOptions {
   double hop_cost = 1e-4;         // added to every eq 14 weight (see edge_weights.h),
                                   // normalised distance units
   int max_sampled_cycles = 1500;  // per cycle length (see quality.h)
-  uint64_t seed = 20121106;       // of the cycle sample
-  bool augment = true;            // false: M_seed is the MST alone
+  // The greedy of Sec. 5.3 measures its criteria on the maps into |T| target shapes and
+  // its cycles among them, |T| = min(n, max(4, greedy_target_budget / n)), drawn with
+  // `seed`: a candidate updates |T| distance columns of O(n |B| M) work each, so its
+  // cost stays bounded as n grows (every shape up to n = 48 by default). 0: every shape.
+  int greedy_target_budget = 2400;
+  uint64_t seed = 20121106;                   // of the cycle sample
+  bool augment = true;                        // false: M_seed is the MST alone
   bool compare_max_neighbor_quality = false;  // true: eq 17's max instead of the mean
   // false (the paper): a pair is refused whenever qual_cycle > max_cycle_quality, so a
   // tree that already exceeds the bound is never augmented. true: the bound is

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numeric>
 #include <random>
 #include <tuple>
 
@@ -103,6 +104,23 @@ std::vector<Cycle> ChooseCycles(int n, int length, int max_count, uint64_t seed,
     return std::tie(x.a, x.b, x.c) < std::tie(y.a, y.b, y.c);
   });
   return cycles;
+}
+
+std::vector<int> ChooseTargets(int n, int budget, uint64_t seed) {
+  std::vector<int> targets(std::max(n, 0));
+  std::iota(targets.begin(), targets.end(), 0);
+  const int max_count = n > 0 ? std::max(4, budget / n) : 0;
+  if (budget == 0 || n <= max_count) return targets;
+  // A partial Fisher-Yates shuffle with draws of our own (std::shuffle's are not
+  // specified), so every platform picks the same targets.
+  std::mt19937_64 rng(seed ^ 0xD1B54A32D192ED03ULL);
+  for (int k = 0; k < max_count; ++k) {
+    const int pick = k + static_cast<int>(rng() % static_cast<uint64_t>(n - k));
+    std::swap(targets[k], targets[pick]);
+  }
+  targets.resize(max_count);
+  std::sort(targets.begin(), targets.end());
+  return targets;
 }
 
 TermSum EvaluateCycle(std::span<const Shape> shapes, const PhiView& phi, const Cycle& c,

@@ -51,6 +51,11 @@ TermSum CycleTerms(const Eigen::MatrixXf& da, std::span<const int> first,
 std::vector<Cycle> ChooseCycles(int n, int length, int max_count, uint64_t seed,
                                 int64_t* total);
 
+// The greedy's targets T (NetworkOptions::greedy_target_budget): the shapes 0..n-1 when
+// budget == 0 or n <= max(4, budget / n), else that many distinct ones drawn uniformly
+// with `seed`; sorted.
+std::vector<int> ChooseTargets(int n, int budget, uint64_t seed);
+
 // Phi as a lookup: phi(i, j) is phi_ij over the M_i samples of S_i, i != j.
 using PhiView = std::function<std::span<const int>(int, int)>;
 

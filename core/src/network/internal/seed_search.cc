@@ -30,17 +30,31 @@ SeedSearch::SeedSearch(std::span<const Shape> shapes, const VertexLayout& layout
       for (int nb : knn_[i].neighbors(s)) reverse_[i][nb].push_back(s);
     }
   }
-  columns_.reserve(n_);
-  for (int j = 0; j < n_; ++j) columns_.emplace_back(layout_, j);
+  targets_ = ChooseTargets(n_, options_.greedy_target_budget, options_.seed);
+  target_slot_.assign(n_, -1);
+  const int t = static_cast<int>(targets_.size());
+  columns_.reserve(t);
+  for (int k = 0; k < t; ++k) {
+    target_slot_[targets_[k]] = k;
+    columns_.emplace_back(layout_, targets_[k]);
+  }
+  // Cycles among T, drawn over T's indices (which keeps them sorted as shape ids).
   int64_t total_two = 0, total_three = 0;
-  two_ = ChooseCycles(n_, 2, options_.max_sampled_cycles, options_.seed, &total_two);
-  three_ = ChooseCycles(n_, 3, options_.max_sampled_cycles, options_.seed, &total_three);
-  sampled_ = static_cast<int64_t>(two_.size()) < total_two ||
+  two_ = ChooseCycles(t, 2, options_.max_sampled_cycles, options_.seed, &total_two);
+  three_ = ChooseCycles(t, 3, options_.max_sampled_cycles, options_.seed, &total_three);
+  sampled_ = t < n_ || static_cast<int64_t>(two_.size()) < total_two ||
              static_cast<int64_t>(three_.size()) < total_three;
-  cycle_slot_.assign(static_cast<size_t>(n_) * n_, -1);
+  for (std::vector<Cycle>* cycles : {&two_, &three_}) {
+    for (Cycle& c : *cycles) {
+      c.a = targets_[c.a];
+      c.b = targets_[c.b];
+      if (c.c >= 0) c.c = targets_[c.c];
+    }
+  }
+  cycle_slot_.assign(static_cast<size_t>(n_) * t, -1);
   int slots = 0;
   auto use = [&](int i, int j) {
-    int& slot = cycle_slot_[static_cast<size_t>(i) * n_ + j];
+    int& slot = cycle_slot_[MapIndex(i, j)];
     if (slot < 0) slot = slots++;
   };
   for (const Cycle& c : two_) {
@@ -53,7 +67,7 @@ SeedSearch::SeedSearch(std::span<const Shape> shapes, const VertexLayout& layout
     use(c.c, c.a);
   }
   cycle_maps_.resize(slots);
-  cycle_undo_.resize(n_);
+  cycle_undo_.resize(t);
 }
 
 size_t SeedSearch::MemoryBytes() const {
@@ -74,7 +88,7 @@ void SeedSearch::EnsureScratch(int threads) {
 
 PointMap SeedSearch::Map(int i, int j) const {
   PointMap map(layout_.num_samples(i));
-  columns_[j].Map(graph_, i, map);
+  columns_[target_slot_[j]].Map(graph_, i, map);
   return map;
 }
 
@@ -96,9 +110,9 @@ SeedCriteria SeedSearch::Criteria(const std::vector<TermSum>& maps,
   double sum = 0.0;
   int count = 0;
   for (int i = 0; i < n_; ++i) {
-    for (int j = 0; j < n_; ++j) {
+    for (int j : targets_) {
       if (i == j) continue;
-      const double m = maps[static_cast<size_t>(i) * n_ + j].mean();
+      const double m = maps[MapIndex(i, j)].mean();
       if (options_.compare_max_neighbor_quality) {
         c.neighbor = std::max(c.neighbor, m);
       } else {
@@ -114,7 +128,7 @@ SeedCriteria SeedSearch::Criteria(const std::vector<TermSum>& maps,
 void SeedSearch::NeighborDelta(int i, int j, std::span<const std::pair<int, int>> changed,
                                TermSum* sum, PointMap* cycle_map) const {
   const int offset = layout_.offset(i);
-  const BaseColumn& column = columns_[j];
+  const BaseColumn& column = columns_[target_slot_[j]];
   // Current images, each derived once (a non-base sample's costs its out-edges).
   constexpr int kUnknown = -3;
   std::vector<int> current(layout_.num_samples(i), kUnknown);
@@ -174,19 +188,20 @@ void SeedSearch::Start(std::span<const GraphEdge> tree_edges) {
     EnsureScratch(omp_get_num_threads());
     ColumnScratch& scratch = *scratch_[omp_get_thread_num()];
 #pragma omp for schedule(dynamic, 1)
-    for (int j = 0; j < n_; ++j) columns_[j].Solve(graph_, scratch);
+    for (BaseColumn& column : columns_) column.Solve(graph_, scratch);
   }
+  const int t = static_cast<int>(targets_.size());
 #pragma omp parallel for schedule(dynamic, 16) if (parallel_)
-  for (int ij = 0; ij < n_ * n_; ++ij) {
-    if (const int slot = cycle_slot_[ij]; slot >= 0)
-      cycle_maps_[slot] = Map(ij / n_, ij % n_);
+  for (int ik = 0; ik < n_ * t; ++ik) {
+    if (const int slot = cycle_slot_[ik]; slot >= 0)
+      cycle_maps_[slot] = Map(ik / t, targets_[ik % t]);
   }
-  map_sums_.assign(static_cast<size_t>(n_) * n_, TermSum());
+  map_sums_.assign(static_cast<size_t>(n_) * t, TermSum());
 #pragma omp parallel for schedule(dynamic, 1) if (parallel_)
-  for (int ij = 0; ij < n_ * n_; ++ij) {
-    const int i = ij / n_, j = ij % n_;
+  for (int ik = 0; ik < n_ * t; ++ik) {
+    const int i = ik / t, j = targets_[ik % t];
     if (i == j) continue;
-    map_sums_[ij] = NeighborTerms(shapes_[i].distances, knn_[i], shapes_[j].distances,
+    map_sums_[ik] = NeighborTerms(shapes_[i].distances, knn_[i], shapes_[j].distances,
                                   Map(i, j), sigma_);
   }
   two_sums_.resize(two_.size());
@@ -200,7 +215,7 @@ void SeedSearch::Start(std::span<const GraphEdge> tree_edges) {
 
 SeedSearch::Outcome SeedSearch::Try(std::span<const GraphEdge> edges) {
   for (const GraphEdge& e : edges) graph_.Add(e);
-  std::vector<char> affected(static_cast<size_t>(n_) * n_, 0);
+  std::vector<char> affected(map_sums_.size(), 0);
   std::vector<TermSum> maps = map_sums_;
 #pragma omp parallel if (parallel_)
   {
@@ -210,24 +225,26 @@ SeedSearch::Outcome SeedSearch::Try(std::span<const GraphEdge> edges) {
     // Samples whose image in S_j changed, with the image they had before, sorted by
     // vertex (so grouped by shape); one buffer per thread.
     std::vector<std::pair<int, int>> changed;
+    const int t = static_cast<int>(targets_.size());
 #pragma omp for schedule(dynamic, 1)
-    for (int j = 0; j < n_; ++j) {
-      columns_[j].AddEdges(graph_, edges, scratch, &changed);
-      cycle_undo_[j].clear();
-      // Column j only writes the entries (i, j): no race.
+    for (int k = 0; k < t; ++k) {
+      const int j = targets_[k];
+      columns_[k].AddEdges(graph_, edges, scratch, &changed);
+      cycle_undo_[k].clear();
+      // Column k only writes the entries (i, j): no race.
       for (size_t begin = 0; begin < changed.size();) {
         const int i = layout_.shape_of(changed[begin].first);
         size_t end = begin;
         while (end < changed.size() && layout_.shape_of(changed[end].first) == i) ++end;
-        const size_t ij = static_cast<size_t>(i) * n_ + j;
+        const size_t ij = MapIndex(i, j);
         affected[ij] = 1;
         const int slot = cycle_slot_[ij];
         NeighborDelta(i, j, std::span(changed).subspan(begin, end - begin), &maps[ij],
                       slot >= 0 ? &cycle_maps_[slot] : nullptr);
         if (slot >= 0) {
-          for (size_t k = begin; k < end; ++k) {
-            cycle_undo_[j].push_back(
-                {slot, changed[k].first - layout_.offset(i), changed[k].second});
+          for (size_t c = begin; c < end; ++c) {
+            cycle_undo_[k].push_back(
+                {slot, changed[c].first - layout_.offset(i), changed[c].second});
           }
         }
         begin = end;
@@ -236,7 +253,7 @@ SeedSearch::Outcome SeedSearch::Try(std::span<const GraphEdge> edges) {
   }
   bool any_change = false;
   for (char a : affected) any_change |= a != 0;
-  auto hit = [&](int a, int b) { return affected[static_cast<size_t>(a) * n_ + b] != 0; };
+  auto hit = [&](int a, int b) { return affected[MapIndex(a, b)] != 0; };
   std::vector<TermSum> two = two_sums_, three = three_sums_;
   if (any_change) {
 #pragma omp parallel for schedule(dynamic, 16) if (parallel_)
@@ -271,9 +288,9 @@ SeedSearch::Outcome SeedSearch::Try(std::span<const GraphEdge> edges) {
     return outcome;
   }
 #pragma omp parallel for schedule(dynamic, 1) if (parallel_)
-  for (int j = 0; j < n_; ++j) {
-    columns_[j].Undo();
-    for (const CycleUndo& u : cycle_undo_[j]) cycle_maps_[u.slot][u.sample] = u.before;
+  for (size_t k = 0; k < columns_.size(); ++k) {
+    columns_[k].Undo();
+    for (const CycleUndo& u : cycle_undo_[k]) cycle_maps_[u.slot][u.sample] = u.before;
   }
   for (auto it = edges.rbegin(); it != edges.rend(); ++it) graph_.RemoveLast(*it);
   return outcome;

@@ -1,7 +1,9 @@
 // State of the greedy augmentation of M_seed (Sec. 5.3): the distance columns of G for
-// every target shape (at base points only: n |B| M entries, see base_column.h), the
-// per-map neighbour sums and the sampled cycles, all updated incrementally when a
-// candidate map pair is tried, and restored when it is refused.
+// the target shapes T (at base points only: |T| |B| M entries, see base_column.h), the
+// neighbour sums of the maps into T and the sampled cycles among T, all updated
+// incrementally when a candidate map pair is tried, and restored when it is refused.
+// T is every shape or a uniform sample (NetworkOptions::greedy_target_budget;
+// (DECISIONS.md, "the greedy's criteria on sampled targets").
 #ifndef CMAPS_NETWORK_INTERNAL_SEED_SEARCH_H_
 #define CMAPS_NETWORK_INTERNAL_SEED_SEARCH_H_
 
@@ -40,12 +42,14 @@ class SeedSearch {
   const SeedCriteria& criteria() const { return criteria_; }
   int num_two_cycles() const { return static_cast<int>(two_.size()); }
   int num_three_cycles() const { return static_cast<int>(three_.size()); }
+  // T, sorted: the shapes j whose maps phi_ij the criteria measure.
+  const std::vector<int>& targets() const { return targets_; }
   bool cycles_sampled() const { return sampled_; }
   // Columns, scratch, per-map sums and the graph's edge lists.
   size_t MemoryBytes() const;
 
-  // phi_ij on every sample of S_i in the current state (i != j): what the criteria
-  // measure. For tests and for the cycle terms.
+  // phi_ij on every sample of S_i in the current state (i != j, j in T): what the
+  // criteria measure. For tests and for the cycle terms.
   PointMap Map(int i, int j) const;
 
  private:
@@ -55,8 +59,12 @@ class SeedSearch {
   void NeighborDelta(int i, int j, std::span<const std::pair<int, int>> changed,
                      TermSum* sum, PointMap* cycle_map) const;
   TermSum CycleSum(const Cycle& c) const;
+  // Index of the map phi_ij (j in T) in the n x |T| tables.
+  size_t MapIndex(int i, int j) const {
+    return static_cast<size_t>(i) * targets_.size() + target_slot_[j];
+  }
   const PointMap& CycleMap(int i, int j) const {
-    return cycle_maps_[cycle_slot_[static_cast<size_t>(i) * n_ + j]];
+    return cycle_maps_[cycle_slot_[MapIndex(i, j)]];
   }
   // At least `threads` scratch buffers (called by one thread of a parallel region).
   void EnsureScratch(int threads);
@@ -73,16 +81,19 @@ class SeedSearch {
   std::vector<std::vector<std::vector<int>>> reverse_;
   GreedyGraph graph_;
   bool parallel_;
-  std::vector<BaseColumn> columns_;
+  std::vector<int> targets_;         // T
+  std::vector<int> target_slot_;     // per shape, its index in T or -1
+  std::vector<BaseColumn> columns_;  // per target, in the order of T
   std::vector<std::unique_ptr<ColumnScratch>> scratch_;  // one per OpenMP thread
-  // n x n sums of the neighbour terms per map. Updated by differences over the edges of
-  // A_i touching the samples whose image changed, so `max` is not maintained here (the
-  // acceptance rule only uses the means).
+  // n x |T| sums of the neighbour terms per map (MapIndex). Updated by differences over
+  // the edges of A_i touching the samples whose image changed, so `max` is not maintained
+  // here (the acceptance rule only uses the means).
   std::vector<TermSum> map_sums_;
   std::vector<Cycle> two_, three_;
   std::vector<TermSum> two_sums_, three_sums_;
   // The maps that the sampled cycles read, kept whole (at most 5 max_sampled_cycles of
-  // them, whatever n): cycle_slot_[i * n + j] is phi_ij's index in cycle_maps_, or -1.
+  // them, whatever n): cycle_slot_[MapIndex(i, j)] is phi_ij's index in cycle_maps_, or
+  // -1.
   // Updated from the changed samples of each column and restored on refusal.
   std::vector<int> cycle_slot_;
   std::vector<PointMap> cycle_maps_;
