@@ -7,7 +7,7 @@
 //   collection_bench [--collection DIR] [--shapes N | --class PREFIX] [--samples M]
 //       [--initial matcher | --wrong F] [--pairs knn:K|all] [--patch R] [--seed S]
 //       [--dense 0|1] [--max-bases B] [--iterations I] [--exponent P] [--row-cap R]
-//       [--joint-iterations J] [--matcher-pairs all|knn:K]
+//       [--joint-iterations J] [--matcher-pairs all|knn:K] [--greedy-target-budget T]
 //
 // Shapes: every (count / N)-th mesh of the folder in name order (FAUST-20 is
 // `--shapes 20` on faust5k), or every mesh whose name starts with PREFIX followed by
@@ -24,7 +24,9 @@
 // climbing iterations (sync/joint_optimization.h), for experiments. --matcher-pairs
 // picks the matcher's model graph (initial/initial_maps.h): every ordered pair, or each
 // shape's K nearest shapes in descriptor space plus the spanning tree, at any n (the
-// default: all pairs up to 24 shapes).
+// default: all pairs up to 24 shapes). --greedy-target-budget sets
+// NetworkOptions::greedy_target_budget (0: the greedy measures the maps into every
+// shape).
 #include <sys/resource.h>
 #include <unistd.h>
 
@@ -118,7 +120,8 @@ int main(int argc, char** argv) {
                                {"joint-iterations", true},
                                {"exponent", true},
                                {"row-cap", true},
-                               {"matcher-pairs", true}},
+                               {"matcher-pairs", true},
+                               {"greedy-target-budget", true}},
                               cmaps::bench::SyntheticMapsFlagSpecs()));
   if (!flags) return 2;
   if (flags->Has("collection")) collection = *flags->Get("collection");
@@ -140,6 +143,8 @@ int main(int argc, char** argv) {
       cmaps::bench::ReadInt(kProgram, *flags, "dense", 0, 1, &dense) &&
       cmaps::bench::ReadInt(kProgram, *flags, "max-bases", 0, kMaxInt,
                             &options.maps.max_bases) &&
+      cmaps::bench::ReadInt(kProgram, *flags, "greedy-target-budget", 0, kMaxInt,
+                            &options.maps.network.greedy_target_budget) &&
       cmaps::bench::ReadInt(kProgram, *flags, "iterations", 0, kMaxInt,
                             &options.maps.diffusion.sharpening.max_iterations) &&
       cmaps::bench::ReadInt(kProgram, *flags, "joint-iterations", 0, kMaxInt,

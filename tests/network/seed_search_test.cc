@@ -136,7 +136,9 @@ void CheckGreedy(const Collection& c, const std::vector<BaseMaps>& bases,
 
   using Maps = std::vector<std::vector<PointMap>>;
   // The criteria evaluated from scratch on `phi`.
-  auto criteria = [&](const Maps& phi) {
+  // With `through` >= 0 and a sampled T, the cycle criterion also covers the cycles
+  // (through, t) and (through, t, t') for t != t' in T without `through`.
+  auto criteria = [&](const Maps& phi, int through = -1) {
     SeedCriteria want;
     double sum = 0.0;
     for (int i = 0; i < n; ++i) {
@@ -155,9 +157,22 @@ void CheckGreedy(const Collection& c, const std::vector<BaseMaps>& bases,
                                                    phi[y.b][y.a], {}, sigma)
                                             .mean());
     }
-    for (const Cycle& y : three) {
+    std::vector<Cycle> cycles = three;
+    if (through >= 0 && t < n) {
+      for (int a : targets) {
+        if (a == through) continue;
+        cycles.push_back({through, a, -1});
+        for (int b : targets) {
+          if (b != a && b != through) cycles.push_back({through, a, b});
+        }
+      }
+    }
+    for (const Cycle& y : cycles) {
+      const PointMap& back = phi[y.c < 0 ? y.b : y.c][y.a];
+      const PointMap empty;
       want.cycle = std::max(want.cycle, CycleTerms(c.shapes[y.a].distances, phi[y.a][y.b],
-                                                   phi[y.b][y.c], phi[y.c][y.a], sigma)
+                                                   y.c < 0 ? back : phi[y.b][y.c],
+                                                   y.c < 0 ? empty : back, sigma)
                                             .mean());
     }
     return want;
@@ -207,15 +222,16 @@ void CheckGreedy(const Collection& c, const std::vector<BaseMaps>& bases,
   for (const Pair* p : candidates) {
     SCOPED_TRACE(testing::Message()
                  << "candidate (" << p->base << ", " << p->shape << ")");
-    const SeedSearch::Outcome outcome = search.Try(p->edges);
+    const SeedSearch::Outcome outcome = search.Try(p->edges, p->shape);
     ++tally->tried;
     const bool accepted = outcome == SeedSearch::Outcome::kAccepted;
     // The decision of the full columns: the rule on their maps with the pair.
+    const SeedCriteria before = criteria(full_maps(), p->shape);
     for (const GraphEdge& e : p->edges) reverse.Add(e);
     for (TargetColumn& column : full) column.AddEdges(reverse, p->edges, /*log=*/true);
-    const SeedCriteria with = criteria(full_maps());
+    const SeedCriteria with = criteria(full_maps(), p->shape);
     const double bound = options.relax_cycle_bound
-                             ? std::max(options.max_cycle_quality, current.cycle)
+                             ? std::max(options.max_cycle_quality, before.cycle)
                              : options.max_cycle_quality;
     const bool rule = with.cycle <= bound && with.neighbor < current.neighbor;
     if (std::abs(with.neighbor - current.neighbor) > 1e-12) {
@@ -282,7 +298,8 @@ TEST(SeedSearchTest, GeneratedCollectionWithSeveralBases) {
 }
 
 TEST(SeedSearchTest, CriteriaOnSampledTargets) {
-  // 12 shapes, 3 bases, the criteria measured on the maps into 60 / 12 = 5 of them.
+  // 12 shapes, 3 bases, the criteria measured on the maps into 60 / 12 = 5 of them,
+  // each candidate's cycle test also on the cycles through its shape; both bounds.
   const Collection c = MakeCollection(12, 24, 0.02, 70, /*vary_sizes=*/true);
   std::vector<BaseMaps> bases = MakeBaseMaps(c, {2}, 0.0, 0.0, 71);
   for (int j = 0; j < 12; ++j) {
@@ -290,15 +307,20 @@ TEST(SeedSearchTest, CriteriaOnSampledTargets) {
   }
   for (BaseMaps& b : MakeBaseMaps(c, {5, 9}, 0.05, 0.02, 90))
     bases.push_back(std::move(b));
-  NetworkOptions options;
-  options.greedy_target_budget = 60;
-  options.relax_cycle_bound = true;
-  Tally tally;
-  CheckGreedy(c, bases, options, &tally);
-  EXPECT_EQ(tally.tried, 3 * 11 - 11);
-  EXPECT_GT(tally.accepted, 0);
-  std::cout << tally.tried << " tried, " << tally.accepted << " accepted, " << tally.tied
-            << " tied images\n";
+  for (const bool relax : {true, false}) {
+    SCOPED_TRACE(relax);
+    NetworkOptions options;
+    options.greedy_target_budget = 60;
+    options.relax_cycle_bound = relax;
+    options.max_cycle_quality = relax ? 3.0 : 6.0;
+    Tally tally;
+    CheckGreedy(c, bases, options, &tally);
+    EXPECT_EQ(tally.tried, 3 * 11 - 11);
+    EXPECT_GT(tally.accepted, 0);
+    EXPECT_GT(tally.refused, 0);
+    std::cout << tally.tried << " tried, " << tally.accepted << " accepted, "
+              << tally.tied << " tied images\n";
+  }
 }
 
 TEST(ChooseTargetsTest, EveryShapeUpToTheBoundThenADistinctSample) {

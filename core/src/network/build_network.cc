@@ -260,7 +260,7 @@ std::vector<char> Augment(std::span<const Shape> shapes, const VertexLayout& lay
       break;
     }
     ++sum.candidates_considered;
-    switch (search.Try(PairEdges(layout, pairs[k]))) {
+    switch (search.Try(PairEdges(layout, pairs[k]), pairs[k].shape)) {
       case network_internal::SeedSearch::Outcome::kAccepted:
         accepted[k] = 1;
         ++sum.candidates_accepted;

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 
 namespace cmaps::network_internal {
 
@@ -99,6 +100,32 @@ TermSum SeedSearch::CycleSum(const Cycle& c) const {
   }
   return CycleTerms(shapes_[c.a].distances, CycleMap(c.a, c.b), CycleMap(c.b, c.c),
                     CycleMap(c.c, c.a), sigma_);
+}
+
+double SeedSearch::CyclesThrough(int i, const BaseColumn& into_i) const {
+  const int t = static_cast<int>(targets_.size());
+  // phi_it and phi_ti for every target t.
+  std::vector<PointMap> from(t), to(t);
+  for (int k = 0; k < t; ++k) {
+    if (targets_[k] == i) continue;
+    from[k] = Map(i, targets_[k]);
+    to[k].resize(layout_.num_samples(targets_[k]));
+    into_i.Map(graph_, targets_[k], to[k]);
+  }
+  const Eigen::MatrixXf& di = shapes_[i].distances;
+  double worst = 0.0;
+#pragma omp parallel for schedule(dynamic, 1) reduction(max : worst) if (parallel_)
+  for (int k = 0; k < t; ++k) {
+    if (targets_[k] == i) continue;
+    worst = std::max(worst, CycleTerms(di, from[k], to[k], {}, sigma_).mean());
+    PointMap between(layout_.num_samples(targets_[k]));  // phi_tt'
+    for (int l = 0; l < t; ++l) {
+      if (l == k || targets_[l] == i) continue;
+      columns_[l].Map(graph_, targets_[k], between);
+      worst = std::max(worst, CycleTerms(di, from[k], between, to[l], sigma_).mean());
+    }
+  }
+  return worst;
 }
 
 SeedCriteria SeedSearch::Criteria(const std::vector<TermSum>& maps,
@@ -213,7 +240,20 @@ void SeedSearch::Start(std::span<const GraphEdge> tree_edges) {
   criteria_ = Criteria(map_sums_, two_sums_, three_sums_);
 }
 
-SeedSearch::Outcome SeedSearch::Try(std::span<const GraphEdge> edges) {
+SeedSearch::Outcome SeedSearch::Try(std::span<const GraphEdge> edges, int shape) {
+  // With a sampled T, the cycles through `shape` are measured on a column of target
+  // `shape`: T's own when shape is in T, else a probe solved for this candidate (before
+  // the edges only when the relaxed bound needs the value before).
+  const bool through = targets_.size() < static_cast<size_t>(n_);
+  const bool own = target_slot_[shape] >= 0;
+  std::optional<BaseColumn> probe;
+  double through_before = 0.0;
+  if (through && !own) probe.emplace(layout_, shape);
+  if (through && options_.relax_cycle_bound) {
+    EnsureScratch(1);
+    if (probe) probe->Solve(graph_, *scratch_[0]);
+    through_before = CyclesThrough(shape, own ? columns_[target_slot_[shape]] : *probe);
+  }
   for (const GraphEdge& e : edges) graph_.Add(e);
   std::vector<char> affected(map_sums_.size(), 0);
   std::vector<TermSum> maps = map_sums_;
@@ -227,7 +267,15 @@ SeedSearch::Outcome SeedSearch::Try(std::span<const GraphEdge> edges) {
     std::vector<std::pair<int, int>> changed;
     const int t = static_cast<int>(targets_.size());
 #pragma omp for schedule(dynamic, 1)
-    for (int k = 0; k < t; ++k) {
+    for (int k = 0; k < t + (probe ? 1 : 0); ++k) {
+      if (k == t) {  // the probe
+        if (options_.relax_cycle_bound) {
+          probe->AddEdges(graph_, edges, scratch, &changed);
+        } else {
+          probe->Solve(graph_, scratch);
+        }
+        continue;
+      }
       const int j = targets_[k];
       columns_[k].AddEdges(graph_, edges, scratch, &changed);
       cycle_undo_[k].clear();
@@ -270,11 +318,14 @@ SeedSearch::Outcome SeedSearch::Try(std::span<const GraphEdge> edges) {
     }
   }
   const SeedCriteria next = Criteria(maps, two, three);
+  const double through_after =
+      through ? CyclesThrough(shape, own ? columns_[target_slot_[shape]] : *probe) : 0.0;
   Outcome outcome = Outcome::kAccepted;
-  const double bound = options_.relax_cycle_bound
-                           ? std::max(options_.max_cycle_quality, criteria_.cycle)
-                           : options_.max_cycle_quality;
-  if (!(next.cycle <= bound)) {
+  const double bound =
+      options_.relax_cycle_bound
+          ? std::max({options_.max_cycle_quality, criteria_.cycle, through_before})
+          : options_.max_cycle_quality;
+  if (!(std::max(next.cycle, through_after) <= bound)) {
     outcome = Outcome::kRefusedCycle;
   } else if (!(next.neighbor < criteria_.neighbor)) {
     outcome = Outcome::kRefusedNeighbor;

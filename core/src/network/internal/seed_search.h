@@ -36,8 +36,10 @@ class SeedSearch {
   void Start(std::span<const GraphEdge> tree_edges);
 
   enum class Outcome { kAccepted, kRefusedCycle, kRefusedNeighbor };
-  // Adds the edges of one candidate pair; keeps them when the acceptance rule holds.
-  Outcome Try(std::span<const GraphEdge> edges);
+  // Adds the edges of one candidate pair (S_b, S_shape); keeps them when the acceptance
+  // rule holds. When T is a sample, the cycle test also covers the cycles through
+  // `shape` among T (CyclesThrough), which the sample of T would mostly miss.
+  Outcome Try(std::span<const GraphEdge> edges, int shape);
 
   const SeedCriteria& criteria() const { return criteria_; }
   int num_two_cycles() const { return static_cast<int>(two_.size()); }
@@ -59,6 +61,9 @@ class SeedSearch {
   void NeighborDelta(int i, int j, std::span<const std::pair<int, int>> changed,
                      TermSum* sum, PointMap* cycle_map) const;
   TermSum CycleSum(const Cycle& c) const;
+  // The worst mean over the cycles (i, t) and (i, t, t') for t != t' in T \ {i}, eq 16's
+  // terms on S_i; `into_i` is a column of target i on the current graph.
+  double CyclesThrough(int i, const BaseColumn& into_i) const;
   // Index of the map phi_ij (j in T) in the n x |T| tables.
   size_t MapIndex(int i, int j) const {
     return static_cast<size_t>(i) * targets_.size() + target_slot_[j];
