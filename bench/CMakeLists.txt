@@ -31,6 +31,10 @@ cmaps_cc_bench(NAME network_scale SRCS network_scale.cc DEPS cmaps::network cmap
 # corrupted ground-truth maps or the built-in matcher): stage times, memory, accuracy.
 cmaps_cc_bench(NAME collection_bench SRCS collection_bench.cc
   DEPS cmaps::pipeline cmaps::maps cmaps::eval cmaps::command_line)
+# The accuracy of a built snapshot against its collection's ground truth, over the
+# maps into a sample of target shapes (large collections).
+cmaps_cc_bench(NAME snapshot_accuracy SRCS snapshot_accuracy.cc
+  DEPS cmaps::pipeline cmaps::eval cmaps::store cmaps::command_line)
 # The service on the default collection, server in-process on loopback: build over RPC,
 # dense GetMap latency (first and cached), sample-map throughput, RSS.
 cmaps_cc_bench(NAME service_bench SRCS service_bench.cc DEPS cmaps::server cmaps::collection

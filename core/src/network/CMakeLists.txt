@@ -23,6 +23,7 @@ cmaps_cc_library(
     internal/quality_terms.cc
     internal/seed_search.cc
   DEPS
+    cmaps::base
     cmaps::shape
     cmaps::maps
     cmaps::sync

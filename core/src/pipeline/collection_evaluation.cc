@@ -8,6 +8,7 @@
 
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
+#include "cmaps/base/random_subset.h"
 #include "cmaps/base/status_macros.h"
 #include "cmaps/eval/map_evaluation.h"
 #include "cmaps/shape/geodesic_distance.h"
@@ -220,6 +221,7 @@ absl::Status AddDenseMapsInto(const BuiltCollection& collection,
 }  // namespace
 
 absl::Status CollectionEvaluationOptions::Validate() const {
+  if (max_targets < 0) return absl::InvalidArgumentError("max_targets must be >= 0");
   return dense_vertex_maps ? dense.Validate() : absl::OkStatus();
 }
 
@@ -258,7 +260,8 @@ absl::StatusOr<CollectionAccuracy> EvaluateCollection(
   const ConsistentMaps& maps = *collection.maps;
   Accumulators initial, consistent;
   std::vector<Accumulators> composed(maps.base_maps.size());
-  for (int j = 0; j < n; ++j) {
+  const int evaluated = options.max_targets > 0 ? options.max_targets : n;
+  for (const int j : RandomSubset(n, evaluated, options.target_seed)) {
     CMAPS_ASSIGN_OR_RETURN(const SampleFields fields, SampleFields::Create(shapes[j]));
     for (int i = 0; i < n; ++i) {
       if (i == j) continue;

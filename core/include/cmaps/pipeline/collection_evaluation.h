@@ -63,6 +63,12 @@ struct CollectionEvaluationOptions {
   // samples.
   bool dense_vertex_maps = false;
   DenseMapsOptions dense;  // the matcher's spectra, ZoomOut to 100, 2 threads
+  // The sample rows over the maps into at most this many target shapes, drawn uniformly
+  // with target_seed (every source for each), for collections too large for all n^2
+  // pairs: a target costs M geodesic solves. 0: every target. The dense rows are not
+  // affected.
+  int max_targets = 0;
+  uint64_t target_seed = 1;
   absl::Status Validate() const;
 };
 

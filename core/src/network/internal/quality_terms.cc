@@ -3,11 +3,11 @@
 
 #include <algorithm>
 #include <cmath>
-#include <numeric>
 #include <random>
 #include <tuple>
 
 #include "absl/container/flat_hash_set.h"
+#include "cmaps/base/random_subset.h"
 
 namespace cmaps::network_internal {
 
@@ -107,20 +107,8 @@ std::vector<Cycle> ChooseCycles(int n, int length, int max_count, uint64_t seed,
 }
 
 std::vector<int> ChooseTargets(int n, int budget, uint64_t seed) {
-  std::vector<int> targets(std::max(n, 0));
-  std::iota(targets.begin(), targets.end(), 0);
-  const int max_count = n > 0 ? std::max(4, budget / n) : 0;
-  if (budget == 0 || n <= max_count) return targets;
-  // A partial Fisher-Yates shuffle with draws of our own (std::shuffle's are not
-  // specified), so every platform picks the same targets.
-  std::mt19937_64 rng(seed ^ 0xD1B54A32D192ED03ULL);
-  for (int k = 0; k < max_count; ++k) {
-    const int pick = k + static_cast<int>(rng() % static_cast<uint64_t>(n - k));
-    std::swap(targets[k], targets[pick]);
-  }
-  targets.resize(max_count);
-  std::sort(targets.begin(), targets.end());
-  return targets;
+  const int count = budget == 0 ? n : std::max(4, budget / std::max(n, 1));
+  return RandomSubset(n, count, seed ^ 0xD1B54A32D192ED03ULL);
 }
 
 TermSum EvaluateCycle(std::span<const Shape> shapes, const PhiView& phi, const Cycle& c,
