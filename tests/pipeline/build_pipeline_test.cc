@@ -204,6 +204,23 @@ TEST(BuildPipelineTest, CorruptedInitialMapsAreImproved) {
   EXPECT_GE(accuracy->consistent.plain.fraction_under_025, 0.98);
   EXPECT_LT(accuracy->consistent.plain.mean - floor,
             0.4 * (accuracy->initial.plain.mean - floor));
+
+  // The sample rows over the maps into 2 sampled targets: every source of each.
+  const int n = static_cast<int>(built->shapes.size());
+  const int64_t points = accuracy->consistent.plain.count / (n * (n - 1));
+  CollectionEvaluationOptions two;
+  two.max_targets = 2;
+  const absl::StatusOr<CollectionAccuracy> sampled =
+      EvaluateCollection(*built, c.ground_truth, two);
+  ASSERT_TRUE(sampled.ok()) << sampled.status();
+  EXPECT_EQ(sampled->consistent.num_pairs, 2 * (n - 1));
+  EXPECT_EQ(sampled->consistent.plain.count, 2 * (n - 1) * points);
+  EXPECT_NE(sampled->consistent.plain.mean, accuracy->consistent.plain.mean);
+  two.max_targets = n;  // as many as there are: every target
+  EXPECT_EQ(EvaluateCollection(*built, c.ground_truth, two)->consistent.plain.mean,
+            accuracy->consistent.plain.mean);
+  two.max_targets = -1;
+  EXPECT_FALSE(EvaluateCollection(*built, c.ground_truth, two).ok());
 }
 
 TEST(BuildPipelineTest, SnapshotRoundTripAnswersTheSameQueries) {
