@@ -18,6 +18,8 @@
 #include "cmaps/base/input_file.h"
 #include "cmaps/base/status_macros.h"
 #include "cmaps/store/byte_io.h"
+#include "cmaps/store/snapshot_writer.h"
+#include "store/internal/snapshot_header.h"
 
 namespace cmaps {
 namespace {
@@ -32,15 +34,40 @@ constexpr uint64_t kHeaderSizeV2 = 20;
 constexpr uint64_t kSectionHeaderSizeV1 = 16;  // tag, u64 size, u32 CRC
 constexpr uint64_t kTableEntrySizeV2 = 20;     // tag, u32 version, u64 size, u32 CRC
 constexpr uint64_t kCrcSize = 4;
+// The IEEE 802.3 polynomial, bits reflected (x^0 is the top bit), as the CRC uses it.
+constexpr uint32_t kCrcPolynomial = 0xEDB88320U;
 
 std::array<uint32_t, 256> MakeCrcTable() {
   std::array<uint32_t, 256> table{};
   for (uint32_t n = 0; n < 256; ++n) {
     uint32_t c = n;
-    for (int k = 0; k < 8; ++k) c = (c & 1U) ? 0xEDB88320U ^ (c >> 1) : c >> 1;
+    for (int k = 0; k < 8; ++k) c = (c & 1U) ? kCrcPolynomial ^ (c >> 1) : c >> 1;
     table[n] = c;
   }
   return table;
+}
+
+// The product of two polynomials modulo the CRC polynomial, in the CRC's reflected
+// representation (as zlib's multmodp).
+uint32_t MultiplyModPolynomial(uint32_t a, uint32_t b) {
+  uint32_t product = 0;
+  for (uint32_t bit = 1U << 31; bit != 0; bit >>= 1) {
+    if (a & bit) product ^= b;
+    b = (b & 1U) ? (b >> 1) ^ kCrcPolynomial : b >> 1;
+  }
+  return product;
+}
+
+// x^(8 n) modulo the CRC polynomial: what appending n zero bytes does to a CRC's
+// register, by repeated squaring of x^8.
+uint32_t ShiftByBytes(uint64_t n) {
+  uint32_t power = 1U << 31;   // x^0
+  uint32_t square = 1U << 23;  // x^8
+  for (; n != 0; n >>= 1) {
+    if (n & 1U) power = MultiplyModPolynomial(power, square);
+    square = MultiplyModPolynomial(square, square);
+  }
+  return power;
 }
 
 // Random access to a snapshot's bytes, in memory or in a file, so that one parser
@@ -259,6 +286,30 @@ absl::StatusOr<SnapshotFile> ParseSource(const ByteSource& source) {
 
 }  // namespace
 
+namespace store_internal {
+
+uint64_t SnapshotHeaderSize(uint64_t count) {
+  return kHeaderSizeV2 + count * kTableEntrySizeV2 + kCrcSize;
+}
+
+std::string EncodeSnapshotHeader(std::span<const SectionHeader> sections) {
+  ByteWriter out;
+  out.PutArray(kMagic.data(), kMagic.size());
+  out.Put<uint32_t>(kSnapshotFormatVersion);
+  out.Put<uint32_t>(kByteOrderMark);
+  out.Put<uint32_t>(static_cast<uint32_t>(sections.size()));
+  for (const SectionHeader& section : sections) {
+    out.PutArray(section.tag.data(), kTagSize);
+    out.Put<uint32_t>(section.version);
+    out.Put<uint64_t>(section.size);
+    out.Put<uint32_t>(section.crc);
+  }
+  out.Put<uint32_t>(Crc32(out.bytes()));
+  return out.Release();
+}
+
+}  // namespace store_internal
+
 uint32_t Crc32(std::string_view bytes, uint32_t crc) {
   static const std::array<uint32_t, 256> kTable = MakeCrcTable();
   crc = ~crc;
@@ -266,6 +317,10 @@ uint32_t Crc32(std::string_view bytes, uint32_t crc) {
     crc = kTable[(crc ^ static_cast<uint8_t>(ch)) & 0xFFU] ^ (crc >> 8);
   }
   return ~crc;
+}
+
+uint32_t Crc32Combine(uint32_t crc_a, uint32_t crc_b, uint64_t size_b) {
+  return MultiplyModPolynomial(ShiftByBytes(size_b), crc_a) ^ crc_b;
 }
 
 void SnapshotFile::SetSection(std::string_view tag, std::string payload,
@@ -296,21 +351,15 @@ absl::StatusOr<const std::string*> SnapshotFile::SupportedSection(
 }
 
 std::string SnapshotFile::Serialize() const {
-  ByteWriter out;
-  out.PutArray(kMagic.data(), kMagic.size());
-  out.Put<uint32_t>(kSnapshotFormatVersion);
-  out.Put<uint32_t>(kByteOrderMark);
-  out.Put<uint32_t>(static_cast<uint32_t>(sections_.size()));
+  std::vector<store_internal::SectionHeader> headers;
   for (const auto& [tag, payload] : sections_) {
-    out.PutArray(tag.data(), kTagSize);
-    out.Put<uint32_t>(SectionVersion(tag));
-    out.Put<uint64_t>(payload.size());
-    out.Put<uint32_t>(Crc32(payload));
+    headers.push_back({tag, SectionVersion(tag), payload.size(), Crc32(payload)});
   }
-  out.Put<uint32_t>(Crc32(out.bytes()));
-  for (const auto& [tag, payload] : sections_)
-    out.PutArray(payload.data(), payload.size());
-  std::string bytes = out.Release();
+  std::string bytes = store_internal::EncodeSnapshotHeader(headers);
+  uint64_t size = bytes.size() + kCrcSize;
+  for (const auto& [tag, payload] : sections_) size += payload.size();
+  bytes.reserve(size);
+  for (const auto& [tag, payload] : sections_) bytes.append(payload);
   const uint32_t trailer = Crc32(bytes);
   bytes.append(reinterpret_cast<const char*>(&trailer), sizeof(trailer));
   return bytes;
@@ -321,7 +370,15 @@ absl::StatusOr<SnapshotFile> SnapshotFile::Parse(std::string_view bytes) {
 }
 
 absl::Status SnapshotFile::WriteAtomically(const std::filesystem::path& path) const {
-  return WriteFileAtomically(path, Serialize());
+  std::vector<SnapshotWriter::Section> order;
+  for (const auto& [tag, payload] : sections_)
+    order.push_back({tag, SectionVersion(tag)});
+  CMAPS_ASSIGN_OR_RETURN(SnapshotWriter out, SnapshotWriter::Create(path, order));
+  for (const auto& [tag, payload] : sections_) {
+    CMAPS_RETURN_IF_ERROR(out.BeginSection(tag));
+    CMAPS_RETURN_IF_ERROR(out.Append(payload));
+  }
+  return out.Commit();
 }
 
 absl::StatusOr<SnapshotFile> SnapshotFile::Read(const std::filesystem::path& path,

@@ -34,6 +34,11 @@ inline constexpr uint32_t kSnapshotFormatVersion = 2;
 // Crc32(b, Crc32(a)) == Crc32(a + b).
 uint32_t Crc32(std::string_view bytes, uint32_t crc = 0);
 
+// Crc32(a + b) from Crc32(a), Crc32(b) and b's size, without b's bytes (as zlib's
+// crc32_combine): for writers that checksum parts of a file in another order than the
+// file's (store/snapshot_writer.h).
+uint32_t Crc32Combine(uint32_t crc_a, uint32_t crc_b, uint64_t size_b);
+
 class SnapshotFile {
  public:
   // Tags are exactly 4 characters; adding a tag twice replaces it. `version` is the
@@ -57,6 +62,8 @@ class SnapshotFile {
   // file's, duplicate tags and a checksum mismatch.
   static absl::StatusOr<SnapshotFile> Parse(std::string_view bytes);
 
+  // The bytes of Serialize, written through a SnapshotWriter (store/snapshot_writer.h)
+  // without a copy of the whole file in memory.
   absl::Status WriteAtomically(const std::filesystem::path& path) const;
   // Reads the header and the section table first and checks them (as Parse) before
   // reading any payload, so a bad file costs a few small reads whatever its size.
