@@ -24,6 +24,7 @@
 #include "cmaps/store/byte_io.h"
 #include "cmaps/store/model_graph_codec.h"
 #include "cmaps/store/shape_codec.h"
+#include "cmaps/store/snapshot_writer.h"
 #include "pipeline/internal/shared_cache.h"
 #include "pipeline/internal/work_dir.h"
 
@@ -225,14 +226,20 @@ class StagedBuild {
     return valid;
   }
 
-  absl::StatusOr<Shape> ReadShape(int input) const {
-    CMAPS_ASSIGN_OR_RETURN(
-        const SnapshotFile record,
-        work_.Read(kPreprocess, absl::StrCat(InputItem(input), ".shape")));
+  absl::StatusOr<SnapshotFile> ReadShapeRecord(int input) const {
+    return work_.Read(kPreprocess, absl::StrCat(InputItem(input), ".shape"));
+  }
+
+  static absl::StatusOr<Shape> DecodeShapeRecord(const SnapshotFile& record) {
     CMAPS_ASSIGN_OR_RETURN(std::vector<Shape> shapes,
                            DecodeShapes(SectionOrEmpty(record, kShapesSectionTag)));
     if (shapes.size() != 1) return absl::DataLossError("a shape record holds one shape");
     return std::move(shapes.front());
+  }
+
+  absl::StatusOr<Shape> ReadShape(int input) const {
+    CMAPS_ASSIGN_OR_RETURN(const SnapshotFile record, ReadShapeRecord(input));
+    return DecodeShapeRecord(record);
   }
 
   absl::StatusOr<std::vector<Shape>> ReadShapes(const std::vector<int>& valid) const {
@@ -537,41 +544,74 @@ class StagedBuild {
   absl::Status Assemble(StageReport* report) {
     report->units = report->shard_units = report->computed = 1;
     CMAPS_ASSIGN_OR_RETURN(const std::vector<int> valid, ValidInputs(&report->lines));
-    CMAPS_ASSIGN_OR_RETURN(const std::vector<Shape> shapes, ReadShapes(valid));
     progress_.BeginStage(kAssemble, 1);
     absl::StatusOr<SnapshotFile> result = work_.Read(kMaps, "result");
     if (!result.ok()) return Incomplete(kMaps, "the collection", result);
-    SnapshotFile snapshot;
-    snapshot.SetSection(kShapesSectionTag, EncodeShapes(shapes));
-    snapshot.SetSection(kModelGraphSectionTag,
-                        SectionOrEmpty(*result, kModelGraphSectionTag));
-    snapshot.SetSection(kNetworkSectionTag, SectionOrEmpty(*result, kNetworkSectionTag));
-    if (options_.dense_data) {
-      CMAPS_ASSIGN_OR_RETURN(CollectionDenseData dense, ReadDenseData(valid, shapes));
-      snapshot.SetSection(kDenseDataSectionTag, EncodeDenseData(dense));
+    // The snapshot goes to the file section by section, in SnapshotFile's order (by
+    // tag), each built from the records one shape at a time: its bytes are those of the
+    // one-process build's SnapshotFile, which would hold the whole collection.
+    std::vector<SnapshotWriter::Section> sections;
+    if (options_.dense_data) sections.push_back({kDenseDataSectionTag});
+    sections.push_back({kModelGraphSectionTag});
+    sections.push_back({kNetworkSectionTag});
+    sections.push_back({kShapesSectionTag});
+    CMAPS_ASSIGN_OR_RETURN(SnapshotWriter out,
+                           SnapshotWriter::Create(input_.out, std::move(sections)));
+    if (options_.dense_data) CMAPS_RETURN_IF_ERROR(WriteDenseData(valid, out));
+    for (const char* tag : {kModelGraphSectionTag, kNetworkSectionTag}) {
+      CMAPS_RETURN_IF_ERROR(out.BeginSection(tag));
+      CMAPS_RETURN_IF_ERROR(out.Append(SectionOrEmpty(*result, tag)));
     }
+    CMAPS_RETURN_IF_ERROR(WriteShapes(valid, out));
     const std::string maps_report = SectionOrEmpty(*result, kReport);
     report->lines.push_back(maps_report.substr(0, maps_report.find('\n')));
-    CMAPS_RETURN_IF_ERROR(snapshot.WriteAtomically(input_.out));
+    CMAPS_RETURN_IF_ERROR(out.Commit());
     progress_.Advance(1);
     return absl::OkStatus();
   }
 
-  absl::StatusOr<CollectionDenseData> ReadDenseData(const std::vector<int>& valid,
-                                                    std::span<const Shape> shapes) const {
-    CollectionDenseData data;
-    for (size_t c = 0; c < valid.size(); ++c) {
-      const std::string item = absl::StrCat(InputItem(valid[c]), ".dense");
-      absl::StatusOr<SnapshotFile> record = work_.Read(kSpectra, item);
-      if (!record.ok())
-        return Incomplete(kSpectra, input_.files[valid[c]].string(), record);
-      CMAPS_ASSIGN_OR_RETURN(
-          CollectionDenseData one,
-          DecodeDenseData(SectionOrEmpty(*record, kDenseDataSectionTag),
-                          shapes.subspan(c, 1)));
-      data.shapes.push_back(std::move(one.shapes.front()));
+  // Section SHPS from the shape records' own bytes. EncodeShapes of n shapes is u64 n
+  // then each shape's encoding, and a record holds EncodeShapes of its one shape, so
+  // each record goes in as it is after its count. Each is decoded first (and dropped),
+  // so that a damaged record fails the stage as ReadShape would.
+  absl::Status WriteShapes(const std::vector<int>& valid, SnapshotWriter& out) const {
+    const size_t count_size = EncodeShapes({}).size();
+    ByteWriter count;
+    count.Put<uint64_t>(valid.size());
+    CMAPS_RETURN_IF_ERROR(out.BeginSection(kShapesSectionTag));
+    CMAPS_RETURN_IF_ERROR(out.Append(count.bytes()));
+    for (const int input : valid) {
+      CMAPS_ASSIGN_OR_RETURN(const SnapshotFile record, ReadShapeRecord(input));
+      CMAPS_RETURN_IF_ERROR(DecodeShapeRecord(record).status());
+      const std::string_view bytes = SectionOrEmpty(record, kShapesSectionTag);
+      CMAPS_RETURN_IF_ERROR(out.Append(bytes.substr(count_size)));
     }
-    return data;
+    return absl::OkStatus();
+  }
+
+  // Section DENS from the spectra stage's dense records, as WriteShapes: EncodeDenseData
+  // of n shapes is magic, version and u32 n (dense_data_codec.h), then each shape's
+  // flag and data; a record holds that of its one shape. Each record is decoded against
+  // its shape first, so that a damaged one fails the stage.
+  absl::Status WriteDenseData(const std::vector<int>& valid, SnapshotWriter& out) const {
+    const std::string empty = EncodeDenseData(CollectionDenseData{});
+    const std::string_view magic_and_version =
+        std::string_view(empty).substr(0, empty.size() - sizeof(uint32_t));
+    ByteWriter prefix;
+    prefix.PutArray(magic_and_version.data(), magic_and_version.size());
+    prefix.Put<uint32_t>(static_cast<uint32_t>(valid.size()));
+    CMAPS_RETURN_IF_ERROR(out.BeginSection(kDenseDataSectionTag));
+    CMAPS_RETURN_IF_ERROR(out.Append(prefix.bytes()));
+    for (const int input : valid) {
+      CMAPS_ASSIGN_OR_RETURN(const Shape shape, ReadShape(input));
+      const std::string item = absl::StrCat(InputItem(input), ".dense");
+      absl::StatusOr<SnapshotFile> record = work_.Read(kSpectra, item);
+      if (!record.ok()) return Incomplete(kSpectra, input_.files[input].string(), record);
+      const std::string_view bytes = SectionOrEmpty(*record, kDenseDataSectionTag);
+      CMAPS_RETURN_IF_ERROR(DecodeDenseData(bytes, std::span(&shape, 1)).status());
+      CMAPS_RETURN_IF_ERROR(out.Append(bytes.substr(empty.size())));
+    }
+    return absl::OkStatus();
   }
 
  public:
