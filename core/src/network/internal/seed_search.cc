@@ -240,6 +240,33 @@ void SeedSearch::Start(std::span<const GraphEdge> tree_edges) {
   criteria_ = Criteria(map_sums_, two_sums_, three_sums_);
 }
 
+void SeedSearch::UpdateColumn(int k, std::span<const GraphEdge> edges,
+                              ColumnScratch& scratch,
+                              std::vector<std::pair<int, int>>& changed,
+                              std::vector<TermSum>& maps, std::vector<char>& affected) {
+  const int j = targets_[k];
+  columns_[k].AddEdges(graph_, edges, scratch, &changed);
+  cycle_undo_[k].clear();
+  // Column k only writes the entries (i, j): no race between columns.
+  for (size_t begin = 0; begin < changed.size();) {
+    const int i = layout_.shape_of(changed[begin].first);
+    size_t end = begin;
+    while (end < changed.size() && layout_.shape_of(changed[end].first) == i) ++end;
+    const size_t ij = MapIndex(i, j);
+    affected[ij] = 1;
+    const int slot = cycle_slot_[ij];
+    NeighborDelta(i, j, std::span(changed).subspan(begin, end - begin), &maps[ij],
+                  slot >= 0 ? &cycle_maps_[slot] : nullptr);
+    if (slot >= 0) {
+      for (size_t c = begin; c < end; ++c) {
+        cycle_undo_[k].push_back(
+            {slot, changed[c].first - layout_.offset(i), changed[c].second});
+      }
+    }
+    begin = end;
+  }
+}
+
 SeedSearch::Outcome SeedSearch::Try(std::span<const GraphEdge> edges, int shape) {
   // With a sampled T, the cycles through `shape` are measured on a column of target
   // `shape`: T's own when shape is in T, else a probe solved for this candidate (before
@@ -276,27 +303,7 @@ SeedSearch::Outcome SeedSearch::Try(std::span<const GraphEdge> edges, int shape)
         }
         continue;
       }
-      const int j = targets_[k];
-      columns_[k].AddEdges(graph_, edges, scratch, &changed);
-      cycle_undo_[k].clear();
-      // Column k only writes the entries (i, j): no race.
-      for (size_t begin = 0; begin < changed.size();) {
-        const int i = layout_.shape_of(changed[begin].first);
-        size_t end = begin;
-        while (end < changed.size() && layout_.shape_of(changed[end].first) == i) ++end;
-        const size_t ij = MapIndex(i, j);
-        affected[ij] = 1;
-        const int slot = cycle_slot_[ij];
-        NeighborDelta(i, j, std::span(changed).subspan(begin, end - begin), &maps[ij],
-                      slot >= 0 ? &cycle_maps_[slot] : nullptr);
-        if (slot >= 0) {
-          for (size_t c = begin; c < end; ++c) {
-            cycle_undo_[k].push_back(
-                {slot, changed[c].first - layout_.offset(i), changed[c].second});
-          }
-        }
-        begin = end;
-      }
+      UpdateColumn(k, edges, scratch, changed, maps, affected);
     }
   }
   bool any_change = false;

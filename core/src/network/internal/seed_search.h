@@ -60,6 +60,12 @@ class SeedSearch {
   // those images into *cycle_map when not null.
   void NeighborDelta(int i, int j, std::span<const std::pair<int, int>> changed,
                      TermSum* sum, PointMap* cycle_map) const;
+  // Column k after the candidate's `edges` were added to the graph: the neighbour sums
+  // of the maps into targets_[k] whose images changed (into `maps`, marked in
+  // `affected`) and the cycle maps, logged for the undo. `changed` is scratch.
+  void UpdateColumn(int k, std::span<const GraphEdge> edges, ColumnScratch& scratch,
+                    std::vector<std::pair<int, int>>& changed, std::vector<TermSum>& maps,
+                    std::vector<char>& affected);
   TermSum CycleSum(const Cycle& c) const;
   // The worst mean over the cycles (i, t) and (i, t, t') for t != t' in T \ {i}, eq 16's
   // terms on S_i; `into_i` is a column of target i on the current graph.
