@@ -27,6 +27,9 @@ cmaps_cc_bench(NAME matcher_bench SRCS matcher_bench.cc
 cmaps_cc_bench(NAME network_bench SRCS network_bench.cc DEPS cmaps::network benchmark::benchmark)
 # The network stage alone at any n (a driver printing figures and checksums of the result).
 cmaps_cc_bench(NAME network_scale SRCS network_scale.cc DEPS cmaps::network cmaps::command_line)
+# Both build their shapes with tests/testing's ShapeFromPoints (header-only).
+target_include_directories(network_bench PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+target_include_directories(network_scale PRIVATE ${PROJECT_SOURCE_DIR}/tests)
 # The whole build pipeline on a benchmark collection (FAUST-20 by default, from
 # corrupted ground-truth maps or the built-in matcher): stage times, memory, accuracy.
 cmaps_cc_bench(NAME collection_bench SRCS collection_bench.cc

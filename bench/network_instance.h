@@ -14,6 +14,7 @@
 
 #include "cmaps/network/network.h"
 #include "cmaps/shape/shape.h"
+#include "testing/network_collections.h"
 
 namespace cmaps::bench {
 
@@ -49,17 +50,7 @@ inline Instance MakeInstance(int n) {
       inverse[i][truth[i][p]] = p;
       for (int d = 0; d < 3; ++d) x(p, d) = cloud(truth[i][p], d) + gauss(rng);
     }
-    Shape s;
-    s.samples.resize(kSamples);
-    std::iota(s.samples.begin(), s.samples.end(), 0);
-    s.distances.resize(kSamples, kSamples);
-    for (int a = 0; a < kSamples; ++a) {
-      for (int b = 0; b < kSamples; ++b) {
-        s.distances(a, b) = static_cast<float>((x.row(a) - x.row(b)).norm());
-      }
-    }
-    s.max_distance = s.distances.maxCoeff();
-    inst.shapes.push_back(std::move(s));
+    inst.shapes.push_back(test::ShapeFromPoints(x));
   }
   inst.sigma = CollectionSigma(inst.shapes);
   const int num_bases = n <= 20 ? 3 : 5;

@@ -5,7 +5,8 @@
 #   mesh_files.h          polygon soups, independent writers of every format, per-test
 #                         files, the reader tests' LoadBytes / ExpectRefused
 #   initial_shapes.h      the symmetric blob and its moved copies (initial/ tests)
-#   network_collections.h synthetic collections and base maps (network/ tests)
+#   network_collections.h synthetic collections and base maps (network/ tests; its
+#                         ShapeFromPoints also in bench/network_instance.h)
 #   joint_instances.h     random joint-optimisation instances and brute force (sync/)
 #   command_runner.h      a binary run through the shell, bounded; its output and files
 #   fifo.h                ReadFromFifo: a reader given a FIFO must refuse it promptly
