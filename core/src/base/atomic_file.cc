@@ -21,18 +21,6 @@ absl::Status ErrnoError(const char* what, const std::filesystem::path& path) {
   return FileError(what, path.string(), errno);
 }
 
-absl::Status WriteAll(int fd, std::string_view bytes, const std::filesystem::path& path) {
-  while (!bytes.empty()) {
-    const ssize_t n = ::write(fd, bytes.data(), bytes.size());
-    if (n < 0) {
-      if (errno == EINTR) continue;
-      return ErrnoError("write", path);
-    }
-    bytes.remove_prefix(static_cast<size_t>(n));
-  }
-  return absl::OkStatus();
-}
-
 // The rename must not replace a folder, device node, FIFO or socket (as root, rename
 // onto /dev/full would replace the device node with a regular file).
 absl::Status CheckReplaceable(const std::filesystem::path& target) {
@@ -113,18 +101,39 @@ absl::Status CommitTemporaryFile(const std::filesystem::path& temporary,
   return absl::OkStatus();
 }
 
-absl::StatusOr<std::filesystem::path> StageFile(const std::filesystem::path& path,
-                                                std::string_view bytes) {
-  std::filesystem::path temporary = TemporaryPathFor(path);
+absl::StatusOr<int> OpenTemporaryFile(const std::filesystem::path& temporary) {
   // O_NOFOLLOW: a link planted under the temporary's name is not followed.
   const int fd = ::open(temporary.c_str(),
                         O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC | O_NOFOLLOW, 0644);
-  if (fd < 0) {
-    const absl::Status error = ErrnoError("create", temporary);
-    internal::UnregisterTemporary(temporary);
-    return error;
+  if (fd < 0) return ErrnoError("create", temporary);
+  return fd;
+}
+
+absl::Status WriteFully(int fd, std::string_view bytes, const std::filesystem::path& path,
+                        int64_t offset) {
+  while (!bytes.empty()) {
+    const ssize_t n = offset < 0 ? ::write(fd, bytes.data(), bytes.size())
+                                 : ::pwrite(fd, bytes.data(), bytes.size(), offset);
+    if (n < 0) {
+      if (errno == EINTR) continue;
+      return ErrnoError("write", path);
+    }
+    bytes.remove_prefix(static_cast<size_t>(n));
+    if (offset >= 0) offset += n;
   }
-  absl::Status status = WriteAll(fd, bytes, temporary);
+  return absl::OkStatus();
+}
+
+absl::StatusOr<std::filesystem::path> StageFile(const std::filesystem::path& path,
+                                                std::string_view bytes) {
+  std::filesystem::path temporary = TemporaryPathFor(path);
+  const absl::StatusOr<int> opened = OpenTemporaryFile(temporary);
+  if (!opened.ok()) {
+    internal::UnregisterTemporary(temporary);
+    return opened.status();
+  }
+  const int fd = *opened;
+  absl::Status status = WriteFully(fd, bytes, temporary);
   if (status.ok() && ::fsync(fd) != 0) status = ErrnoError("fsync", temporary);
   if (::close(fd) != 0 && status.ok()) status = ErrnoError("close", temporary);
   if (!status.ok()) {

@@ -1,6 +1,5 @@
 #include "cmaps/store/snapshot_writer.h"
 
-#include <fcntl.h>
 #include <unistd.h>
 
 #include <cerrno>
@@ -61,18 +60,9 @@ struct SnapshotWriter::State {
   }
 
   // Writes all of `bytes` at `offset`, or at the end of what was written when offset < 0.
-  absl::Status WriteAll(std::string_view bytes, off_t offset = -1) {
-    while (!bytes.empty()) {
-      const ssize_t n = offset < 0 ? ::write(fd, bytes.data(), bytes.size())
-                                   : ::pwrite(fd, bytes.data(), bytes.size(), offset);
-      if (n < 0) {
-        if (errno == EINTR) continue;
-        return FailFromErrno("write");
-      }
-      bytes.remove_prefix(static_cast<size_t>(n));
-      if (offset >= 0) offset += n;
-    }
-    return absl::OkStatus();
+  absl::Status WriteAll(std::string_view bytes, int64_t offset = -1) {
+    const absl::Status status = WriteFully(fd, bytes, temporary, offset);
+    return status.ok() ? status : Fail(status);
   }
 
   absl::Status Flush() {
@@ -113,10 +103,9 @@ absl::StatusOr<SnapshotWriter> SnapshotWriter::Create(const std::filesystem::pat
   state->crcs.assign(sections.size(), 0);
   state->sections = std::move(sections);
   state->temporary = TemporaryPathFor(path);
-  // O_NOFOLLOW: a link planted under the temporary's name is not followed.
-  state->fd = ::open(state->temporary.c_str(),
-                     O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC | O_NOFOLLOW, 0644);
-  if (state->fd < 0) return state->FailFromErrno("create");
+  absl::StatusOr<int> fd = OpenTemporaryFile(state->temporary);
+  if (!fd.ok()) return state->Fail(fd.status());
+  state->fd = *fd;
   // Room for the header and the table, filled in by Commit.
   CMAPS_RETURN_IF_ERROR(state->WriteAll(
       std::string(store_internal::SnapshotHeaderSize(state->sections.size()), '\0')));

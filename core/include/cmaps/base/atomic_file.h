@@ -15,6 +15,7 @@
 #ifndef CMAPS_BASE_ATOMIC_FILE_H_
 #define CMAPS_BASE_ATOMIC_FILE_H_
 
+#include <cstdint>
 #include <filesystem>
 #include <string_view>
 
@@ -48,6 +49,15 @@ std::filesystem::path TemporaryPathFor(const std::filesystem::path& path);
 absl::Status CommitTemporaryFile(const std::filesystem::path& temporary,
                                  const std::filesystem::path& path);
 void DiscardTemporaryFile(const std::filesystem::path& temporary);
+
+// For such writers that write through a file descriptor (store/snapshot_writer.h):
+// opens `temporary` (from TemporaryPathFor) for writing, created or truncated, never
+// through a link planted under its name. The caller closes it.
+absl::StatusOr<int> OpenTemporaryFile(const std::filesystem::path& temporary);
+// Writes all of `bytes` to `fd`: at `offset` when it is >= 0, else at the file position;
+// retries on EINTR. An error names `path`.
+absl::Status WriteFully(int fd, std::string_view bytes, const std::filesystem::path& path,
+                        int64_t offset = -1);
 
 // The file a write to `path` replaces: `path` with every symbolic link followed (at
 // most 40, as the kernel allows). `path` itself when it is no link or does not exist.
