@@ -31,9 +31,8 @@
 namespace cmaps {
 namespace {
 
-using pipeline_internal::SharedCache;
-
 using pipeline_internal::SectionOrEmpty;
+using pipeline_internal::SharedCache;
 using pipeline_internal::WorkDir;
 
 constexpr char kPreprocess[] = "preprocess";
@@ -562,7 +561,7 @@ class StagedBuild {
       CMAPS_RETURN_IF_ERROR(out.BeginSection(tag));
       CMAPS_RETURN_IF_ERROR(out.Append(SectionOrEmpty(*result, tag)));
     }
-    CMAPS_RETURN_IF_ERROR(WriteShapes(valid, out));
+    CMAPS_RETURN_IF_ERROR(WriteShapes(valid, /*decoded=*/options_.dense_data, out));
     const std::string maps_report = SectionOrEmpty(*result, kReport);
     report->lines.push_back(maps_report.substr(0, maps_report.find('\n')));
     CMAPS_RETURN_IF_ERROR(out.Commit());
@@ -572,9 +571,11 @@ class StagedBuild {
 
   // Section SHPS from the shape records' own bytes. EncodeShapes of n shapes is u64 n
   // then each shape's encoding, and a record holds EncodeShapes of its one shape, so
-  // each record goes in as it is after its count. Each is decoded first (and dropped),
-  // so that a damaged record fails the stage as ReadShape would.
-  absl::Status WriteShapes(const std::vector<int>& valid, SnapshotWriter& out) const {
+  // each record goes in as it is after its count. Unless WriteDenseData `decoded` them
+  // already, each is decoded first (and dropped), so that a damaged record fails the
+  // stage as ReadShape would.
+  absl::Status WriteShapes(const std::vector<int>& valid, bool decoded,
+                           SnapshotWriter& out) const {
     const size_t count_size = EncodeShapes({}).size();
     ByteWriter count;
     count.Put<uint64_t>(valid.size());
@@ -582,7 +583,7 @@ class StagedBuild {
     CMAPS_RETURN_IF_ERROR(out.Append(count.bytes()));
     for (const int input : valid) {
       CMAPS_ASSIGN_OR_RETURN(const SnapshotFile record, ReadShapeRecord(input));
-      CMAPS_RETURN_IF_ERROR(DecodeShapeRecord(record).status());
+      if (!decoded) CMAPS_RETURN_IF_ERROR(DecodeShapeRecord(record).status());
       const std::string_view bytes = SectionOrEmpty(record, kShapesSectionTag);
       CMAPS_RETURN_IF_ERROR(out.Append(bytes.substr(count_size)));
     }
