@@ -25,6 +25,7 @@
 #include "cmaps/eval/ground_truth.h"
 #include "cmaps/eval/map_evaluation.h"
 #include "cmaps/initial/initial_maps.h"
+#include "cmaps/initial/map_orientation.h"
 #include "cmaps/mesh/mesh_io.h"
 #include "cmaps/shape/geodesic_distance.h"
 #include "cmaps/shape/shape.h"
@@ -45,6 +46,7 @@ struct BenchShape {
   Shape shape;
   ShapeGroundTruth truth;
   Eigen::MatrixXf sample_to_vertex;  // M by #V, file units
+  SampleFrames frames;               // for the orientation score of the maps
 };
 
 // PreprocessShape (geodesic farthest-point samples, distances, Voronoi cells), plus the
@@ -56,6 +58,9 @@ absl::StatusOr<BenchShape> Prepare(TriangleMesh mesh, int num_samples) {
   auto shape = PreprocessShape(std::move(mesh), options);
   if (!shape.ok()) return shape.status();
   out.shape = *std::move(shape);
+  auto laplacian = BuildCotanLaplacian(out.shape.mesh);
+  if (!laplacian.ok()) return laplacian.status();
+  out.frames = ComputeSampleFrames(out.shape, *laplacian);
   auto geodesics = GeodesicDistance::Create(out.shape.mesh);
   if (!geodesics.ok()) return geodesics.status();
   const int m = out.shape.num_samples();
@@ -67,6 +72,24 @@ absl::StatusOr<BenchShape> Prepare(TriangleMesh mesh, int num_samples) {
     out.sample_to_vertex.row(s) = d.cast<float>().transpose();
   }
   return out;
+}
+
+// Quartiles and the fraction below zero (an orientation-reversing map).
+void PrintScores(const char* label, std::vector<double> scores) {
+  if (scores.empty()) {
+    std::printf("%s none\n", label);
+    return;
+  }
+  std::sort(scores.begin(), scores.end());
+  const auto at = [&](double q) {
+    return scores[static_cast<size_t>(q * (scores.size() - 1))];
+  };
+  const auto negative =
+      std::count_if(scores.begin(), scores.end(), [](double x) { return x < 0; });
+  std::printf(
+      "%s min %.3f, q1 %.3f, median %.3f, q3 %.3f, max %.3f; %td of %zu below 0\n", label,
+      scores.front(), at(0.25), at(0.5), at(0.75), scores.back(), negative,
+      scores.size());
 }
 
 int Run(const std::string& dataset, int count, int stride, int num_samples) {
@@ -142,6 +165,8 @@ int Run(const std::string& dataset, int count, int stride, int num_samples) {
 
     ErrorAccumulator plain, sym;
     int flipped = 0;
+    // Orientation score (map_orientation.h) of the flipped and of the other maps.
+    std::vector<double> scores[2];
     std::vector<std::string> flip_rows(bench.size(), std::string(bench.size(), '.'));
     for (const InitialMap& map : graph->maps()) {
       const BenchShape& s = bench[map.source];
@@ -164,6 +189,8 @@ int Run(const std::string& dataset, int count, int stride, int num_samples) {
       }
       plain.Add(errors->errors);
       sym.Add(errors->symmetric_errors);
+      const double score = MapOrientation(s.frames, t.frames, map.map).score;
+      bool is_flipped = false;
       // Flipped: closer to the mirrored ground truth than to the true one.
       ShapeGroundTruth mirrored = t.truth;
       if (mirrored.template_to_vertex_mirrored) {
@@ -175,13 +202,17 @@ int Run(const std::string& dataset, int count, int stride, int num_samples) {
                                       SummarizeErrors(errors->errors).mean) {
           ++flipped;
           flip_rows[map.source][map.target] = 'F';
+          is_flipped = true;
         }
       }
+      scores[is_flipped].push_back(score);
     }
     std::printf("plain:     %s\n", plain.Summary().BriefReport().c_str());
     std::printf("sym-tol.:  %s\n", sym.Summary().BriefReport().c_str());
     std::printf("flipped maps: %d of %zu (%.1f%%)\n", flipped, graph->maps().size(),
                 100.0 * flipped / std::max<size_t>(1, graph->maps().size()));
+    PrintScores("orientation score, flipped maps:", scores[1]);
+    PrintScores("orientation score, other maps:  ", scores[0]);
     // Row = source, column = target; F: the map is closer to the mirrored truth.
     for (size_t i = 0; i < bench.size(); ++i) {
       std::printf("  %-12s %s\n", names[i].c_str(), flip_rows[i].c_str());

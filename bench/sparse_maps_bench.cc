@@ -6,11 +6,14 @@
 // stages after preprocessing, pipeline/build_pipeline.h BuildMaps, from the same maps
 // snapped to samples as the CSV importer does), with the sparse-map step off (the
 // pipeline before issue 13), with the step on the given pairs only, and as configured
-// by default (up to 24 shapes the step reads every ordered pair back).
+// by default (up to 24 shapes the step reads every ordered pair back), and with the
+// maps as guides of the built-in matcher (cmaps-matcher, `--refine-with-matcher`,
+// pipeline/guided_initial_maps.h).
 //
 //   sparse_maps_bench [--collection DIR] [--shapes N | --class PREFIX] [--samples M]
 //       [--keypoints K] [--random 0.3,0.5,0.7] [--flip F] [--pairs all,knn:6]
-//       [--seed S] [--methods input,spectral,power,cmaps-off,cmaps-given,cmaps]
+//       [--seed S]
+//       [--methods input,spectral,power,cmaps-off,cmaps-given,cmaps,cmaps-matcher]
 //       [--help]
 //
 // Errors: mean geodesic error / sqrt(area) over every template point of every ordered
@@ -44,6 +47,7 @@
 #include "cmaps/mesh/mesh_io.h"
 #include "cmaps/pipeline/build_pipeline.h"
 #include "cmaps/pipeline/collection_evaluation.h"
+#include "cmaps/pipeline/guided_initial_maps.h"
 #include "command_line.h"
 #include "sparse/keypoint_maps.h"
 #include "sparse/permutation_sync.h"
@@ -84,8 +88,8 @@ struct Flags {
   double flip = 0.2;
   std::vector<int> degrees = {0, 6};  // 0: all pairs
   uint64_t seed = 1;
-  std::vector<std::string> methods = {"input",     "spectral",    "power",
-                                      "cmaps-off", "cmaps-given", "cmaps"};
+  std::vector<std::string> methods = {
+      "input", "spectral", "power", "cmaps-off", "cmaps-given", "cmaps", "cmaps-matcher"};
   bool Has(absl::string_view method) const {
     return std::find(methods.begin(), methods.end(), method) != methods.end();
   }
@@ -104,8 +108,9 @@ constexpr char kUsage[] =
     "(all,knn:6)\n"
     "  --seed S                      seed (1)\n"
     "  --methods M,M,...             of input,spectral,power,cmaps-off,cmaps-given,\n"
-    "                                cmaps (all; cmaps-given: the sparse step on the\n"
-    "                                given pairs only, complete_graph_max_shapes 0)\n";
+    "                                cmaps,cmaps-matcher (all; cmaps-given: the sparse\n"
+    "                                step on the given pairs only; cmaps-matcher: the\n"
+    "                                maps guide the built-in matcher)\n";
 
 bool BadList(const char* flag, const std::string& value, const char* expected) {
   std::fprintf(stderr, "%s: --%s must be %s, got '%s'\n", kProgram, flag, expected,
@@ -303,10 +308,9 @@ int main(int argc, char** argv) {
       100.0 * flags.flip, static_cast<unsigned long long>(flags.seed));
   std::printf(
       "\n| pairs | random | input | spectral | power | cmaps (sparse step off) "
-      "| cmaps (given pairs) | cmaps | seconds: spectral / power / cmaps sync | cmaps "
-      "bases "
-      "|\n|---|---|---|---|---|---|"
-      "---|---|---|---|\n");
+      "| cmaps (given pairs) | cmaps | cmaps, guided matcher | seconds: spectral / power "
+      "/ cmaps sync / guided | cmaps bases "
+      "|\n|---|---|---|---|---|---|---|---|---|---|---|\n");
   for (const int degree : flags.degrees) {
     for (const double random : flags.random) {
       cmaps::bench::KeypointMapsOptions options;
@@ -317,7 +321,7 @@ int main(int argc, char** argv) {
       absl::StatusOr<std::vector<KeypointMap>> maps =
           cmaps::bench::MakeKeypointMaps(*keypoints, options);
       if (!maps.ok()) return Fail(maps.status());
-      Cell input, spectral, power, plain, given, cmaps_cell;
+      Cell input, spectral, power, plain, given, cmaps_cell, guided;
       const auto evaluate = [&](const std::vector<KeypointMap>& m, Cell& cell) {
         absl::StatusOr<cmaps::bench::KeypointMapsAccuracy> accuracy =
             cmaps::bench::EvaluateKeypointMaps(collection.shapes, truth, *keypoints, m);
@@ -350,17 +354,27 @@ int main(int argc, char** argv) {
         Cell* cell;
         cmaps::SparseMapsMode mode;
         int complete_graph_max_shapes;
+        bool guide_matcher = false;
       };
       const int every_pair = cmaps::SparseMapsOptions().complete_graph_max_shapes;
       for (const Variant& v :
            {Variant{"cmaps-off", &plain, cmaps::SparseMapsMode::kOff, every_pair},
             Variant{"cmaps-given", &given, cmaps::SparseMapsMode::kAuto, 0},
-            Variant{"cmaps", &cmaps_cell, cmaps::SparseMapsMode::kAuto, every_pair}}) {
+            Variant{"cmaps", &cmaps_cell, cmaps::SparseMapsMode::kAuto, every_pair},
+            Variant{"cmaps-matcher", &guided, cmaps::SparseMapsMode::kAuto, every_pair,
+                    true}}) {
         Cell& cell = *v.cell;
         if (!flags.Has(v.method)) continue;
         absl::StatusOr<cmaps::ModelGraph> graph =
             ToModelGraph(collection.shapes, ToVertexMaps(*keypoints, *maps));
         if (!graph.ok()) return Fail(graph.status());
+        const auto guided_start = std::chrono::steady_clock::now();
+        if (v.guide_matcher) {
+          graph = cmaps::GuidedInitialMaps(*graph, collection.shapes, collection.sigma,
+                                           cmaps::GuidedInitialMapsOptions{});
+          if (!graph.ok()) return Fail(graph.status());
+        }
+        const double guided_seconds = Seconds(guided_start);
         cmaps::ConsistentMapsOptions maps_options;
         maps_options.sparse.mode = v.mode;
         maps_options.sparse.complete_graph_max_shapes = v.complete_graph_max_shapes;
@@ -372,8 +386,8 @@ int main(int argc, char** argv) {
           return Fail(s);
         }
         const cmaps::ConsistentMapsSummary& m = summary.maps;
-        cell.seconds = m.sparse_seconds + m.soft_maps_seconds + m.joint_maps_seconds +
-                       m.network_seconds + m.index_seconds;
+        cell.seconds = guided_seconds + m.sparse_seconds + m.soft_maps_seconds +
+                       m.joint_maps_seconds + m.network_seconds + m.index_seconds;
         cell.note = std::to_string(m.kept_iterations);
         absl::StatusOr<cmaps::CollectionAccuracy> accuracy =
             cmaps::EvaluateCollection(collection, truth);
@@ -384,11 +398,13 @@ int main(int argc, char** argv) {
       std::printf("| %s | %.0f%%",
                   degree == 0 ? "all" : ("knn:" + std::to_string(degree)).c_str(),
                   100.0 * random);
-      for (const Cell* cell : {&input, &spectral, &power, &plain, &given, &cmaps_cell})
+      for (const Cell* cell :
+           {&input, &spectral, &power, &plain, &given, &cmaps_cell, &guided})
         Print(*cell);
-      std::printf(" | %.2f / %.2f / %.2f | %s / %s / %s |\n", spectral.seconds,
-                  power.seconds, cmaps_cell.seconds, plain.note.c_str(),
-                  given.note.c_str(), cmaps_cell.note.c_str());
+      std::printf(" | %.2f / %.2f / %.2f / %.2f | %s / %s / %s / %s |\n",
+                  spectral.seconds, power.seconds, cmaps_cell.seconds, guided.seconds,
+                  plain.note.c_str(), given.note.c_str(), cmaps_cell.note.c_str(),
+                  guided.note.c_str());
       std::fflush(stdout);
     }
   }

@@ -34,6 +34,12 @@ Builds the consistent-map network of a shape collection and writes it to FILE.
   --initial-maps FILE    the user's initial maps, CSV with header
                          source_shape,target_shape,source_vertex,target_vertex[,weight]
                          (0-based vertex ids of the input meshes)
+  --refine-with-matcher  with --initial-maps: the maps guide the built-in matcher
+                         (cleaned, as landmarks of its functional maps) instead of
+                         being the initial maps themselves. For few, noisy or partly
+                         mirrored correspondences between meshes of one kind of body;
+                         not for different bodies, where the matcher fails (see
+                         docs/INPUT.md). Not with --work-dir yet
   --samples N            samples per shape, M (default 512); a shape whose main
                          component has fewer vertices gets one sample per vertex,
                          and a note names it
@@ -85,6 +91,15 @@ absl::Status ReadOptions(const ParsedFlags& flags, BuildOptions* options) {
   options->skip_invalid = flags.Has("skip-invalid");
   if (const std::optional<std::string> csv = flags.Get("initial-maps")) {
     options->initial_maps_csv = *csv;
+  }
+  options->refine_with_matcher = flags.Has("refine-with-matcher");
+  if (options->refine_with_matcher && !options->initial_maps_csv) {
+    return absl::InvalidArgumentError("--refine-with-matcher needs --initial-maps");
+  }
+  if (options->refine_with_matcher && flags.Has("work-dir")) {
+    return absl::InvalidArgumentError(
+        "--refine-with-matcher is not supported with --work-dir yet: build in one "
+        "process (without --work-dir)");
   }
   return absl::OkStatus();
 }

@@ -19,6 +19,7 @@ const std::vector<Command>& Table() {
        {{"shapes", true, true},
         {"out", true},
         {"initial-maps", true},
+        {"refine-with-matcher", false},
         {"samples", true},
         {"metric", true},
         {"max-bases", true},

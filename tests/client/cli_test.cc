@@ -153,6 +153,43 @@ TEST_F(CliTest, ExportWritesEveryOrderedPair) {
   EXPECT_TRUE(fs::exists(initial));
 }
 
+// The suite's initial maps, one row in four kept (sparse), guide the matcher.
+TEST_F(CliTest, BuildRefinesSparseInitialMapsWithTheMatcher) {
+  ASSERT_EQ(build_->exit_status, 0) << build_->output;
+  const fs::path all = *root_ / "refine_all.csv", sparse = *root_ / "refine_sparse.csv";
+  ASSERT_EQ(RunCmaps("export --network " + snapshot().string() + " --initial --out " +
+                     all.string())
+                .exit_status,
+            0);
+  {
+    std::ifstream in(all);
+    std::ofstream out(sparse);
+    std::string line;
+    for (int row = 0; std::getline(in, line); ++row) {
+      if (row == 0 || row % 4 == 1) out << line << "\n";  // the header, and 1 in 4
+    }
+  }
+  const std::string build = "build --quiet --samples 64 --max-bases 1 --shapes " +
+                            shapes().string() + " --initial-maps " + sparse.string() +
+                            " --refine-with-matcher";
+  const fs::path out = *root_ / "refined.cmaps", summary = *root_ / "refined.json";
+  const CommandResult run =
+      RunCmaps(build + " --out " + out.string() + " --summary " + summary.string());
+  ASSERT_EQ(run.exit_status, 0) << run.output;
+  EXPECT_TRUE(fs::exists(out));
+  EXPECT_THAT(test::ReadFileBytes(summary), HasSubstr("csv, guiding the matcher"));
+  // Usage errors: without initial maps, and with a work directory.
+  const CommandResult alone = RunCmaps("build --quiet --shapes " + shapes().string() +
+                                       " --refine-with-matcher --out " + out.string());
+  EXPECT_EQ(alone.exit_status, 2) << alone.output;
+  EXPECT_THAT(alone.output, HasSubstr("--refine-with-matcher needs --initial-maps"));
+  const CommandResult staged =
+      RunCmaps(build + " --work-dir " + (*root_ / "refine_work").string() + " --out " +
+               out.string());
+  EXPECT_EQ(staged.exit_status, 2) << staged.output;
+  EXPECT_THAT(staged.output, HasSubstr("not supported with --work-dir"));
+}
+
 // Vertex count from an OFF file's header.
 int OffVertexCount(const fs::path& path) {
   std::ifstream in(path);

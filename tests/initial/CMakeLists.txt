@@ -10,3 +10,5 @@ cmaps_cc_test(NAME initial_dense_shape_data_test SRCS dense_shape_data_test.cc
 cmaps_cc_test(NAME initial_functional_map_test SRCS functional_map_test.cc DEPS cmaps::initial)
 cmaps_cc_test(NAME initial_pruned_nearest_rows_test SRCS pruned_nearest_rows_test.cc
   DEPS cmaps::testing cmaps::initial)
+cmaps_cc_test(NAME initial_map_orientation_test SRCS map_orientation_test.cc
+  DEPS cmaps::testing cmaps::initial)

@@ -7,6 +7,8 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/Cholesky>
+#include <Eigen/LU>
 #include <Eigen/QR>
 #include <functional>
 #include <random>
@@ -40,6 +42,30 @@ ShapeSpectrum RandomSpectrum(int size, int descriptors, std::mt19937& random) {
   return out;
 }
 
+// Gives `s` M-orthonormal eigenvectors on `vertices` points with a random lumped mass
+// (only the landmark term reads them): random vectors, orthonormalised in M.
+void AddRandomBasis(ShapeSpectrum& s, int vertices, std::mt19937& random) {
+  const int size = static_cast<int>(s.basis.eigenvalues.size());
+  std::uniform_real_distribution<double> uniform(0.5, 1.5);
+  s.laplacian.mass.resize(vertices);
+  for (int v = 0; v < vertices; ++v) s.laplacian.mass[v] = uniform(random) / vertices;
+  const Eigen::MatrixXd raw = Random(vertices, size, random);
+  const Eigen::MatrixXd gram = raw.transpose() * s.laplacian.mass.asDiagonal() * raw;
+  const Eigen::MatrixXd r = gram.llt().matrixU();
+  s.basis.eigenvectors = raw * r.inverse();  // Phi^T M Phi = I
+}
+
+// The heat kernel k_t(v, .) as a function on the points (the full basis), projected
+// onto the first k basis functions with the mass matrix, scaled to unit norm.
+Eigen::VectorXd ProjectedHeatKernel(const ShapeSpectrum& s, int v, int k, double t) {
+  const Eigen::MatrixXd& phi = s.basis.eigenvectors;
+  const Eigen::VectorXd decay = (-s.basis.eigenvalues.array() * t).exp();
+  const Eigen::VectorXd kernel = phi * decay.cwiseProduct(phi.row(v).transpose());
+  const Eigen::VectorXd c =
+      phi.leftCols(k).transpose() * s.laplacian.mass.asDiagonal() * kernel;
+  return c / c.norm();
+}
+
 using Residual = std::function<Eigen::MatrixXd(const Eigen::MatrixXd&)>;
 
 // Design matrix of a linear residual P -> R(P) (k x k to any size), column r = vec R(E)
@@ -57,7 +83,8 @@ Eigen::MatrixXd Design(const Residual& residual, int k, const Eigen::MatrixXd& o
 }
 
 Eigen::MatrixXd BruteForceFit(const ShapeSpectrum& s, const ShapeSpectrum& t, int k,
-                              const FunctionalMapOptions& o) {
+                              const FunctionalMapOptions& o,
+                              const LandmarkPairs& landmarks = {}) {
   const int n = k * k;
   const double sign = o.orientation_reversing ? -1.0 : 1.0;
   Eigen::MatrixXd h = Eigen::MatrixXd::Zero(n, n);
@@ -111,6 +138,21 @@ Eigen::MatrixXd BruteForceFit(const ShapeSpectrum& s, const ShapeSpectrum& t, in
   };
   commutativity(s.multiplication_ops, t.multiplication_ops, 1.0, o.commutativity_weight);
   commutativity(s.orientation_ops, t.orientation_ops, sign, o.orientation_weight);
+  if (!landmarks.empty()) {  // |P H_T - H_S|^2, heat kernels at t = 1 and 4 / lambda
+    const double lambda = 0.5 * (s.basis.eigenvalues[k - 1] + t.basis.eigenvalues[k - 1]);
+    const int m = static_cast<int>(landmarks.source.size());
+    Eigen::MatrixXd hs(k, 2 * m), ht(k, 2 * m);
+    for (int c = 0; c < 2 * m; ++c) {
+      const double time = (c < m ? 1.0 : 4.0) / lambda;
+      hs.col(c) = ProjectedHeatKernel(s, landmarks.source[c % m], k, time);
+      ht.col(c) = ProjectedHeatKernel(t, landmarks.target[c % m], k, time);
+    }
+    const Residual r = [&](const Eigen::MatrixXd& p) -> Eigen::MatrixXd {
+      return p * ht;
+    };
+    add(Design(r, k, Eigen::MatrixXd::Zero(k, 2 * m)),
+        Eigen::Map<const Eigen::VectorXd>(hs.data(), hs.size()), o.landmark_weight);
+  }
   h.diagonal().array() += 1e-9;
   const Eigen::VectorXd x = h.colPivHouseholderQr().solve(rhs);
   return Eigen::Map<const Eigen::MatrixXd>(x.data(), k, k);
@@ -138,6 +180,42 @@ TEST(FunctionalMapTest, FitEqualsADenseLeastSquaresSolveOfTheEnergy) {
           << "weights " << wl << " " << wc << " " << wo << " reversing " << reversing;
     }
   }
+}
+
+TEST(FunctionalMapTest, FitWithLandmarksEqualsADenseLeastSquaresSolve) {
+  std::mt19937 random(11);
+  ShapeSpectrum s = RandomSpectrum(8, 3, random);  // D < k: the landmarks determine P
+  ShapeSpectrum t = RandomSpectrum(8, 3, random);
+  AddRandomBasis(s, 40, random);
+  AddRandomBasis(t, 40, random);
+  const LandmarkPairs landmarks{{0, 5, 9, 17, 33}, {3, 5, 21, 30, 39}};
+  for (const double weight : {1.0, 10.0}) {
+    FunctionalMapOptions options;
+    options.basis_size = 6;
+    options.landmark_weight = weight;
+    const absl::StatusOr<Eigen::MatrixXd> p = FitFunctionalMap(s, t, options, landmarks);
+    ASSERT_TRUE(p.ok()) << p.status();
+    const Eigen::MatrixXd expected = BruteForceFit(s, t, 6, options, landmarks);
+    EXPECT_LT((*p - expected).cwiseAbs().maxCoeff(),
+              1e-8 * expected.cwiseAbs().maxCoeff())
+        << "landmark weight " << weight;
+    // The landmarks change the answer (the test would pass without the term otherwise).
+    const Eigen::MatrixXd without = *FitFunctionalMap(s, t, options);
+    EXPECT_GT((*p - without).cwiseAbs().maxCoeff(), 1e-3 * without.cwiseAbs().maxCoeff());
+  }
+}
+
+TEST(FunctionalMapTest, FitRefusesLandmarksOutOfRange) {
+  std::mt19937 random(13);
+  ShapeSpectrum s = RandomSpectrum(6, 4, random);
+  ShapeSpectrum t = RandomSpectrum(6, 4, random);
+  AddRandomBasis(s, 10, random);
+  AddRandomBasis(t, 10, random);
+  EXPECT_EQ(FitFunctionalMap(s, t, {}, LandmarkPairs{{0, 10}, {1, 2}}).status().code(),
+            absl::StatusCode::kInvalidArgument);
+  EXPECT_EQ(FitFunctionalMap(s, t, {}, LandmarkPairs{{0, 1}, {1}}).status().code(),
+            absl::StatusCode::kInvalidArgument);
+  EXPECT_TRUE(FitFunctionalMap(s, t, {}, LandmarkPairs{{0, 9}, {9, 0}}).ok());
 }
 
 TEST(FunctionalMapTest, FitRefusesSpectraWithDifferentOperatorCounts) {

@@ -231,6 +231,41 @@ TEST(PairwiseMatcherTest, MultiStartKeepsTheLeastDistortedCandidate) {
   EXPECT_FALSE(bad.Validate().ok());
 }
 
+// Landmarks decide what the descriptors cannot: without the orientation term, the
+// moved copy of the symmetric blob has two isometric answers (the identity and the
+// left-right flip). A guide of 12 correspondences of either one gives that one.
+TEST(PairwiseMatcherTest, AGuideChoosesBetweenTheIdentityAndTheFlip) {
+  Fixture f;
+  std::vector<int> perm;
+  const Shape source = MakeShape(f.mesh, 100);
+  const Shape target = MakeShape(MovedCopy(f.mesh, false, 1.3, &perm), 100, 17);
+  auto ss = ComputeShapeSpectrum(source, SmallSpectrum());
+  auto ts = ComputeShapeSpectrum(target, SmallSpectrum());
+  ASSERT_TRUE(ss.ok() && ts.ok());
+  MatcherOptions options = SmallMatcher();
+  options.functional_map.orientation_weight = 0.0;
+  const auto identity = [&](int v) { return perm[v]; };
+  const auto flip = [&](int v) { return perm[f.partner[v]]; };
+  for (const bool follow_flip : {false, true}) {
+    PointMap guide(source.num_samples(), kUnmapped);
+    for (int s = 0; s < source.num_samples(); s += 8) {  // 13 of the 100 samples
+      const int v = source.samples[s];
+      guide[s] = target.vertex_to_sample[follow_flip ? flip(v) : identity(v)];
+    }
+    auto match = MatchShapes(source, *ss, target, *ts, options, guide);
+    ASSERT_TRUE(match.ok()) << match.status();
+    const double to_identity = MeanError(source, target, *match, identity);
+    const double to_flip = MeanError(source, target, *match, flip);
+    std::printf("guide of the %s: error %.4f to the identity, %.4f to the flip\n",
+                follow_flip ? "flip" : "identity", to_identity, to_flip);
+    EXPECT_LT(follow_flip ? to_flip : to_identity, 0.01);
+    EXPECT_GT(follow_flip ? to_identity : to_flip, 0.1);
+  }
+  EXPECT_EQ(
+      MatchShapes(source, *ss, target, *ts, options, PointMap(3, 0)).status().code(),
+      absl::StatusCode::kInvalidArgument);
+}
+
 TEST(PairwiseMatcherTest, RejectsSpectraOfOtherShapes) {
   Fixture f;
   const Shape a = MakeShape(f.mesh, 50);

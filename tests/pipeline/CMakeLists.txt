@@ -7,3 +7,5 @@ cmaps_cc_test(NAME pipeline_consistent_maps_test SRCS consistent_maps_test.cc DE
 cmaps_cc_test(NAME pipeline_spectrum_codec_test SRCS spectrum_codec_test.cc
   DEPS cmaps::testing cmaps::pipeline)
 cmaps_cc_test(NAME pipeline_shared_cache_test SRCS shared_cache_test.cc DEPS cmaps::pipeline)
+cmaps_cc_test(NAME pipeline_guided_initial_maps_test SRCS guided_initial_maps_test.cc
+  DEPS cmaps::testing cmaps::pipeline)

@@ -10,11 +10,12 @@ cmaps_cc_library(
     cmaps/initial/functional_map.h
     cmaps/initial/initial_maps.h
     cmaps/initial/laplacian.h
+    cmaps/initial/map_orientation.h
     cmaps/initial/pairwise_matcher.h
     cmaps/initial/shape_spectrum.h
     cmaps/initial/spectral_basis.h
   SRCS laplacian.cc spectral_basis.cc descriptors.cc shape_spectrum.cc functional_map.cc
-       pairwise_matcher.cc initial_maps.cc dense_map.cc dense_shape_data.cc
+       pairwise_matcher.cc initial_maps.cc dense_map.cc dense_shape_data.cc map_orientation.cc
        internal/nearest_rows.cc internal/pruned_nearest_rows.cc internal/spectral_zoomout.cc
   DEPS cmaps::base cmaps::shape cmaps::maps cmaps::mesh Eigen3::Eigen absl::status absl::statusor
        absl::strings absl::str_format absl::flat_hash_map OpenMP::OpenMP_CXX)

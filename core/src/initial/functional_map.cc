@@ -95,14 +95,62 @@ void AddCommutativityTerms(Eigen::MatrixXd& h, std::span<const CommutativityTerm
   AddReorderedWithTranspose(h, vt * vs.transpose(), k);
 }
 
+// weight * |P A_T - A_S|^2, scaled by the mean diagonal of its normal matrix
+// kron(A_T A_T^T, I) (trace k tr(A_T A_T^T)): added to h, and vec(A_S A_T^T) to rhs.
+void AddPreservationTerm(const Eigen::MatrixXd& as, const Eigen::MatrixXd& at,
+                         double weight, Eigen::MatrixXd& h, Eigen::VectorXd& rhs) {
+  const Eigen::Index k = at.rows(), n = k * k;
+  const Eigen::MatrixXd aat = at * at.transpose();
+  const double trace = static_cast<double>(k) * aat.trace();
+  const double scale = trace > 0 ? weight * static_cast<double>(n) / trace : 0.0;
+  AddKron(h, scale * aat, Eigen::MatrixXd::Identity(k, k), 1.0);
+  const Eigen::MatrixXd r = as * at.transpose();
+  rhs += scale * Eigen::Map<const Eigen::VectorXd>(r.data(), n);
+}
+
+// Unit-norm heat-kernel coefficients exp(-lambda_i t) phi_i(v), i < k, of each vertex
+// at each time (see LandmarkPairs): k by (#vertices * #times).
+Eigen::MatrixXd HeatKernelCoefficients(const ShapeSpectrum& spectrum,
+                                       const std::vector<int>& vertices, int k,
+                                       std::span<const double> times) {
+  Eigen::MatrixXd out(k, static_cast<Eigen::Index>(vertices.size() * times.size()));
+  const Eigen::ArrayXd lambda = spectrum.basis.eigenvalues.head(k).array();
+  Eigen::Index column = 0;
+  for (const double t : times) {
+    const Eigen::ArrayXd decay = (-lambda * t).exp();
+    for (const int v : vertices) {
+      Eigen::VectorXd c =
+          decay * spectrum.basis.eigenvectors.row(v).head(k).transpose().array();
+      const double norm = c.norm();
+      out.col(column++) = norm > 0 ? Eigen::VectorXd(c / norm) : c;
+    }
+  }
+  return out;
+}
+
+absl::Status CheckLandmarks(const LandmarkPairs& landmarks, const ShapeSpectrum& source,
+                            const ShapeSpectrum& target) {
+  if (landmarks.source.size() != landmarks.target.size()) {
+    return absl::InvalidArgumentError("landmark lists of different sizes");
+  }
+  const auto inside = [](const std::vector<int>& ids, const ShapeSpectrum& s) {
+    return std::all_of(ids.begin(), ids.end(),
+                       [&](int v) { return v >= 0 && v < s.basis.eigenvectors.rows(); });
+  };
+  if (!inside(landmarks.source, source) || !inside(landmarks.target, target)) {
+    return absl::InvalidArgumentError("landmark vertex out of range");
+  }
+  return absl::OkStatus();
+}
+
 }  // namespace
 
 absl::Status FunctionalMapOptions::Validate() const {
   if (basis_size < 2 || basis_size > 200) {
     return absl::InvalidArgumentError("basis_size must be in [2, 200]");
   }
-  for (double w :
-       {descriptor_weight, laplacian_weight, commutativity_weight, orientation_weight}) {
+  for (double w : {descriptor_weight, laplacian_weight, commutativity_weight,
+                   orientation_weight, landmark_weight}) {
     if (!(w >= 0.0 && std::isfinite(w))) {
       return absl::InvalidArgumentError("weights must be finite and >= 0");
     }
@@ -124,8 +172,10 @@ absl::Status ZoomOutOptions::Validate() const {
 
 absl::StatusOr<Eigen::MatrixXd> FitFunctionalMap(const ShapeSpectrum& source,
                                                  const ShapeSpectrum& target,
-                                                 const FunctionalMapOptions& options) {
+                                                 const FunctionalMapOptions& options,
+                                                 const LandmarkPairs& landmarks) {
   CMAPS_RETURN_IF_ERROR(options.Validate());
+  CMAPS_RETURN_IF_ERROR(CheckLandmarks(landmarks, source, target));
   const int k =
       std::min({options.basis_size, source.operator_size(), target.operator_size()});
   if (source.descriptor_coefficients.cols() != target.descriptor_coefficients.cols() ||
@@ -137,18 +187,17 @@ absl::StatusOr<Eigen::MatrixXd> FitFunctionalMap(const ShapeSpectrum& source,
   const int n = k * k;
   const Eigen::MatrixXd as = source.descriptor_coefficients.topRows(k);
   const Eigen::MatrixXd at = target.descriptor_coefficients.topRows(k);
-  const Eigen::MatrixXd identity = Eigen::MatrixXd::Identity(k, k);
 
   Eigen::MatrixXd h = Eigen::MatrixXd::Zero(n, n);
-  Eigen::VectorXd rhs;
-  {
-    // Normal matrix kron(A_T A_T^T, I), of trace k tr(A_T A_T^T).
-    const Eigen::MatrixXd aat = at * at.transpose();
-    const double trace = k * aat.trace();
-    const double scale = trace > 0 ? options.descriptor_weight * n / trace : 0.0;
-    AddKron(h, scale * aat, identity, 1.0);
-    const Eigen::MatrixXd r = as * at.transpose();
-    rhs = scale * Eigen::Map<const Eigen::VectorXd>(r.data(), n);
+  Eigen::VectorXd rhs = Eigen::VectorXd::Zero(n);
+  AddPreservationTerm(as, at, options.descriptor_weight, h, rhs);
+  const double lambda =
+      0.5 * (source.basis.eigenvalues[k - 1] + target.basis.eigenvalues[k - 1]);
+  if (!landmarks.empty() && options.landmark_weight > 0 && lambda > 0) {
+    const double times[] = {1.0 / lambda, 4.0 / lambda};
+    AddPreservationTerm(HeatKernelCoefficients(source, landmarks.source, k, times),
+                        HeatKernelCoefficients(target, landmarks.target, k, times),
+                        options.landmark_weight, h, rhs);
   }
   if (options.laplacian_weight > 0) {
     Eigen::VectorXd diag(n);

@@ -188,25 +188,33 @@ absl::StatusOr<ModelGraph> ComputeInitialMaps(std::span<const Shape> shapes,
   return graph;
 }
 
-absl::StatusOr<ModelGraph> ComputeInitialMaps(std::span<const Shape> shapes,
-                                              std::span<const ShapeSpectrum> spectra,
-                                              const InitialMapOptions& options,
-                                              ProgressSink* progress,
-                                              InitialMapSummary* summary) {
+namespace {
+
+absl::Status CheckSpectra(std::span<const Shape> shapes,
+                          std::span<const ShapeSpectrum> spectra,
+                          const InitialMapOptions& options) {
   CMAPS_RETURN_IF_ERROR(options.Validate());
-  const int n = static_cast<int>(shapes.size());
-  if (n < 2) return absl::InvalidArgumentError("need at least 2 shapes");
+  if (shapes.size() < 2) return absl::InvalidArgumentError("need at least 2 shapes");
   if (spectra.size() != shapes.size()) {
     return absl::InvalidArgumentError("one spectrum per shape is needed");
   }
+  return absl::OkStatus();
+}
+
+// The matcher on `pairs`, in parallel; pair p guided by guides[p] when there are
+// guides (MatchShapes). The summary's all_pairs is the caller's.
+absl::StatusOr<ModelGraph> MatchPairs(std::span<const Shape> shapes,
+                                      std::span<const ShapeSpectrum> spectra,
+                                      const std::vector<std::pair<int, int>>& pairs,
+                                      std::span<const PointMap* const> guides,
+                                      const InitialMapOptions& options,
+                                      ProgressSink* progress,
+                                      InitialMapSummary* summary) {
+  const int n = static_cast<int>(shapes.size());
   NullProgress null_progress;
   ProgressSink* sink = progress != nullptr ? progress : &null_progress;
   const auto start = std::chrono::steady_clock::now();
-  std::vector<Eigen::VectorXd> descriptors(n);
-  for (int i = 0; i < n; ++i) {
-    descriptors[i] = ShapeDescriptor(spectra[i], options.shape_descriptor_size);
-  }
-  const std::vector<std::pair<int, int>> pairs = SelectPairs(descriptors, options);
+  static const PointMap kNoGuide;
   const int num_pairs = static_cast<int>(pairs.size());
   std::vector<absl::StatusOr<PairwiseMatch>> matches(
       num_pairs, absl::StatusOr<PairwiseMatch>(absl::UnknownError("not run")));
@@ -220,8 +228,8 @@ absl::StatusOr<ModelGraph> ComputeInitialMaps(std::span<const Shape> shapes,
       continue;
     }
     const auto [i, j] = pairs[p];
-    matches[p] =
-        MatchShapes(shapes[i], spectra[i], shapes[j], spectra[j], options.matcher);
+    matches[p] = MatchShapes(shapes[i], spectra[i], shapes[j], spectra[j],
+                             options.matcher, guides.empty() ? kNoGuide : *guides[p]);
     const int finished = ++done;
 #pragma omp critical(cmaps_initial_progress)
     sink->Advance(finished);
@@ -233,7 +241,6 @@ absl::StatusOr<ModelGraph> ComputeInitialMaps(std::span<const Shape> shapes,
   for (int i = 0; i < n; ++i) samples_per_shape[i] = shapes[i].num_samples();
   InitialMapSummary local;
   local.num_shapes = n;
-  local.all_pairs = n <= options.all_pairs_max_shapes;
   for (int p = 0; p < num_pairs; ++p) {
     const auto [i, j] = pairs[p];
     absl::Status status = matches[p].status();
@@ -265,6 +272,51 @@ absl::StatusOr<ModelGraph> ComputeInitialMaps(std::span<const Shape> shapes,
         absl::StrCat("the model graph is not connected: ", local.num_failed_pairs, " of ",
                      num_pairs, " pairs failed"));
   }
+  return graph;
+}
+
+}  // namespace
+
+absl::StatusOr<ModelGraph> ComputeInitialMaps(std::span<const Shape> shapes,
+                                              std::span<const ShapeSpectrum> spectra,
+                                              const InitialMapOptions& options,
+                                              ProgressSink* progress,
+                                              InitialMapSummary* summary) {
+  CMAPS_RETURN_IF_ERROR(CheckSpectra(shapes, spectra, options));
+  std::vector<Eigen::VectorXd> descriptors(shapes.size());
+  for (size_t i = 0; i < shapes.size(); ++i) {
+    descriptors[i] = ShapeDescriptor(spectra[i], options.shape_descriptor_size);
+  }
+  InitialMapSummary local;
+  absl::StatusOr<ModelGraph> graph = MatchPairs(
+      shapes, spectra, SelectPairs(descriptors, options), {}, options, progress, &local);
+  local.all_pairs = static_cast<int>(shapes.size()) <= options.all_pairs_max_shapes;
+  if (summary != nullptr) *summary = local;
+  return graph;
+}
+
+absl::StatusOr<ModelGraph> ComputeGuidedInitialMaps(
+    std::span<const Shape> shapes, std::span<const ShapeSpectrum> spectra,
+    const ModelGraph& guide, const InitialMapOptions& options, ProgressSink* progress,
+    InitialMapSummary* summary) {
+  CMAPS_RETURN_IF_ERROR(CheckSpectra(shapes, spectra, options));
+  if (guide.num_shapes() != static_cast<int>(shapes.size())) {
+    return absl::InvalidArgumentError(
+        "guide graph and shapes disagree on the shape count");
+  }
+  std::vector<std::pair<int, int>> pairs;
+  std::vector<const PointMap*> guides;
+  for (const InitialMap& map : guide.maps()) {
+    pairs.emplace_back(map.source, map.target);
+    guides.push_back(&map.map);
+  }
+  InitialMapSummary local;
+  absl::StatusOr<ModelGraph> graph =
+      MatchPairs(shapes, spectra, pairs, guides, options, progress, &local);
+  const int n = static_cast<int>(shapes.size());
+  local.all_pairs =
+      static_cast<int64_t>(pairs.size()) == static_cast<int64_t>(n) * (n - 1);
+  if (summary != nullptr) *summary = local;
   return graph;
 }
 

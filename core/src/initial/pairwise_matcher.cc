@@ -31,11 +31,34 @@ struct PairRows {
   RowMatrixXf source_points, target_points;
   RowMatrixXf source_samples, target_vertices;
   std::vector<int> sample_of_row;  // the source sample of each row of source_samples
+  LandmarkPairs landmarks;         // local ids, for every start's initial map
 };
 
+// The rows of `guide` with an image, in local vertex ids (rows or images off either
+// main component are left out).
+LandmarkPairs GuideLandmarks(const PointMap& guide, const ShapeSpectrum& ss,
+                             const ShapeSpectrum& ts) {
+  LandmarkPairs out;
+  const auto local = [](const ShapeSpectrum& s, int sample) {
+    return sample >= 0 && sample < static_cast<int>(s.sample_local.size())
+               ? s.sample_local[sample]
+               : -1;
+  };
+  for (int i = 0; i < static_cast<int>(guide.size()); ++i) {
+    const int a = local(ss, i), b = local(ts, guide[i]);
+    if (a >= 0 && b >= 0) {
+      out.source.push_back(a);
+      out.target.push_back(b);
+    }
+  }
+  return out;
+}
+
 PairRows MakePairRows(const Shape& source, const ShapeSpectrum& ss,
-                      const ShapeSpectrum& ts, const MatcherOptions& options) {
+                      const ShapeSpectrum& ts, const MatcherOptions& options,
+                      const PointMap& guide) {
   PairRows out;
+  out.landmarks = GuideLandmarks(guide, ss, ts);
   const int available = std::min(ss.basis.size(), ts.basis.size());
   // The clamp of functional_map.h's ZoomOut.
   out.final_size = std::min(
@@ -100,7 +123,8 @@ absl::StatusOr<Candidate> RunCandidate(const Shape& source, const ShapeSpectrum&
   FunctionalMapOptions fmap = options.functional_map;
   fmap.orientation_reversing = reversed;
   fmap.basis_size = basis_size;
-  CMAPS_ASSIGN_OR_RETURN(const Eigen::MatrixXd initial, FitFunctionalMap(ss, ts, fmap));
+  CMAPS_ASSIGN_OR_RETURN(const Eigen::MatrixXd initial,
+                         FitFunctionalMap(ss, ts, fmap, rows.landmarks));
   Candidate out;
   CMAPS_ASSIGN_OR_RETURN(out.p, Refine(rows, initial, zoom_to, options.zoomout.step));
   ReadOffSamples(source, target, ts, rows, out);
@@ -192,7 +216,8 @@ absl::StatusOr<PairwiseMatch> MatchShapes(const Shape& source,
                                           const ShapeSpectrum& source_spectrum,
                                           const Shape& target,
                                           const ShapeSpectrum& target_spectrum,
-                                          const MatcherOptions& options) {
+                                          const MatcherOptions& options,
+                                          const PointMap& guide) {
   CMAPS_RETURN_IF_ERROR(options.Validate());
   if (static_cast<int>(target.vertex_to_sample.size()) != target.mesh.num_vertices() ||
       target_spectrum.laplacian.vertex_to_component.size() !=
@@ -202,7 +227,13 @@ absl::StatusOr<PairwiseMatch> MatchShapes(const Shape& source,
     return absl::InvalidArgumentError(
         absl::StrCat("spectra do not belong to shapes ", source.name, ", ", target.name));
   }
-  const PairRows rows = MakePairRows(source, source_spectrum, target_spectrum, options);
+  if (!guide.empty() && static_cast<int>(guide.size()) != source.num_samples()) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("guide map of ", source.name, " -> ", target.name, " has ",
+                     guide.size(), " rows for ", source.num_samples(), " samples"));
+  }
+  const PairRows rows =
+      MakePairRows(source, source_spectrum, target_spectrum, options, guide);
   CMAPS_ASSIGN_OR_RETURN(Candidate best, RunMultiStart(source, source_spectrum, target,
                                                        target_spectrum, rows, options));
   bool reversed = false;

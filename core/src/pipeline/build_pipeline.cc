@@ -152,6 +152,9 @@ absl::StatusOr<BuiltCollection> Build(size_t count, const MeshLoader& load_mesh,
   BuildSummary local_summary;
   if (summary == nullptr) summary = &local_summary;
   CMAPS_RETURN_IF_ERROR(options.Validate());
+  if (options.refine_with_matcher && load_initial_maps == nullptr) {
+    return absl::InvalidArgumentError("refine_with_matcher needs initial maps");
+  }
 
   std::vector<TriangleMesh> meshes;
   {
@@ -178,6 +181,16 @@ absl::StatusOr<BuiltCollection> Build(size_t count, const MeshLoader& load_mesh,
       progress.BeginStage("initial_maps", 0);
       summary->initial_maps_source = "csv";
       CMAPS_ASSIGN_OR_RETURN(initial, (*load_initial_maps)(collection.shapes));
+      if (options.refine_with_matcher) {
+        summary->initial_maps_source = "csv, guiding the matcher";
+        std::vector<ShapeSpectrum> spectra;
+        CMAPS_ASSIGN_OR_RETURN(
+            initial, GuidedInitialMaps(initial, collection.shapes, collection.sigma,
+                                       {options.initial, options.maps.sparse}, &progress,
+                                       &summary->matcher,
+                                       options.dense_data ? &spectra : nullptr));
+        if (!spectra.empty()) matcher_data = DenseDataFromSpectra(spectra);
+      }
     } else {
       summary->initial_maps_source = "matcher";
       std::vector<ShapeSpectrum> spectra;
@@ -236,7 +249,7 @@ std::string BuildSummary::FullReport() const {
   if (!initial_maps_source.empty()) {
     absl::StrAppend(&report, "\n", initial_maps, " initial maps from ",
                     initial_maps_source);
-    if (initial_maps_source == "matcher")
+    if (initial_maps_source != "csv")
       absl::StrAppend(&report, "; ", matcher.BriefReport());
   }
   if (!maps.iterations.empty()) absl::StrAppend(&report, "\n", maps.FullReport());

@@ -138,6 +138,10 @@ class StagedBuild {
   absl::Status Open() {
     CMAPS_RETURN_IF_ERROR(options_.Validate());
     if (input_.files.empty()) return absl::InvalidArgumentError("no input shape");
+    if (options_.refine_with_matcher) {
+      return absl::UnimplementedError(
+          "refine_with_matcher is not supported by the staged build yet");
+    }
     return work_.Open(Fingerprint(input_));
   }
 

@@ -52,6 +52,7 @@ std::string BuildSummaryJson(const BuildSummary& summary,
       "{\n  \"shapes\": ", summary.num_shapes, ",\n  \"samples\": ", summary.num_samples,
       ",\n  \"sigma\": ", Number(summary.sigma),
       ",\n  \"initial_maps\": ", summary.initial_maps,
+      ",\n  \"initial_maps_source\": ", JsonString(summary.initial_maps_source),
       ",\n  \"completed_stage\": ", JsonString(summary.completed_stage),
       ",\n  \"stage_seconds\": {");
   for (size_t i = 0; i < summary.stage_seconds.size(); ++i) {

@@ -12,6 +12,9 @@
 //                                               Ovsjanikov 2017)
 // + w_o sum_d |P O_T,d - s O_S,d P|^2          orientation (Ren et al. 2018): s = +1
 //                                               favours orientation-preserving maps
+// + w_m |P H_T - H_S|^2                        landmarks, when given: H's columns
+//                                               are the coefficients of heat kernels
+//                                               at corresponding vertices (below)
 // a linear system in the k_S k_T entries of P, solved directly (each term's normal
 // matrix is a sum of Kronecker products). Each term is scaled by the mean diagonal
 // of its normal matrix, so the weights are relative and scale-free.
@@ -44,14 +47,29 @@ struct FunctionalMapOptions {
   double commutativity_weight = 1.0;   // w_c
   double orientation_weight = 1.0;     // w_o (0: plain functional map)
   bool orientation_reversing = false;  // s = -1: look for the mirror map instead
+  double landmark_weight = 1.0;        // w_m (used only with landmarks)
   absl::Status Validate() const;
 };
 
-// k by k, with k = min(basis_size, both operator sizes). Fails on bad options or when
-// the two spectra have different descriptor counts.
+// Corresponding vertices (local ids of the two main components), e.g. the user's
+// keypoint matches. Each pair gives descriptors that only it can give: the heat kernels
+// k_t(s, .) and k_t(t, .), whose coefficients in an M-orthonormal basis are
+// exp(-lambda_i t) phi_i(s) (no mesh-level solve), at two times t = 1 / lambda_k and
+// 4 / lambda_k (lambda_k the largest eigenvalue of the fitted basis, the mean of the
+// two shapes'), each column scaled to unit norm so that every landmark counts the same.
+struct LandmarkPairs {
+  std::vector<int> source;
+  std::vector<int> target;  // same size
+
+  bool empty() const { return source.empty(); }
+};
+
+// k by k, with k = min(basis_size, both operator sizes). Fails on bad options, when
+// the two spectra have different descriptor counts, or on a landmark out of range.
 absl::StatusOr<Eigen::MatrixXd> FitFunctionalMap(const ShapeSpectrum& source,
                                                  const ShapeSpectrum& target,
-                                                 const FunctionalMapOptions& options);
+                                                 const FunctionalMapOptions& options,
+                                                 const LandmarkPairs& landmarks = {});
 
 struct ZoomOutOptions {
   int final_size = 100;  // k at the end (clamped to both bases)

@@ -81,6 +81,15 @@ absl::StatusOr<ModelGraph> ComputeInitialMaps(std::span<const Shape> shapes,
                                               ProgressSink* progress = nullptr,
                                               InitialMapSummary* summary = nullptr);
 
+// The matcher on the pairs of `guide` instead of the rule above, each pair's initial
+// functional maps taking the mapped rows of its guide map as landmarks (MatchShapes):
+// the user's correspondences guide the matcher instead of replacing it. The maps and
+// weights are the matcher's. Fails as above, or when `guide` has another shape count.
+absl::StatusOr<ModelGraph> ComputeGuidedInitialMaps(
+    std::span<const Shape> shapes, std::span<const ShapeSpectrum> spectra,
+    const ModelGraph& guide, const InitialMapOptions& options,
+    ProgressSink* progress = nullptr, InitialMapSummary* summary = nullptr);
+
 }  // namespace cmaps
 
 #endif  // CMAPS_INITIAL_INITIAL_MAPS_H_

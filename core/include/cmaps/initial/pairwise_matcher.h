@@ -64,13 +64,17 @@ struct PairwiseMatch {
   bool reversed = false;  // the reversed-orientation candidate won
 };
 
-// `source` / `target` with their spectra (computed from the same shapes). Fails on
-// bad options or inconsistent spectra.
+// `source` / `target` with their spectra (computed from the same shapes). `guide`:
+// empty, or a sample map of the pair (e.g. the user's keypoint matches, cleaned) whose
+// mapped rows become landmarks of every initial functional map (functional_map.h);
+// ZoomOut then refines as usual. Fails on bad options, inconsistent spectra or a guide
+// of the wrong size.
 absl::StatusOr<PairwiseMatch> MatchShapes(const Shape& source,
                                           const ShapeSpectrum& source_spectrum,
                                           const Shape& target,
                                           const ShapeSpectrum& target_spectrum,
-                                          const MatcherOptions& options = {});
+                                          const MatcherOptions& options = {},
+                                          const PointMap& guide = {});
 
 // The distortion above for any sample map (kUnmapped entries skipped).
 double SampleMapDistortion(const Shape& source, const Shape& target, const PointMap& map);

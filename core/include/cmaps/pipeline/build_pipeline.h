@@ -32,6 +32,7 @@
 #include "cmaps/maps/model_graph.h"
 #include "cmaps/mesh/mesh_io.h"
 #include "cmaps/pipeline/consistent_maps.h"
+#include "cmaps/pipeline/guided_initial_maps.h"
 #include "cmaps/pipeline/snapshot_conversion.h"  // ToSnapshot, FromSnapshot
 #include "cmaps/shape/shape.h"
 
@@ -46,6 +47,9 @@ struct BuildOptions {
   // The user's initial maps (CSV, maps/initial_map_csv.h); without them the built-in
   // pairwise matcher computes M_init from the meshes.
   std::optional<std::filesystem::path> initial_maps_csv;
+  // With initial maps: they guide the built-in matcher (landmarks of its functional
+  // maps) instead of being M_init themselves (pipeline/guided_initial_maps.h).
+  bool refine_with_matcher = false;
   InitialMapOptions initial;
   ConsistentMapsOptions maps;
   // Compute the dense-map data of every shape (stage "spectra", with the spectrum
@@ -71,7 +75,7 @@ struct BuildSummary {
   int num_samples = 0;              // M actually used (the largest over shapes)
   double sigma = 0.0;               // CollectionSigma, normalised units
   int initial_maps = 0;             // maps in M_init
-  std::string initial_maps_source;  // "csv" or "matcher"
+  std::string initial_maps_source;  // "csv", "matcher" or "csv, guiding the matcher"
   InitialMapSummary matcher;        // when the matcher computed M_init
   std::string completed_stage;
   ConsistentMapsSummary maps;  // when the maps were computed
