@@ -9,8 +9,6 @@
 
 #include <gtest/gtest.h>
 
-#include <algorithm>
-#include <cmath>
 #include <random>
 #include <vector>
 
@@ -93,50 +91,6 @@ TEST(GuidedInitialMapsTest, SparseGuidesDecideEveryPairsSymmetry) {
     EXPECT_LT(error / 100, 0.05) << map.source << " -> " << map.target;
     EXPECT_GT(map.weight, 0.0);
   }
-}
-
-// keep_less_distorted: each pair keeps the matcher's map or the cleaned one, whichever
-// SampleMapDistortion finds less distorted, weighed by the matcher's rule.
-TEST(GuidedInitialMapsTest, KeepsTheLessDistortedOfTheMatchersAndTheCleanedMap) {
-  const Copies copies;
-  const std::vector<Shape>& shapes = copies.shapes;
-  const double sigma = CollectionSigma(shapes);
-  std::vector<int> samples(3, 100);
-  ModelGraph user(3);
-  std::mt19937 random(9);
-  for (const auto& [a, b] : {std::pair{0, 1}, {1, 2}, {2, 0}, {1, 0}}) {
-    InitialMap map{a, b, 1.0, PointMap(100, kUnmapped)};
-    for (int s = 0; s < 100; s += 5) map.map[s] = static_cast<int>(random() % 100);
-    ASSERT_TRUE(user.AddMap(std::move(map), samples).ok());
-  }
-  GuidedInitialMapsOptions options;
-  options.initial.spectrum.eigen.num_eigenpairs = 40;
-  options.initial.spectrum.operator_size = 20;
-  options.initial.spectrum.num_points = 300;
-  options.initial.matcher.zoomout.final_size = 40;
-  options.keep_less_distorted = false;
-  const absl::StatusOr<ModelGraph> matched =
-      GuidedInitialMaps(user, shapes, sigma, options);
-  options.keep_less_distorted = true;
-  const absl::StatusOr<ModelGraph> kept = GuidedInitialMaps(user, shapes, sigma, options);
-  const absl::StatusOr<ModelGraph> cleaned =
-      PrepareSparseInitialMaps(user, shapes, sigma, options.sparse);
-  ASSERT_TRUE(matched.ok() && kept.ok() && cleaned.ok());
-  ASSERT_EQ(kept->maps().size(), matched->maps().size());
-  int from_cleaned = 0;
-  for (const InitialMap& map : kept->maps()) {
-    const InitialMap* m = matched->Find(map.source, map.target);
-    const InitialMap* c = cleaned->Find(map.source, map.target);
-    ASSERT_TRUE(m != nullptr && c != nullptr);
-    const double dm = SampleMapDistortion(shapes[map.source], shapes[map.target], m->map);
-    const double dc = SampleMapDistortion(shapes[map.source], shapes[map.target], c->map);
-    EXPECT_EQ(map.map, dc < dm ? c->map : m->map);
-    EXPECT_NEAR(map.weight, std::clamp(std::exp(-std::min(dm, dc) / 0.05), 1e-3, 1.0),
-                1e-12);
-    from_cleaned += dc < dm;
-  }
-  // Random rows make the cleaned maps poor: the matcher's maps should win here.
-  EXPECT_LT(from_cleaned, static_cast<int>(kept->maps().size()));
 }
 
 TEST(GuidedInitialMapsTest, RefusesAGraphOfAnotherCollection) {

@@ -1,11 +1,8 @@
 #include "cmaps/pipeline/guided_initial_maps.h"
 
-#include <algorithm>
-#include <cmath>
 #include <utility>
 
 #include "cmaps/base/status_macros.h"
-#include "cmaps/initial/pairwise_matcher.h"
 
 namespace cmaps {
 namespace {
@@ -40,34 +37,6 @@ ModelGraph RestrictToKeypoints(const ModelGraph& cleaned,
   return out;
 }
 
-// Per pair, the matcher's map or the cleaned one, whichever is less distorted
-// (SampleMapDistortion); weights by the matcher's rule exp(-distortion / scale).
-absl::StatusOr<ModelGraph> KeepLessDistorted(const ModelGraph& matched,
-                                             const ModelGraph& cleaned,
-                                             std::span<const Shape> shapes,
-                                             const MatcherOptions& matcher) {
-  ModelGraph out(matched.num_shapes());
-  std::vector<int> samples(shapes.size());
-  for (size_t i = 0; i < shapes.size(); ++i) samples[i] = shapes[i].num_samples();
-  for (const InitialMap& map : matched.maps()) {
-    InitialMap kept = map;
-    const InitialMap* other = cleaned.Find(map.source, map.target);
-    if (other != nullptr) {
-      const Shape& source = shapes[map.source];
-      const Shape& target = shapes[map.target];
-      const double ours = SampleMapDistortion(source, target, map.map);
-      const double theirs = SampleMapDistortion(source, target, other->map);
-      if (theirs < ours) {
-        kept.map = other->map;
-        kept.weight =
-            std::clamp(std::exp(-theirs / matcher.weight_scale), matcher.min_weight, 1.0);
-      }
-    }
-    CMAPS_RETURN_IF_ERROR(out.AddMap(std::move(kept), samples));
-  }
-  return out;
-}
-
 }  // namespace
 
 absl::StatusOr<ModelGraph> GuidedInitialMaps(const ModelGraph& user,
@@ -94,8 +63,7 @@ absl::StatusOr<ModelGraph> GuidedInitialMaps(const ModelGraph& user,
                          ComputeGuidedInitialMaps(shapes, spectra, guide, options.initial,
                                                   progress, summary));
   if (spectra_out != nullptr) *spectra_out = std::move(spectra);
-  if (!options.keep_less_distorted) return graph;
-  return KeepLessDistorted(graph, cleaned, shapes, options.initial.matcher);
+  return graph;
 }
 
 }  // namespace cmaps

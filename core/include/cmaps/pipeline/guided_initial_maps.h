@@ -6,11 +6,7 @@
 //   2. each cleaned map, restricted to its source's keypoints (the samples that the
 //      user's maps from that source map), is the guide of its pair: its rows are
 //      landmarks of the matcher's initial functional maps (functional_map.h);
-//   3. the matcher's maps and weights are M_init, except where the cleaned map of the
-//      pair is the less distorted of the two (keep_less_distorted): the isometry
-//      criterion by which the matcher already chooses among its candidates (Kim et
-//      al. 2011), here between the matcher and the user's cleaned map; its weight then
-//      follows the matcher's rule from its own distortion.
+//   3. the matcher's maps and weights are M_init.
 // When to use it: meshes of one kind of body (near-isometric: the matcher's ground)
 // and correspondences that are few, noisy or partly mirrored. The landmarks fix what
 // intrinsic descriptors cannot (which side is left), the matcher fills in what the
@@ -32,9 +28,8 @@
 namespace cmaps {
 
 struct GuidedInitialMapsOptions {
-  InitialMapOptions initial;        // spectra and matcher
-  SparseMapsOptions sparse;         // step 1 (mode kAuto: only sparse maps are cleaned)
-  bool keep_less_distorted = true;  // step 3's choice (off: always the matcher's map)
+  InitialMapOptions initial;  // spectra and matcher
+  SparseMapsOptions sparse;   // step 1 (mode kAuto: only sparse maps are cleaned)
 };
 
 // `user`: the user's M_init. `spectra_out`, when not null, receives the shapes'
