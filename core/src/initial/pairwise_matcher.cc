@@ -32,7 +32,28 @@ struct PairRows {
   RowMatrixXf source_samples, target_vertices;
   std::vector<int> sample_of_row;  // the source sample of each row of source_samples
   LandmarkPairs landmarks;         // local ids, for every start's initial map
+  // The landmarks among the ZoomOut points: (row of source_points, row of
+  // target_points), kept by every ZoomOut iteration.
+  std::vector<std::pair<int, int>> fixed_points;
 };
+
+// Pairs of rows of `ss.points` and `ts.points` holding the landmarks' two vertices.
+std::vector<std::pair<int, int>> LandmarkPoints(const LandmarkPairs& landmarks,
+                                                const ShapeSpectrum& ss,
+                                                const ShapeSpectrum& ts) {
+  const auto rows_of = [](const ShapeSpectrum& s) {
+    std::vector<int> row(s.laplacian.num_vertices(), -1);
+    for (size_t r = 0; r < s.points.size(); ++r) row[s.points[r]] = static_cast<int>(r);
+    return row;
+  };
+  const std::vector<int> source_row = rows_of(ss), target_row = rows_of(ts);
+  std::vector<std::pair<int, int>> out;
+  for (size_t i = 0; i < landmarks.source.size(); ++i) {
+    const int a = source_row[landmarks.source[i]], b = target_row[landmarks.target[i]];
+    if (a >= 0 && b >= 0) out.emplace_back(a, b);
+  }
+  return out;
+}
 
 // The rows of `guide` with an image, in local vertex ids (rows or images off either
 // main component are left out).
@@ -59,6 +80,7 @@ PairRows MakePairRows(const Shape& source, const ShapeSpectrum& ss,
                       const PointMap& guide) {
   PairRows out;
   out.landmarks = GuideLandmarks(guide, ss, ts);
+  out.fixed_points = LandmarkPoints(out.landmarks, ss, ts);
   const int available = std::min(ss.basis.size(), ts.basis.size());
   // The clamp of functional_map.h's ZoomOut.
   out.final_size = std::min(
@@ -109,7 +131,8 @@ absl::StatusOr<Eigen::MatrixXd> Refine(const PairRows& rows, const Eigen::Matrix
                                        int zoom_to, int step) {
   Eigen::MatrixXd out =
       internal::ZoomOutOnRows(rows.source_points, rows.target_points, p,
-                              std::min(zoom_to, rows.final_size), step, 1);
+                              std::min(zoom_to, rows.final_size), step, 1,
+                              rows.fixed_points);
   if (!out.allFinite()) return absl::InternalError("ZoomOut produced non-finite values");
   return out;
 }

@@ -27,7 +27,8 @@ std::vector<int> NearestMappedRows(const RowMatrixXf& queries, const RowMatrixXf
 
 Eigen::MatrixXd ZoomOutOnRows(const RowMatrixXf& source_rows,
                               const RowMatrixXf& target_rows, const Eigen::MatrixXd& p,
-                              int final_size, int step, int num_threads) {
+                              int final_size, int step, int num_threads,
+                              std::span<const std::pair<int, int>> fixed) {
   int k = static_cast<int>(std::min(p.rows(), p.cols()));
   Eigen::MatrixXd out = p.topLeftCorner(k, k);
   if (k >= final_size || source_rows.rows() == 0 || target_rows.rows() == 0) return out;
@@ -36,8 +37,9 @@ Eigen::MatrixXd ZoomOutOnRows(const RowMatrixXf& source_rows,
   const Eigen::MatrixXd gram = xd.transpose() * xd;
   RowMatrixXf y(source_rows.rows(), final_size);  // the images' rows
   while (k < final_size) {
-    const std::vector<int> images =
+    std::vector<int> images =
         NearestMappedRows(source_rows, target_rows, out, num_threads, false);
+    for (const auto& [source, target] : fixed) images[source] = target;
     k = std::min(final_size, k + step);
     for (size_t r = 0; r < images.size(); ++r) {
       y.row(r).head(k) = target_rows.row(images[r]).head(k);

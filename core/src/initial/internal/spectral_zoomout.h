@@ -8,6 +8,7 @@
 
 #include <Eigen/Core>
 #include <span>
+#include <utility>
 #include <vector>
 
 #include "initial/internal/nearest_rows.h"
@@ -39,11 +40,14 @@ std::vector<int> NearestMappedRows(const RowMatrixXf& queries, const RowMatrixXf
 // ZoomOut from `p` (its leading square block is used) to `final_size`, `step` functions
 // at a time, with brute-force searches (on ~1000 points the pruned one is no faster).
 // `source_rows` / `target_rows`: the basis rows of the source's and the target's ZoomOut
-// points, at least final_size columns each. Returns the final P (p's square block
-// unchanged when it is already final_size or larger).
+// points, at least final_size columns each. `fixed`: pairs (source row, target row)
+// whose image is given (landmarks): every iteration maps them so, instead of by the
+// nearest neighbour, so that ZoomOut keeps to them as the initial map did. Returns the
+// final P (p's square block unchanged when it is already final_size or larger).
 Eigen::MatrixXd ZoomOutOnRows(const RowMatrixXf& source_rows,
                               const RowMatrixXf& target_rows, const Eigen::MatrixXd& p,
-                              int final_size, int step, int num_threads);
+                              int final_size, int step, int num_threads,
+                              std::span<const std::pair<int, int>> fixed = {});
 
 }  // namespace cmaps::internal
 
