@@ -26,6 +26,7 @@
 #include "cmaps/eval/map_evaluation.h"
 #include "cmaps/initial/initial_maps.h"
 #include "cmaps/initial/map_orientation.h"
+#include "cmaps/maps/map_cycle_scores.h"
 #include "cmaps/mesh/mesh_io.h"
 #include "cmaps/shape/geodesic_distance.h"
 #include "cmaps/shape/shape.h"
@@ -165,8 +166,12 @@ int Run(const std::string& dataset, int count, int stride, int num_samples) {
 
     ErrorAccumulator plain, sym;
     int flipped = 0;
-    // Orientation score (map_orientation.h) of the flipped and of the other maps.
-    std::vector<double> scores[2];
+    // Orientation score (map_orientation.h) and cycle score (map_cycle_scores.h, in
+    // units of sigma) of the flipped and of the other maps.
+    std::vector<double> scores[2], cycle_scores[2];
+    const std::vector<MapCycleScore> cycles = MapCycleScores(*graph, shapes);
+    const double sigma = CollectionSigma(shapes);
+    size_t map_index = 0;
     std::vector<std::string> flip_rows(bench.size(), std::string(bench.size(), '.'));
     for (const InitialMap& map : graph->maps()) {
       const BenchShape& s = bench[map.source];
@@ -206,6 +211,7 @@ int Run(const std::string& dataset, int count, int stride, int num_samples) {
         }
       }
       scores[is_flipped].push_back(score);
+      cycle_scores[is_flipped].push_back(cycles[map_index++].score / sigma);
     }
     std::printf("plain:     %s\n", plain.Summary().BriefReport().c_str());
     std::printf("sym-tol.:  %s\n", sym.Summary().BriefReport().c_str());
@@ -213,6 +219,8 @@ int Run(const std::string& dataset, int count, int stride, int num_samples) {
                 100.0 * flipped / std::max<size_t>(1, graph->maps().size()));
     PrintScores("orientation score, flipped maps:", scores[1]);
     PrintScores("orientation score, other maps:  ", scores[0]);
+    PrintScores("cycle score / sigma, flipped:   ", cycle_scores[1]);
+    PrintScores("cycle score / sigma, others:    ", cycle_scores[0]);
     // Row = source, column = target; F: the map is closer to the mirrored truth.
     for (size_t i = 0; i < bench.size(); ++i) {
       std::printf("  %-12s %s\n", names[i].c_str(), flip_rows[i].c_str());

@@ -6,6 +6,7 @@ cmaps_cc_library(
   HDRS
     cmaps/maps/corruption.h
     cmaps/maps/initial_map_csv.h
+    cmaps/maps/map_cycle_scores.h
     cmaps/maps/model_graph.h
     cmaps/maps/pair_selection.h
     cmaps/maps/point_map.h
@@ -13,6 +14,7 @@ cmaps_cc_library(
     cmaps/maps/vertex_map.h
   SRCS point_map.cc
        model_graph.cc
+       map_cycle_scores.cc
        vertex_map.cc
        initial_map_csv.cc
        pair_selection.cc
