@@ -33,8 +33,7 @@ double Median(std::vector<double>& values) {
 }  // namespace
 
 std::vector<MapCycleScore> MapCycleScores(const ModelGraph& graph,
-                                          std::span<const Shape> shapes,
-                                          int max_cycles) {
+                                          std::span<const Shape> shapes, int max_cycles) {
   std::vector<MapCycleScore> out(graph.maps().size());
   std::vector<double> returns;
   for (size_t m = 0; m < graph.maps().size(); ++m) {
