@@ -8,6 +8,7 @@
 //       [--initial matcher | --wrong F] [--pairs knn:K|all] [--patch R] [--seed S]
 //       [--dense 0|1] [--max-bases B] [--iterations I] [--exponent P] [--row-cap R]
 //       [--joint-iterations J] [--matcher-pairs all|knn:K] [--greedy-target-budget T]
+//       [--prune 0|1] [--prune-sigma S] [--prune-relative R]
 //
 // Shapes: every (count / N)-th mesh of the folder in name order (FAUST-20 is
 // `--shapes 20` on faust5k), or every mesh whose name starts with PREFIX followed by
@@ -26,7 +27,8 @@
 // shape's K nearest shapes in descriptor space plus the spanning tree, at any n (the
 // default: all pairs up to 24 shapes). --greedy-target-budget sets
 // NetworkOptions::greedy_target_budget (0: the greedy measures the maps into every
-// shape).
+// shape). --prune 0 switches the cycle pruning of the initial maps off, --prune-sigma
+// and --prune-relative set its bounds (sync/cycle_pruning.h).
 #include <sys/resource.h>
 #include <unistd.h>
 
@@ -121,7 +123,10 @@ int main(int argc, char** argv) {
                                {"exponent", true},
                                {"row-cap", true},
                                {"matcher-pairs", true},
-                               {"greedy-target-budget", true}},
+                               {"greedy-target-budget", true},
+                               {"prune", true},
+                               {"prune-sigma", true},
+                               {"prune-relative", true}},
                               cmaps::bench::SyntheticMapsFlagSpecs()));
   if (!flags) return 2;
   if (flags->Has("collection")) collection = *flags->Get("collection");
@@ -135,7 +140,13 @@ int main(int argc, char** argv) {
     matcher = true;
   }
   int dense = 0;
+  int prune = 1;
   const bool ok =
+      cmaps::bench::ReadInt(kProgram, *flags, "prune", 0, 1, &prune) &&
+      cmaps::bench::ReadDouble(kProgram, *flags, "prune-sigma", 0.0, 1e6,
+                               &options.maps.pruning.min_score_sigma) &&
+      cmaps::bench::ReadDouble(kProgram, *flags, "prune-relative", 1.0, 1e6,
+                               &options.maps.pruning.relative_score) &&
       cmaps::bench::ReadSyntheticMapsFlags(kProgram, *flags, synthetic) &&
       cmaps::bench::ReadInt(kProgram, *flags, "shapes", 2, kMaxInt, &num_shapes) &&
       cmaps::bench::ReadInt(kProgram, *flags, "samples", 1, kMaxInt,
@@ -154,6 +165,7 @@ int main(int argc, char** argv) {
       cmaps::bench::ReadInt(kProgram, *flags, "row-cap", 0, kMaxInt,
                             &options.maps.diffusion.max_row_nonzeros);
   if (!ok) return 2;
+  options.maps.pruning.enabled = prune == 1;
   if (const std::optional<std::string> word = flags->Get("matcher-pairs")) {
     const std::optional<int> degree = cmaps::bench::ParseGraphDegree(*word);
     if (!degree) {

@@ -7,3 +7,4 @@ cmaps_cc_test(NAME sync_correspondence_consistency_test SRCS correspondence_cons
 cmaps_cc_test(NAME sync_permutation_synchronization_test SRCS permutation_synchronization_test.cc DEPS cmaps::testing cmaps::sync)
 cmaps_cc_test(NAME sync_anchor_extension_test SRCS anchor_extension_test.cc DEPS cmaps::testing cmaps::sync)
 cmaps_cc_test(NAME sync_sparse_initial_maps_test SRCS sparse_initial_maps_test.cc DEPS cmaps::testing cmaps::sync)
+cmaps_cc_test(NAME sync_cycle_pruning_test SRCS cycle_pruning_test.cc DEPS cmaps::testing cmaps::sync)

@@ -30,6 +30,7 @@ double Score(const QualityReport& quality) {
 
 absl::Status ConsistentMapsOptions::Validate() const {
   CMAPS_RETURN_IF_ERROR(sparse.Validate());
+  CMAPS_RETURN_IF_ERROR(pruning.Validate());
   CMAPS_RETURN_IF_ERROR(diffusion.Validate());
   CMAPS_RETURN_IF_ERROR(joint.Validate());
   CMAPS_RETURN_IF_ERROR(network.Validate());
@@ -48,6 +49,7 @@ std::string ConsistentMapsSummary::BriefReport() const {
       kept_iterations, iterations.size(), stop_reason, soft_maps_seconds,
       joint_maps_seconds, network_seconds, index_seconds);
   if (sparse.applied) absl::StrAppend(&report, "; ", sparse.BriefReport());
+  if (pruning.left_out > 0) absl::StrAppend(&report, "; ", pruning.BriefReport());
   return report;
 }
 
@@ -119,8 +121,11 @@ absl::StatusOr<ConsistentMaps> ComputeConsistentMaps(const ModelGraph& initial,
   // Sparse user maps: cleaned and spread to every sample first (a copy otherwise).
   auto start = std::chrono::steady_clock::now();
   CMAPS_ASSIGN_OR_RETURN(
-      const ModelGraph prepared,
+      const ModelGraph cleaned,
       PrepareSparseInitialMaps(initial, shapes, sigma, options.sparse, &summary->sparse));
+  CMAPS_ASSIGN_OR_RETURN(
+      const ModelGraph prepared,
+      PruneInconsistentMaps(cleaned, shapes, sigma, options.pruning, &summary->pruning));
   summary->sparse_seconds = SecondsSince(start);
 
   const int max_bases = std::min(options.max_bases, n);

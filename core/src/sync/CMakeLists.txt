@@ -4,6 +4,7 @@ cmaps_cc_library(
   NAME sync
   PCH eigen
   HDRS
+    cmaps/sync/cycle_pruning.h
     cmaps/sync/diffusion.h
     cmaps/sync/joint_optimization.h
     cmaps/sync/sharpening.h
@@ -13,6 +14,7 @@ cmaps_cc_library(
     cmaps/sync/sparse_initial_maps.h
   SRCS
     sharpening.cc
+    cycle_pruning.cc
     diffusion.cc
     internal/neighbor_objective.cc
     joint_optimization.cc

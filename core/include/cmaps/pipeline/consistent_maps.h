@@ -31,6 +31,7 @@
 #include "cmaps/network/network.h"
 #include "cmaps/network/quality.h"
 #include "cmaps/shape/shape.h"
+#include "cmaps/sync/cycle_pruning.h"
 #include "cmaps/sync/diffusion.h"
 #include "cmaps/sync/joint_optimization.h"
 #include "cmaps/sync/sparse_initial_maps.h"
@@ -41,6 +42,9 @@ struct ConsistentMapsOptions {
   // Sparse initial maps (a few keypoints per pair) are cleaned and spread to every
   // sample before the soft maps; dense ones pass unchanged (sync/sparse_initial_maps.h).
   SparseMapsOptions sparse;
+  // Then maps that the short cycles through them contradict are left out
+  // (sync/cycle_pruning.h).
+  CyclePruningOptions pruning;
   DiffusionOptions diffusion;
   JointOptimizationOptions joint;
   NetworkOptions network;
@@ -70,6 +74,7 @@ struct BaseIteration {
 struct ConsistentMapsSummary {
   SparseMapsSummary sparse;         // the sparse-initial-maps step (applied or not)
   double sparse_seconds = 0.0;      // that step
+  CyclePruningSummary pruning;      // and the cycle pruning after it (in sparse_seconds)
   double soft_maps_seconds = 0.0;   // diffusion-and-sharpening, all bases
   double joint_maps_seconds = 0.0;  // joint optimisation, all bases
   double network_seconds = 0.0;     // M_seed, G (eq 14), greedy augmentation
