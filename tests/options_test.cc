@@ -34,9 +34,11 @@
 #include "cmaps/pipeline/collection_evaluation.h"
 #include "cmaps/pipeline/consistent_maps.h"
 #include "cmaps/pipeline/dense_maps.h"
+#include "cmaps/pipeline/guided_initial_maps.h"
 #include "cmaps/shape/farthest_point_sampling.h"
 #include "cmaps/shape/geodesic_distance.h"
 #include "cmaps/shape/shape.h"
+#include "cmaps/sync/cycle_pruning.h"
 #include "cmaps/sync/diffusion.h"
 #include "cmaps/sync/joint_optimization.h"
 #include "cmaps/sync/sharpening.h"
@@ -63,6 +65,7 @@ std::vector<Defaults> AllDefaults() {
       CMAPS_DEFAULTS(ConsistentMapsOptions),
       CMAPS_DEFAULTS(CorruptionOptions),
       CMAPS_DEFAULTS(CurvePlotOptions),
+      CMAPS_DEFAULTS(CyclePruningOptions),
       CMAPS_DEFAULTS(DefaultCollectionOptions),
       CMAPS_DEFAULTS(DenseMapOptions),
       CMAPS_DEFAULTS(DenseMapsOptions),
@@ -71,6 +74,7 @@ std::vector<Defaults> AllDefaults() {
       CMAPS_DEFAULTS(FarthestPointSamplingOptions),
       CMAPS_DEFAULTS(FunctionalMapOptions),
       CMAPS_DEFAULTS(GeodesicOptions),
+      CMAPS_DEFAULTS(GuidedInitialMapsOptions),
       CMAPS_DEFAULTS(InitialMapCsvOptions),
       CMAPS_DEFAULTS(InitialMapOptions),
       CMAPS_DEFAULTS(JointOptimizationOptions),

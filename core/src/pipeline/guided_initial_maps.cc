@@ -39,13 +39,18 @@ ModelGraph RestrictToKeypoints(const ModelGraph& cleaned,
 
 }  // namespace
 
+absl::Status GuidedInitialMapsOptions::Validate() const {
+  CMAPS_RETURN_IF_ERROR(initial.Validate());
+  return sparse.Validate();
+}
+
 absl::StatusOr<ModelGraph> GuidedInitialMaps(const ModelGraph& user,
                                              std::span<const Shape> shapes, double sigma,
                                              const GuidedInitialMapsOptions& options,
                                              ProgressSink* progress,
                                              InitialMapSummary* summary,
                                              std::vector<ShapeSpectrum>* spectra_out) {
-  CMAPS_RETURN_IF_ERROR(options.initial.Validate());
+  CMAPS_RETURN_IF_ERROR(options.Validate());
   if (user.num_shapes() != static_cast<int>(shapes.size())) {
     return absl::InvalidArgumentError(
         "model graph and shapes disagree on the shape count");

@@ -18,6 +18,7 @@
 #include <span>
 #include <vector>
 
+#include "absl/status/status.h"
 #include "absl/status/statusor.h"
 #include "cmaps/base/progress.h"
 #include "cmaps/initial/initial_maps.h"
@@ -30,6 +31,7 @@ namespace cmaps {
 struct GuidedInitialMapsOptions {
   InitialMapOptions initial;  // spectra and matcher
   SparseMapsOptions sparse;   // step 1 (mode kAuto: only sparse maps are cleaned)
+  absl::Status Validate() const;
 };
 
 // `user`: the user's M_init. `spectra_out`, when not null, receives the shapes'
