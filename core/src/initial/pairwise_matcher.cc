@@ -129,10 +129,9 @@ void ReadOffSamples(const Shape& source, const Shape& target, const ShapeSpectru
 // ZoomOut of `p` up to `zoom_to` (functional_map.h) in single precision.
 absl::StatusOr<Eigen::MatrixXd> Refine(const PairRows& rows, const Eigen::MatrixXd& p,
                                        int zoom_to, int step) {
-  Eigen::MatrixXd out =
-      internal::ZoomOutOnRows(rows.source_points, rows.target_points, p,
-                              std::min(zoom_to, rows.final_size), step, 1,
-                              rows.fixed_points);
+  Eigen::MatrixXd out = internal::ZoomOutOnRows(rows.source_points, rows.target_points, p,
+                                                std::min(zoom_to, rows.final_size), step,
+                                                1, rows.fixed_points);
   if (!out.allFinite()) return absl::InternalError("ZoomOut produced non-finite values");
   return out;
 }
