@@ -13,11 +13,7 @@
 namespace cmaps {
 namespace {
 
-std::vector<Shape> LineShapes(int count) {
-  std::vector<Eigen::Vector2d> points;
-  for (int s = 0; s < 4; ++s) points.emplace_back(s, 0.0);
-  return std::vector<Shape>(count, test::ShapeFromPoints(points));
-}
+using test::LineShapes;
 
 // Every ordered pair; 0 -> 1 reversed, 2 -> 3 with its last row unmapped.
 ModelGraph FlippedGraph() {

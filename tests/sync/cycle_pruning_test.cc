@@ -12,11 +12,7 @@
 namespace cmaps {
 namespace {
 
-std::vector<Shape> LineShapes(int count) {
-  std::vector<Eigen::Vector2d> points;
-  for (int s = 0; s < 4; ++s) points.emplace_back(s, 0.0);
-  return std::vector<Shape>(count, test::ShapeFromPoints(points));
-}
+using test::LineShapes;
 
 // The maps `pairs`, identities except 0 -> 1, which reverses the line.
 ModelGraph Graph(int n, const std::vector<std::pair<int, int>>& pairs) {

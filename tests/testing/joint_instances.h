@@ -47,6 +47,13 @@ inline Shape ShapeFromPoints(const std::vector<Eigen::Vector2d>& points) {
   return shape;
 }
 
+// `count` copies of a shape of four samples on a line, unit spacing.
+inline std::vector<Shape> LineShapes(int count) {
+  std::vector<Eigen::Vector2d> points;
+  for (int s = 0; s < 4; ++s) points.emplace_back(s, 0.0);
+  return std::vector<Shape>(count, ShapeFromPoints(points));
+}
+
 inline std::vector<int> SampleCounts(const std::vector<Shape>& shapes) {
   std::vector<int> counts;
   for (const Shape& s : shapes) counts.push_back(s.num_samples());
