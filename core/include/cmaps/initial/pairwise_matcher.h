@@ -66,9 +66,10 @@ struct PairwiseMatch {
 
 // `source` / `target` with their spectra (computed from the same shapes). `guide`:
 // empty, or a sample map of the pair (e.g. the user's keypoint matches, cleaned) whose
-// mapped rows become landmarks of every initial functional map (functional_map.h);
-// ZoomOut then refines as usual. Fails on bad options, inconsistent spectra or a guide
-// of the wrong size.
+// mapped rows become landmarks: of every initial functional map (functional_map.h),
+// and of ZoomOut, whose every iteration keeps their images where they are on the
+// ZoomOut points. Fails on bad options, inconsistent spectra or a guide of the wrong
+// size.
 absl::StatusOr<PairwiseMatch> MatchShapes(const Shape& source,
                                           const ShapeSpectrum& source_spectrum,
                                           const Shape& target,

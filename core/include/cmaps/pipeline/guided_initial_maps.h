@@ -5,7 +5,8 @@
 //      shapes every ordered pair is read back);
 //   2. each cleaned map, restricted to its source's keypoints (the samples that the
 //      user's maps from that source map), is the guide of its pair: its rows are
-//      landmarks of the matcher's initial functional maps (functional_map.h);
+//      landmarks of the matcher (heat kernels in its initial functional maps, fixed
+//      images in ZoomOut; pairwise_matcher.h);
 //   3. the matcher's maps and weights are M_init.
 // When to use it: meshes of one kind of body (near-isometric: the matcher's ground)
 // and correspondences that are few, noisy or partly mirrored. The landmarks fix what
