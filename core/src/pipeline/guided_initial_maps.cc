@@ -22,9 +22,9 @@ std::vector<std::vector<bool>> Keypoints(const ModelGraph& user,
 }
 
 // `cleaned` with every row off its source's keypoints unmapped.
-ModelGraph RestrictToKeypoints(const ModelGraph& cleaned,
-                               const std::vector<std::vector<bool>>& keypoint,
-                               std::span<const Shape> shapes, absl::Status& status) {
+absl::StatusOr<ModelGraph> RestrictToKeypoints(
+    const ModelGraph& cleaned, const std::vector<std::vector<bool>>& keypoint,
+    std::span<const Shape> shapes) {
   ModelGraph out(cleaned.num_shapes());
   std::vector<int> samples(shapes.size());
   for (size_t i = 0; i < shapes.size(); ++i) samples[i] = shapes[i].num_samples();
@@ -32,7 +32,7 @@ ModelGraph RestrictToKeypoints(const ModelGraph& cleaned,
     for (size_t s = 0; s < map.map.size(); ++s) {
       if (!keypoint[map.source][s]) map.map[s] = kUnmapped;
     }
-    if (status.ok()) status = out.AddMap(std::move(map), samples);
+    CMAPS_RETURN_IF_ERROR(out.AddMap(std::move(map), samples));
   }
   return out;
 }
@@ -57,10 +57,8 @@ absl::StatusOr<ModelGraph> GuidedInitialMaps(const ModelGraph& user,
   }
   CMAPS_ASSIGN_OR_RETURN(const ModelGraph cleaned,
                          PrepareSparseInitialMaps(user, shapes, sigma, options.sparse));
-  absl::Status status;
-  const ModelGraph guide =
-      RestrictToKeypoints(cleaned, Keypoints(user, shapes), shapes, status);
-  CMAPS_RETURN_IF_ERROR(status);
+  CMAPS_ASSIGN_OR_RETURN(const ModelGraph guide,
+                         RestrictToKeypoints(cleaned, Keypoints(user, shapes), shapes));
   CMAPS_ASSIGN_OR_RETURN(std::vector<ShapeSpectrum> spectra,
                          ComputeSpectra(shapes, options.initial.spectrum,
                                         options.initial.num_threads, progress));
