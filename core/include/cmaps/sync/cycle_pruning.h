@@ -15,7 +15,7 @@
 // matcher's kNN + spanning-tree graph above 24 shapes): in a complete graph every
 // shape has a direct map from the base, and the network's cycle test outvotes the
 // flips. Measured (docs/RESULTS.md, "Cycle pruning"): FAUST-100 from the meshes alone
-// 0.1325 -> 0.0532, while on the complete FAUST-20 graph pruning cost 3% (0.0314 ->
+// 0.1338 -> 0.0532, while on the complete FAUST-20 graph pruning cost 3% (0.0314 ->
 // 0.0322-0.0327 for bounds of 1-2 sigma: another first base, one base kept).
 #ifndef CMAPS_SYNC_CYCLE_PRUNING_H_
 #define CMAPS_SYNC_CYCLE_PRUNING_H_
