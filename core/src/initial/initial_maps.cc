@@ -237,8 +237,7 @@ absl::StatusOr<ModelGraph> MatchPairs(std::span<const Shape> shapes,
   if (cancelled.load()) return absl::CancelledError("initial maps cancelled");
 
   ModelGraph graph(n);
-  std::vector<int> samples_per_shape(n);
-  for (int i = 0; i < n; ++i) samples_per_shape[i] = shapes[i].num_samples();
+  const std::vector<int> samples_per_shape = SampleCounts(shapes);
   InitialMapSummary local;
   local.num_shapes = n;
   for (int p = 0; p < num_pairs; ++p) {

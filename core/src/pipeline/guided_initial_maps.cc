@@ -26,8 +26,7 @@ absl::StatusOr<ModelGraph> RestrictToKeypoints(
     const ModelGraph& cleaned, const std::vector<std::vector<bool>>& keypoint,
     std::span<const Shape> shapes) {
   ModelGraph out(cleaned.num_shapes());
-  std::vector<int> samples(shapes.size());
-  for (size_t i = 0; i < shapes.size(); ++i) samples[i] = shapes[i].num_samples();
+  const std::vector<int> samples = SampleCounts(shapes);
   for (InitialMap map : cleaned.maps()) {
     for (size_t s = 0; s < map.map.size(); ++s) {
       if (!keypoint[map.source][s]) map.map[s] = kUnmapped;

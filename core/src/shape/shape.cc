@@ -204,6 +204,13 @@ absl::StatusOr<Shape> PreprocessShape(TriangleMesh mesh,
   return shape;
 }
 
+std::vector<int> SampleCounts(std::span<const Shape> shapes) {
+  std::vector<int> out;
+  out.reserve(shapes.size());
+  for (const Shape& shape : shapes) out.push_back(shape.num_samples());
+  return out;
+}
+
 double CollectionSigma(std::span<const Shape> shapes) {
   if (shapes.empty()) return 0.0;
   double sum = 0.0;

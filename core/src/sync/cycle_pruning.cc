@@ -93,8 +93,7 @@ absl::StatusOr<ModelGraph> PruneInconsistentMaps(const ModelGraph& graph,
     }
   }
   ModelGraph out(graph.num_shapes());
-  std::vector<int> samples(shapes.size());
-  for (size_t i = 0; i < shapes.size(); ++i) samples[i] = shapes[i].num_samples();
+  const std::vector<int> samples = SampleCounts(shapes);
   for (size_t m = 0; m < graph.maps().size(); ++m) {
     if (keep[m]) CMAPS_RETURN_IF_ERROR(out.AddMap(graph.maps()[m], samples));
   }

@@ -161,8 +161,7 @@ absl::StatusOr<ModelGraph> PrepareSparseInitialMaps(const ModelGraph& initial,
     out.applied = false;
     return initial;
   }
-  std::vector<int> samples;
-  for (const Shape& shape : shapes) samples.push_back(shape.num_samples());
+  const std::vector<int> samples = SampleCounts(shapes);
   CMAPS_ASSIGN_OR_RETURN(std::vector<std::vector<double>> weights,
                          ConsistencyWeights(initial, shapes, sigma, options));
   const ModelGraph pairs = PairsToRead(initial, samples, options, weights);

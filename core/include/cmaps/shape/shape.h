@@ -59,6 +59,10 @@ struct Shape {
 absl::StatusOr<Shape> PreprocessShape(TriangleMesh mesh,
                                       const PreprocessOptions& options);
 
+// num_samples() of every shape, in order: the sample counts ModelGraph::AddMap checks
+// maps against.
+std::vector<int> SampleCounts(std::span<const Shape> shapes);
+
 // sigma of the paper (Sec. 3.2, eq 6): 0.05 times the mean over shapes of the
 // maximum inter-sample distance, in the normalized units of Shape::distances.
 double CollectionSigma(std::span<const Shape> shapes);
