@@ -112,6 +112,7 @@ int main(int argc, char** argv) {
   const std::optional<cmaps::cli::ParsedFlags> flags = cmaps::bench::ParseBenchFlags(
       kProgram, argc, argv,
       cmaps::bench::WithFlags({{"collection", true},
+                               {"random-pairs", true},
                                {"shapes", true},
                                {"class", true},
                                {"samples", true},
@@ -176,6 +177,9 @@ int main(int argc, char** argv) {
     options.initial.all_pairs_max_shapes = *degree == 0 ? 1000 : 2;
     if (*degree > 0) options.initial.num_neighbors = *degree;
   }
+  if (!cmaps::bench::ReadInt(kProgram, *flags, "random-pairs", 0, kMaxInt,
+                             &options.initial.num_random_neighbors))
+    return 2;
   evaluation.dense_vertex_maps = dense == 1;
   std::error_code error;
   if (!std::filesystem::is_directory(collection, error)) {

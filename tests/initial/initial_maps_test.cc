@@ -76,6 +76,7 @@ TEST(InitialMapsTest, KnnGraphOfSeparatedClustersIsConnected) {
   }
   InitialMapOptions options;
   options.num_neighbors = 2;
+  options.num_random_neighbors = 0;
   const auto pairs = SelectPairs(descriptors, options);
   EXPECT_TRUE(ConnectedByBfs(36, pairs));
   const std::set<std::pair<int, int>> unique(pairs.begin(), pairs.end());
@@ -88,6 +89,49 @@ TEST(InitialMapsTest, KnnGraphOfSeparatedClustersIsConnected) {
   }
   EXPECT_EQ(cross, 4);  // two tree edges between clusters, in both directions
   EXPECT_LT(pairs.size(), 36u * 35u / 4);  // sparse
+}
+
+TEST(InitialMapsTest, RandomPartnersLinkSeparatedClusters) {
+  // The clusters above, 2 nearest neighbours and 3 random partners per shape: the
+  // partners are drawn from the whole collection, so about 2/3 of them cross clusters.
+  std::vector<Eigen::VectorXd> descriptors;
+  for (int c = 0; c < 3; ++c) {
+    for (int i = 0; i < 12; ++i) {
+      Eigen::VectorXd d(4);
+      for (int k = 0; k < 4; ++k) d[k] = (k + 1) * (1.0 + 5.0 * c) + 0.001 * i;
+      descriptors.push_back(d);
+    }
+  }
+  InitialMapOptions options;
+  options.num_neighbors = 2;
+  options.num_random_neighbors = 3;
+  const auto pairs = SelectPairs(descriptors, options);
+  EXPECT_EQ(pairs, SelectPairs(descriptors, options));  // seeded: the same every time
+  EXPECT_TRUE(ConnectedByBfs(36, pairs));
+  const std::set<std::pair<int, int>> unique(pairs.begin(), pairs.end());
+  EXPECT_EQ(unique.size(), pairs.size());
+  std::vector<int> degree(36, 0);
+  int cross = 0;
+  for (const auto& [a, b] : pairs) {
+    EXPECT_NE(a, b);
+    EXPECT_TRUE(unique.count({b, a})) << a << " " << b;
+    ++degree[a];
+    cross += a / 12 != b / 12;
+  }
+  // Each shape drew 3 partners it did not have yet, besides its 2 nearest.
+  for (int i = 0; i < 36; ++i) EXPECT_GE(degree[i], 5) << i;
+  // 108 draws, 2/3 of them across clusters in expectation (72); far more than the
+  // 2 tree edges the graph has without them.
+  EXPECT_GT(cross / 2, 40);
+  EXPECT_LE(pairs.size(), 2u * (36 * 2 + 36 * 3 + 35));
+}
+
+TEST(InitialMapsTest, RandomPartnersStopAtTheCompleteGraph) {
+  std::vector<Eigen::VectorXd> descriptors;
+  for (int i = 0; i < 30; ++i) descriptors.push_back(Eigen::VectorXd::Constant(3, i + 1.0));
+  InitialMapOptions options;
+  options.num_random_neighbors = 1000;
+  EXPECT_EQ(SelectPairs(descriptors, options).size(), 30u * 29u);
 }
 
 class RecordingProgress : public ProgressSink {

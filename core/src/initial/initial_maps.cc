@@ -8,6 +8,7 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <random>
 #include <set>
 
 #include "absl/strings/str_cat.h"
@@ -40,6 +41,9 @@ absl::Status InitialMapOptions::Validate() const {
     return absl::InvalidArgumentError("all_pairs_max_shapes must be in [2, 1000]");
   }
   if (num_neighbors < 1) return absl::InvalidArgumentError("num_neighbors must be >= 1");
+  if (num_random_neighbors < 0) {
+    return absl::InvalidArgumentError("num_random_neighbors must be >= 0");
+  }
   if (shape_descriptor_size < 1) {
     return absl::InvalidArgumentError("shape_descriptor_size must be >= 1");
   }
@@ -96,6 +100,20 @@ std::vector<std::pair<int, int>> SelectPairs(
     });
     for (int r = 0; r < k; ++r)
       edges.emplace(std::min(i, order[r]), std::max(i, order[r]));
+  }
+  // Random partners: long-range edges, so that no group of similar shapes hangs on a
+  // few maps to the rest (a flip that the group's maps agree on would survive).
+  std::mt19937_64 random(20121106);
+  for (int i = 0; i < n; ++i) {
+    std::vector<int> others;
+    for (int j = 0; j < n; ++j) {
+      if (j != i && !edges.contains({std::min(i, j), std::max(i, j)})) others.push_back(j);
+    }
+    const int r = std::min<int>(options.num_random_neighbors, others.size());
+    for (int d = 0; d < r; ++d) {  // partial Fisher-Yates: r distinct draws
+      std::swap(others[d], others[d + random() % (others.size() - d)]);
+      edges.emplace(std::min(i, others[d]), std::max(i, others[d]));
+    }
   }
   // Prim's minimum spanning tree on the complete graph: connected by construction.
   std::vector<double> best(n, std::numeric_limits<double>::infinity());

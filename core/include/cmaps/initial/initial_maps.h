@@ -7,8 +7,14 @@
 // beyond, a sparse graph: each shape's num_neighbors nearest shapes in a shape-level
 // descriptor space (the first eigenvalues of the unit-area Laplacian, an isometry
 // invariant; distance sum_i ((a_i - b_i) / (a_i + b_i))^2), plus the edges of its
-// minimum spanning tree so that the graph is connected by construction, each edge in
-// both directions.
+// minimum spanning tree so that the graph is connected by construction, plus
+// num_random_neighbors partners per shape drawn uniformly among the shapes it is not
+// linked to yet (seeded: the same pairs in every run and every shard), each edge in
+// both directions. The random partners make the graph an expander: without them a group
+// of similar shapes can hang on a few maps to the rest, and a left-right flip that
+// those maps agree on is consistent along every cycle, so no synchronisation sees it
+// (docs/DECISIONS.md, "matcher model graph"; 4 partners took FAUST-100 from 0.053 to
+// 0.042 and 100 generated figures from 0.108 to 0.043).
 #ifndef CMAPS_INITIAL_INITIAL_MAPS_H_
 #define CMAPS_INITIAL_INITIAL_MAPS_H_
 
@@ -33,6 +39,7 @@ struct InitialMapOptions {
   MatcherOptions matcher;
   int all_pairs_max_shapes = 24;   // n <= this: all n (n - 1) ordered pairs
   int num_neighbors = 8;           // otherwise: k nearest shapes (plus MST edges)
+  int num_random_neighbors = 4;    // and r random partners per shape (seeded)
   int shape_descriptor_size = 30;  // eigenvalues 1..L of the shape-level descriptor
   int num_threads = 2;             // OpenMP threads over shapes and pairs
   absl::Status Validate() const;
