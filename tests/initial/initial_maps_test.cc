@@ -128,7 +128,8 @@ TEST(InitialMapsTest, RandomPartnersLinkSeparatedClusters) {
 
 TEST(InitialMapsTest, RandomPartnersStopAtTheCompleteGraph) {
   std::vector<Eigen::VectorXd> descriptors;
-  for (int i = 0; i < 30; ++i) descriptors.push_back(Eigen::VectorXd::Constant(3, i + 1.0));
+  for (int i = 0; i < 30; ++i)
+    descriptors.push_back(Eigen::VectorXd::Constant(3, i + 1.0));
   InitialMapOptions options;
   options.num_random_neighbors = 1000;
   EXPECT_EQ(SelectPairs(descriptors, options).size(), 30u * 29u);

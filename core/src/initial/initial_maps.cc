@@ -107,7 +107,8 @@ std::vector<std::pair<int, int>> SelectPairs(
   for (int i = 0; i < n; ++i) {
     std::vector<int> others;
     for (int j = 0; j < n; ++j) {
-      if (j != i && !edges.contains({std::min(i, j), std::max(i, j)})) others.push_back(j);
+      if (j != i && !edges.contains({std::min(i, j), std::max(i, j)}))
+        others.push_back(j);
     }
     const int r = std::min<int>(options.num_random_neighbors, others.size());
     for (int d = 0; d < r; ++d) {  // partial Fisher-Yates: r distinct draws
