@@ -12,6 +12,7 @@
 #include "cmaps/base/status_macros.h"
 #include "cmaps/network/edge_weights.h"
 #include "cmaps/network/network.h"
+#include "cmaps/shape/shape.h"
 #include "network/internal/seed_search.h"
 
 namespace cmaps {
@@ -319,8 +320,7 @@ absl::StatusOr<Network> BuildNetwork(std::span<const Shape> shapes,
   sum.num_shapes = n;
   sum.num_bases = static_cast<int>(bases.size());
 
-  std::vector<int> counts(n), base_ids;
-  for (int i = 0; i < n; ++i) counts[i] = shapes[i].num_samples();
+  std::vector<int> counts = SampleCounts(shapes), base_ids;
   for (const BaseMaps& b : bases) base_ids.push_back(b.base);
   CMAPS_ASSIGN_OR_RETURN(const VertexLayout layout,
                          VertexLayout::Create(counts, base_ids));

@@ -467,8 +467,7 @@ class StagedBuild {
     CMAPS_ASSIGN_OR_RETURN(const auto edges, ModelGraphEdges(valid));
     const int n = static_cast<int>(shapes.size());
     ModelGraph graph(n);
-    std::vector<int> samples(n);
-    for (int i = 0; i < n; ++i) samples[i] = shapes[i].num_samples();
+    const std::vector<int> samples = SampleCounts(shapes);
     int failed = 0;
     for (const auto& [i, j] : edges) {
       absl::StatusOr<SnapshotFile> record = work_.Read(kInitialMaps, PairItem(i, j));

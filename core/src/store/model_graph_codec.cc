@@ -21,8 +21,7 @@ std::string EncodeModelGraph(const ModelGraph& graph) {
 absl::StatusOr<ModelGraph> DecodeModelGraph(std::string_view bytes,
                                             std::span<const Shape> shapes) {
   const int n = static_cast<int>(shapes.size());
-  std::vector<int> samples_per_shape;
-  for (const Shape& shape : shapes) samples_per_shape.push_back(shape.num_samples());
+  const std::vector<int> samples_per_shape = SampleCounts(shapes);
   ByteReader in(bytes);
   CMAPS_ASSIGN_OR_RETURN(const uint64_t count, in.Get<uint64_t>());
   if (count > in.remaining()) return absl::DataLossError("initial maps: bad map count");
