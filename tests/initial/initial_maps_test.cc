@@ -61,9 +61,8 @@ TEST(InitialMapsTest, SmallCollectionsGetAllOrderedPairs) {
   for (const auto& [a, b] : pairs) EXPECT_NE(a, b);
 }
 
-TEST(InitialMapsTest, KnnGraphOfSeparatedClustersIsConnected) {
-  // Three far-apart clusters of 12 shapes: 2 nearest neighbours stay inside a cluster,
-  // so only the spanning-tree edges can connect them.
+// Shape descriptors of three far-apart clusters of 12 shapes (shape i in cluster i / 12).
+std::vector<Eigen::VectorXd> ThreeClusters() {
   std::mt19937 rng(3);
   std::uniform_real_distribution<double> jitter(0.0, 0.01);
   std::vector<Eigen::VectorXd> descriptors;
@@ -74,6 +73,13 @@ TEST(InitialMapsTest, KnnGraphOfSeparatedClustersIsConnected) {
       descriptors.push_back(d);
     }
   }
+  return descriptors;
+}
+
+TEST(InitialMapsTest, KnnGraphOfSeparatedClustersIsConnected) {
+  // 2 nearest neighbours stay inside a cluster, so only the spanning-tree edges can
+  // connect them.
+  const std::vector<Eigen::VectorXd> descriptors = ThreeClusters();
   InitialMapOptions options;
   options.num_neighbors = 2;
   options.num_random_neighbors = 0;
@@ -92,16 +98,9 @@ TEST(InitialMapsTest, KnnGraphOfSeparatedClustersIsConnected) {
 }
 
 TEST(InitialMapsTest, RandomPartnersLinkSeparatedClusters) {
-  // The clusters above, 2 nearest neighbours and 3 random partners per shape: the
-  // partners are drawn from the whole collection, so about 2/3 of them cross clusters.
-  std::vector<Eigen::VectorXd> descriptors;
-  for (int c = 0; c < 3; ++c) {
-    for (int i = 0; i < 12; ++i) {
-      Eigen::VectorXd d(4);
-      for (int k = 0; k < 4; ++k) d[k] = (k + 1) * (1.0 + 5.0 * c) + 0.001 * i;
-      descriptors.push_back(d);
-    }
-  }
+  // 2 nearest neighbours and 3 random partners per shape: the partners are drawn from
+  // the whole collection, so about 2/3 of them cross clusters.
+  const std::vector<Eigen::VectorXd> descriptors = ThreeClusters();
   InitialMapOptions options;
   options.num_neighbors = 2;
   options.num_random_neighbors = 3;

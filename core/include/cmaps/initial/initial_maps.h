@@ -14,7 +14,7 @@
 // of similar shapes can hang on a few maps to the rest, and a left-right flip that
 // those maps agree on is consistent along every cycle, so no synchronisation sees it
 // (docs/DECISIONS.md, "matcher model graph"; 4 partners took FAUST-100 from 0.053 to
-// 0.042 and 100 generated figures from 0.108 to 0.043).
+// 0.042 and 100 generated figures from 0.108 to 0.038).
 #ifndef CMAPS_INITIAL_INITIAL_MAPS_H_
 #define CMAPS_INITIAL_INITIAL_MAPS_H_
 
