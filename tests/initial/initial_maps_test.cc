@@ -76,6 +76,25 @@ std::vector<Eigen::VectorXd> ThreeClusters() {
   return descriptors;
 }
 
+// What every sparse model graph must be: connected, no pair twice, no shape paired with
+// itself, each map in both directions.
+void ExpectConnectedSymmetricPairs(int n, const std::vector<std::pair<int, int>>& pairs) {
+  EXPECT_TRUE(ConnectedByBfs(n, pairs));
+  const std::set<std::pair<int, int>> unique(pairs.begin(), pairs.end());
+  EXPECT_EQ(unique.size(), pairs.size());
+  for (const auto& [a, b] : pairs) {
+    EXPECT_NE(a, b);
+    EXPECT_TRUE(unique.count({b, a})) << a << " " << b;
+  }
+}
+
+// Pairs whose two shapes lie in different clusters of ThreeClusters().
+int CrossClusterPairs(const std::vector<std::pair<int, int>>& pairs) {
+  int cross = 0;
+  for (const auto& [a, b] : pairs) cross += a / 12 != b / 12;
+  return cross;
+}
+
 TEST(InitialMapsTest, KnnGraphOfSeparatedClustersIsConnected) {
   // 2 nearest neighbours stay inside a cluster, so only the spanning-tree edges can
   // connect them.
@@ -84,16 +103,9 @@ TEST(InitialMapsTest, KnnGraphOfSeparatedClustersIsConnected) {
   options.num_neighbors = 2;
   options.num_random_neighbors = 0;
   const auto pairs = SelectPairs(descriptors, options);
-  EXPECT_TRUE(ConnectedByBfs(36, pairs));
-  const std::set<std::pair<int, int>> unique(pairs.begin(), pairs.end());
-  EXPECT_EQ(unique.size(), pairs.size());
-  int cross = 0;
-  for (const auto& [a, b] : pairs) {
-    EXPECT_NE(a, b);
-    EXPECT_TRUE(unique.count({b, a})) << a << " " << b;  // both directions
-    cross += a / 12 != b / 12;
-  }
-  EXPECT_EQ(cross, 4);  // two tree edges between clusters, in both directions
+  ExpectConnectedSymmetricPairs(36, pairs);
+  // two tree edges between clusters, in both directions
+  EXPECT_EQ(CrossClusterPairs(pairs), 4);
   EXPECT_LT(pairs.size(), 36u * 35u / 4);  // sparse
 }
 
@@ -106,22 +118,14 @@ TEST(InitialMapsTest, RandomPartnersLinkSeparatedClusters) {
   options.num_random_neighbors = 3;
   const auto pairs = SelectPairs(descriptors, options);
   EXPECT_EQ(pairs, SelectPairs(descriptors, options));  // seeded: the same every time
-  EXPECT_TRUE(ConnectedByBfs(36, pairs));
-  const std::set<std::pair<int, int>> unique(pairs.begin(), pairs.end());
-  EXPECT_EQ(unique.size(), pairs.size());
+  ExpectConnectedSymmetricPairs(36, pairs);
   std::vector<int> degree(36, 0);
-  int cross = 0;
-  for (const auto& [a, b] : pairs) {
-    EXPECT_NE(a, b);
-    EXPECT_TRUE(unique.count({b, a})) << a << " " << b;
-    ++degree[a];
-    cross += a / 12 != b / 12;
-  }
+  for (const auto& [a, b] : pairs) ++degree[a];
   // Each shape drew 3 partners it did not have yet, besides its 2 nearest.
   for (int i = 0; i < 36; ++i) EXPECT_GE(degree[i], 5) << i;
   // 108 draws, 2/3 of them across clusters in expectation (72); far more than the
   // 2 tree edges the graph has without them.
-  EXPECT_GT(cross / 2, 40);
+  EXPECT_GT(CrossClusterPairs(pairs) / 2, 40);
   EXPECT_LE(pairs.size(), 2u * (36 * 2 + 36 * 3 + 35));
 }
 
