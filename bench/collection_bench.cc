@@ -8,7 +8,7 @@
 //       [--initial matcher | --wrong F] [--pairs knn:K|all] [--patch R] [--seed S]
 //       [--dense 0|1] [--max-bases B] [--iterations I] [--exponent P] [--row-cap R]
 //       [--joint-iterations J] [--matcher-pairs all|knn:K] [--greedy-target-budget T]
-//       [--prune 0|1] [--prune-sigma S] [--prune-relative R]
+//       [--prune 0|1] [--prune-sigma S] [--prune-relative R] [--extremities 0|1]
 //
 // Shapes: every (count / N)-th mesh of the folder in name order (FAUST-20 is
 // `--shapes 20` on faust5k), or every mesh whose name starts with PREFIX followed by
@@ -28,7 +28,8 @@
 // default: all pairs up to 24 shapes). --greedy-target-budget sets
 // NetworkOptions::greedy_target_budget (0: the greedy measures the maps into every
 // shape). --prune 0 switches the cycle pruning of the initial maps off, --prune-sigma
-// and --prune-relative set its bounds (sync/cycle_pruning.h).
+// and --prune-relative set its bounds (sync/cycle_pruning.h). --extremities 1 guides
+// the matcher by the shapes' matched extremities (InitialMapOptions::match_extremities).
 #include <sys/resource.h>
 #include <unistd.h>
 
@@ -113,6 +114,7 @@ int main(int argc, char** argv) {
       kProgram, argc, argv,
       cmaps::bench::WithFlags({{"collection", true},
                                {"random-pairs", true},
+                               {"extremities", true},
                                {"shapes", true},
                                {"class", true},
                                {"samples", true},
@@ -142,8 +144,10 @@ int main(int argc, char** argv) {
   }
   int dense = 0;
   int prune = 1;
+  int extremities = 0;
   const bool ok =
       cmaps::bench::ReadInt(kProgram, *flags, "prune", 0, 1, &prune) &&
+      cmaps::bench::ReadInt(kProgram, *flags, "extremities", 0, 1, &extremities) &&
       cmaps::bench::ReadDouble(kProgram, *flags, "prune-sigma", 0.0, 1e6,
                                &options.maps.pruning.min_score_sigma) &&
       cmaps::bench::ReadDouble(kProgram, *flags, "prune-relative", 1.0, 1e6,
@@ -167,6 +171,7 @@ int main(int argc, char** argv) {
                             &options.maps.diffusion.max_row_nonzeros);
   if (!ok) return 2;
   options.maps.pruning.enabled = prune == 1;
+  options.initial.match_extremities = extremities == 1;
   if (const std::optional<std::string> word = flags->Get("matcher-pairs")) {
     const std::optional<int> degree = cmaps::bench::ParseGraphDegree(*word);
     if (!degree) {

@@ -9,7 +9,8 @@
 //       [--dense 0|1] [--max-bases B] [--zoomout-final K] [--basis K]
 //       [--orientation-weight W] [--reversed 0|1] [--weight-scale W]
 //       [--extra-basis K1,K2,...] [--selection K]
-//       [--multi-start-above D]
+//       [--multi-start-above D] [--truth-guides 0|1]
+//       [--extremities 0|1] [--alternatives K]
 //
 // Class: the 20 meshes N .. N+19 (ant is 81, hand 181; the data's README lists all).
 // --shapes K takes K of them, evenly spaced (for quick iterations; the table
@@ -17,8 +18,12 @@
 // mirror swaps the lines paired in Corrs/C.sym.info, C = (N - 1) / 20 + 1. Sample maps
 // are evaluated by snapping the feature vertex to its nearest sample; --dense 1 also
 // evaluates both map sets made dense on vertices (the "consistent, dense").
-// The remaining flags override matcher options, for experiments. Exits 0 with a
-// message when the data is absent.
+// The remaining flags override matcher options, for experiments. --truth-guides 1 is
+// an oracle for experiments: the features of even lines guide the matcher (as the
+// user's maps of `cmaps build --refine-with-matcher`), and only the odd lines are
+// evaluated. --extremities 1 sets InitialMapOptions::match_extremities, --alternatives
+// its number of extremity matches per pair. Exits 0 with a message when the
+// data is absent.
 #include <unistd.h>
 
 #include <Eigen/Geometry>
@@ -45,6 +50,7 @@
 #include "cmaps/mesh/off_writer.h"
 #include "cmaps/pipeline/build_pipeline.h"
 #include "cmaps/pipeline/collection_evaluation.h"
+#include "cmaps/shape/shape.h"
 
 namespace {
 
@@ -144,6 +150,13 @@ bool ParseFlag(absl::string_view flag, absl::string_view value, cmaps::BuildOpti
     }
     return true;
   }
+  if (flag == "--extremities") {
+    o.initial.match_extremities = value == "1";
+    return value == "0" || value == "1";
+  }
+  if (flag == "--alternatives") {
+    return absl::SimpleAtoi(value, &o.initial.extremity_matcher.alternatives);
+  }
   if (flag == "--reversed") {
     m.try_reversed_orientation = value == "1";
     return value == "0" || value == "1";
@@ -166,7 +179,37 @@ const std::vector<cmaps::cli::FlagSpec> kFlags = {{"data", true},
                                                   {"weight-scale", true},
                                                   {"extra-basis", true},
                                                   {"selection", true},
-                                                  {"multi-start-above", true}};
+                                                  {"multi-start-above", true},
+                                                  {"truth-guides", true},
+                                                  {"extremities", true},
+                                                  {"alternatives", true}};
+
+// The oracle's guides: every ordered pair, the features of even lines, in the CSV of
+// maps/initial_map_csv.h.
+absl::Status WriteTruthGuides(const std::vector<std::filesystem::path>& files,
+                              const std::vector<std::vector<int>>& features,
+                              const std::filesystem::path& csv) {
+  std::ofstream out(csv);
+  out << "source_shape,target_shape,source_vertex,target_vertex\n";
+  for (size_t a = 0; a < files.size(); ++a) {
+    for (size_t b = 0; b < files.size(); ++b) {
+      if (a == b) continue;
+      for (size_t k = 0; k < features[a].size(); k += 2) {
+        out << files[a].stem().string() << ',' << files[b].stem().string() << ','
+            << features[a][k] << ',' << features[b][k] << '\n';
+      }
+    }
+  }
+  out.close();
+  return out ? absl::OkStatus() : absl::InternalError("cannot write the guides");
+}
+
+// The odd lines of `features` (the oracle's held-out features).
+std::vector<int> OddLines(const std::vector<int>& features) {
+  std::vector<int> out;
+  for (size_t k = 1; k < features.size(); k += 2) out.push_back(features[k]);
+  return out;
+}
 
 }  // namespace
 
@@ -175,6 +218,7 @@ int main(int argc, char** argv) {
       std::filesystem::path(CMAPS_SHARED_DATA_DIR) / "shrec07dev";
   int first = 81, num_shapes = 20;
   uint64_t seed = 1;
+  bool truth_guides = false;
   cmaps::CollectionEvaluationOptions evaluation;
   cmaps::BuildOptions options;
   options.preprocess.num_samples = 512;
@@ -195,6 +239,9 @@ int main(int argc, char** argv) {
       ok = absl::SimpleAtoi(value, &num_shapes) && num_shapes >= 2 && num_shapes <= 20;
     } else if (flag == "--seed") {
       ok = absl::SimpleAtoi(value, &seed);
+    } else if (flag == "--truth-guides") {
+      ok = value == "0" || value == "1";
+      truth_guides = value == "1";
     } else if (flag == "--dense") {
       ok = value == "0" || value == "1";
       evaluation.dense_vertex_maps = value == "1";
@@ -238,6 +285,14 @@ int main(int argc, char** argv) {
       ReadSymmetry(data / "Corrs" / absl::StrCat(class_id, ".sym.info"),
                    static_cast<int>(features.front().size()));
 
+  if (truth_guides) {
+    options.initial_maps_csv = moved / "guides.csv";
+    options.refine_with_matcher = true;
+    if (absl::Status st = WriteTruthGuides(files, features, *options.initial_maps_csv);
+        !st.ok()) {
+      return Fail(st);
+    }
+  }
   StageLog progress;
   cmaps::BuildSummary summary;
   absl::StatusOr<cmaps::BuiltCollection> built =
@@ -253,10 +308,10 @@ int main(int argc, char** argv) {
                      [&](const auto& p) { return p.stem().string() == shape.name; }) -
         files.begin());
     cmaps::ShapeGroundTruth gt;
-    gt.template_to_vertex = features[s];
     std::vector<int> mirrored(features[s].size());
     for (size_t k = 0; k < mirrored.size(); ++k) mirrored[k] = features[s][partner[k]];
-    gt.template_to_vertex_mirrored = std::move(mirrored);
+    gt.template_to_vertex = truth_guides ? OddLines(features[s]) : features[s];
+    gt.template_to_vertex_mirrored = truth_guides ? OddLines(mirrored) : mirrored;
     truth.push_back(std::move(gt));
   }
   absl::StatusOr<cmaps::CollectionAccuracy> accuracy =

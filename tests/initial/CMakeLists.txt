@@ -12,3 +12,8 @@ cmaps_cc_test(NAME initial_pruned_nearest_rows_test SRCS pruned_nearest_rows_tes
   DEPS cmaps::testing cmaps::initial)
 cmaps_cc_test(NAME initial_map_orientation_test SRCS map_orientation_test.cc
   DEPS cmaps::testing cmaps::initial)
+cmaps_cc_test(NAME initial_extremities_test SRCS extremities_test.cc DEPS cmaps::initial)
+cmaps_cc_test(NAME initial_candidate_selection_test SRCS candidate_selection_test.cc
+  DEPS cmaps::initial)
+cmaps_cc_test(NAME initial_extremity_matcher_test SRCS extremity_matcher_test.cc
+  DEPS cmaps::initial cmaps::collection)

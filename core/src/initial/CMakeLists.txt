@@ -6,7 +6,10 @@ cmaps_cc_library(
   HDRS
     cmaps/initial/dense_map.h
     cmaps/initial/dense_shape_data.h
+    cmaps/initial/candidate_selection.h
     cmaps/initial/descriptors.h
+    cmaps/initial/extremities.h
+    cmaps/initial/extremity_matcher.h
     cmaps/initial/functional_map.h
     cmaps/initial/initial_maps.h
     cmaps/initial/laplacian.h
@@ -16,6 +19,7 @@ cmaps_cc_library(
     cmaps/initial/spectral_basis.h
   SRCS laplacian.cc spectral_basis.cc descriptors.cc shape_spectrum.cc functional_map.cc
        pairwise_matcher.cc initial_maps.cc dense_map.cc dense_shape_data.cc map_orientation.cc
+       extremities.cc extremity_matcher.cc candidate_selection.cc
        internal/nearest_rows.cc internal/pruned_nearest_rows.cc internal/spectral_zoomout.cc
   DEPS cmaps::base cmaps::shape cmaps::maps cmaps::mesh Eigen3::Eigen absl::status absl::statusor
        absl::strings absl::str_format absl::flat_hash_map OpenMP::OpenMP_CXX)

@@ -14,6 +14,7 @@
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
 #include "cmaps/base/status_macros.h"
+#include "cmaps/initial/candidate_selection.h"
 
 namespace cmaps {
 namespace {
@@ -37,6 +38,7 @@ double DescriptorDistance(const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
 absl::Status InitialMapOptions::Validate() const {
   CMAPS_RETURN_IF_ERROR(spectrum.Validate());
   CMAPS_RETURN_IF_ERROR(matcher.Validate());
+  CMAPS_RETURN_IF_ERROR(extremity_matcher.Validate());
   if (all_pairs_max_shapes < 2 || all_pairs_max_shapes > 1000) {
     return absl::InvalidArgumentError("all_pairs_max_shapes must be in [2, 1000]");
   }
@@ -56,10 +58,13 @@ absl::Status InitialMapOptions::Validate() const {
 std::string InitialMapSummary::BriefReport() const {
   return absl::StrFormat(
       "initial maps: %d shapes, %d maps (%s), %d failed; spectra %.2f s (slowest "
-      "eigensolve %.2f s), matching %.2f s; mean weight %.3f, mean distortion %.4f",
+      "eigensolve %.2f s), matching %.2f s; mean weight %.3f, mean distortion %.4f%s",
       num_shapes, num_maps, all_pairs ? "all pairs" : "kNN + MST", num_failed_pairs,
       spectrum_seconds, max_eigensolve_seconds, matching_seconds, mean_weight,
-      mean_distortion);
+      mean_distortion,
+      candidates_changed > 0
+          ? absl::StrFormat("; %d pairs took another candidate", candidates_changed)
+          : "");
 }
 
 Eigen::VectorXd ShapeDescriptor(const ShapeSpectrum& spectrum, int size) {
@@ -220,8 +225,39 @@ absl::Status CheckSpectra(std::span<const Shape> shapes,
   return absl::OkStatus();
 }
 
+using PairCandidates = absl::StatusOr<std::vector<PairwiseMatch>>;
+
+// Per pair: the chosen candidate (candidate_selection.h over the pairs that have
+// candidates), or the pair's error.
+std::vector<absl::StatusOr<PairwiseMatch>> ChooseCandidates(
+    std::span<const Shape> shapes, const std::vector<std::pair<int, int>>& pairs,
+    std::vector<PairCandidates>& candidates, InitialMapSummary& summary) {
+  std::vector<std::pair<int, int>> matched;
+  std::vector<std::vector<PointMap>> maps;
+  for (size_t p = 0; p < pairs.size(); ++p) {
+    if (!candidates[p].ok()) continue;
+    matched.push_back(pairs[p]);
+    maps.emplace_back();
+    for (const PairwiseMatch& match : *candidates[p]) maps.back().push_back(match.map);
+  }
+  const CandidateSelection selection = SelectConsistentCandidates(shapes, matched, maps);
+  summary.candidates_changed = selection.changed;
+  std::vector<absl::StatusOr<PairwiseMatch>> out;
+  size_t next = 0;
+  for (PairCandidates& pair : candidates) {
+    if (!pair.ok()) {
+      out.push_back(pair.status());
+    } else {
+      out.push_back(std::move((*pair)[selection.chosen[next++]]));
+    }
+  }
+  return out;
+}
+
 // The matcher on `pairs`, in parallel; pair p guided by guides[p] when there are
-// guides (MatchShapes). The summary's all_pairs is the caller's.
+// guides (MatchShapes), or by the shapes' extremities when options ask for them
+// (extremity_matcher.h, then candidate_selection.h). The summary's all_pairs is the
+// caller's.
 absl::StatusOr<ModelGraph> MatchPairs(std::span<const Shape> shapes,
                                       std::span<const ShapeSpectrum> spectra,
                                       const std::vector<std::pair<int, int>>& pairs,
@@ -233,10 +269,15 @@ absl::StatusOr<ModelGraph> MatchPairs(std::span<const Shape> shapes,
   NullProgress null_progress;
   ProgressSink* sink = progress != nullptr ? progress : &null_progress;
   const auto start = std::chrono::steady_clock::now();
+  const bool by_extremities = options.match_extremities && guides.empty();
+  std::vector<std::vector<int>> extremities(by_extremities ? n : 0);
+  for (size_t i = 0; i < extremities.size(); ++i) {
+    extremities[i] = FindExtremities(shapes[i], options.extremity_matcher.extremities);
+  }
   static const PointMap kNoGuide;
   const int num_pairs = static_cast<int>(pairs.size());
-  std::vector<absl::StatusOr<PairwiseMatch>> matches(
-      num_pairs, absl::StatusOr<PairwiseMatch>(absl::UnknownError("not run")));
+  std::vector<PairCandidates> candidates(num_pairs,
+                                         PairCandidates(absl::UnknownError("not run")));
   std::atomic<int> done{0};
   std::atomic<bool> cancelled{false};
   sink->BeginStage("initial maps", num_pairs);
@@ -247,17 +288,29 @@ absl::StatusOr<ModelGraph> MatchPairs(std::span<const Shape> shapes,
       continue;
     }
     const auto [i, j] = pairs[p];
-    matches[p] = MatchShapes(shapes[i], spectra[i], shapes[j], spectra[j],
-                             options.matcher, guides.empty() ? kNoGuide : *guides[p]);
+    if (by_extremities) {
+      candidates[p] = MatchCandidatesByExtremities(
+          shapes[i], spectra[i], extremities[i], shapes[j], spectra[j], extremities[j],
+          options.matcher, options.extremity_matcher);
+    } else if (absl::StatusOr<PairwiseMatch> match =
+                   MatchShapes(shapes[i], spectra[i], shapes[j], spectra[j],
+                               options.matcher, guides.empty() ? kNoGuide : *guides[p]);
+               match.ok()) {
+      candidates[p] = std::vector<PairwiseMatch>{*std::move(match)};
+    } else {
+      candidates[p] = match.status();
+    }
     const int finished = ++done;
 #pragma omp critical(cmaps_initial_progress)
     sink->Advance(finished);
   }
   if (cancelled.load()) return absl::CancelledError("initial maps cancelled");
+  InitialMapSummary local;
+  std::vector<absl::StatusOr<PairwiseMatch>> matches =
+      ChooseCandidates(shapes, pairs, candidates, local);
 
   ModelGraph graph(n);
   const std::vector<int> samples_per_shape = SampleCounts(shapes);
-  InitialMapSummary local;
   local.num_shapes = n;
   for (int p = 0; p < num_pairs; ++p) {
     const auto [i, j] = pairs[p];

@@ -27,6 +27,7 @@
 #include "absl/status/status.h"
 #include "absl/status/statusor.h"
 #include "cmaps/base/progress.h"
+#include "cmaps/initial/extremity_matcher.h"
 #include "cmaps/initial/pairwise_matcher.h"
 #include "cmaps/initial/shape_spectrum.h"
 #include "cmaps/maps/model_graph.h"
@@ -42,6 +43,10 @@ struct InitialMapOptions {
   int num_random_neighbors = 4;    // and r random partners per shape (seeded)
   int shape_descriptor_size = 30;  // eigenvalues 1..L of the shape-level descriptor
   int num_threads = 2;             // OpenMP threads over shapes and pairs
+  // Guide every pair by its matched extremities (extremity_matcher.h): for
+  // collections of different bodies of one kind.
+  bool match_extremities = false;
+  ExtremityMatcherOptions extremity_matcher;
   absl::Status Validate() const;
 };
 
@@ -55,6 +60,9 @@ struct InitialMapSummary {
   double max_eigensolve_seconds = 0.0;  // slowest single eigensolve
   double mean_weight = 0.0;
   double mean_distortion = 0.0;
+  // With match_extremities: pairs whose map is not their first candidate
+  // (candidate_selection.h).
+  int candidates_changed = 0;
   std::string BriefReport() const;
 };
 
