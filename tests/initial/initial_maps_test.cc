@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <mutex>
 #include <queue>
 #include <random>
@@ -158,7 +159,9 @@ class RecordingProgress : public ProgressSink {
   std::mutex mutex_;
 };
 
-TEST(InitialMapsTest, ThreeShapesEndToEnd) {
+// Three moved copies of the blob with known correspondences; `extremities` switches
+// InitialMapOptions::match_extremities (its candidates, then the choice by cycles).
+void ExpectThreeShapesMatched(bool extremities) {
   const TriangleMesh blob = SymmetricBlob(4);
   std::vector<int> perm1, perm2;
   std::vector<Shape> shapes;
@@ -170,6 +173,7 @@ TEST(InitialMapsTest, ThreeShapesEndToEnd) {
   options.spectrum.operator_size = 30;
   options.spectrum.num_points = 400;
   options.matcher.zoomout.final_size = 60;
+  options.match_extremities = extremities;
   RecordingProgress progress;
   InitialMapSummary summary;
   auto graph = ComputeInitialMaps(shapes, options, &progress, &summary);
@@ -181,15 +185,33 @@ TEST(InitialMapsTest, ThreeShapesEndToEnd) {
   ASSERT_EQ(progress.stages.size(), 2u);
   EXPECT_EQ(progress.totals[1], 6);
   EXPECT_EQ(progress.last_done, 6);
-  // 0 -> 1: sample s of shape 0 must land in the cell of the image of its vertex.
-  const InitialMap* map = graph->Find(0, 1);
-  ASSERT_NE(map, nullptr);
-  int correct = 0;
-  for (int s = 0; s < shapes[0].num_samples(); ++s) {
-    correct += map->map[s] == shapes[1].vertex_to_sample[perm1[shapes[0].samples[s]]];
+  // Every map: sample s must land in the cell of the image of its vertex.
+  const std::vector<const std::vector<int>*> perm = {nullptr, &perm1, &perm2};
+  const auto true_vertex = [&](int shape, int v) {
+    return shape == 0 ? v : (*perm[shape])[v];
+  };
+  for (const InitialMap& m : graph->maps()) {
+    int correct = 0;
+    for (int s = 0; s < shapes[m.source].num_samples(); ++s) {
+      // The blob's vertex behind the source sample, then its copy in the target.
+      const int sample_vertex = shapes[m.source].samples[s];
+      int v = sample_vertex;
+      if (m.source != 0) {
+        v = static_cast<int>(
+            std::find(perm[m.source]->begin(), perm[m.source]->end(), sample_vertex) -
+            perm[m.source]->begin());
+      }
+      correct += m.map[s] == shapes[m.target].vertex_to_sample[true_vertex(m.target, v)];
+    }
+    EXPECT_GE(correct, 76) << m.source << " -> " << m.target;  // 95%: cell borders
+    EXPECT_GT(m.weight, 0.0);
   }
-  EXPECT_GE(correct, 76);  // 95%: a few samples sit on cell borders
-  for (const InitialMap& m : graph->maps()) EXPECT_GT(m.weight, 0.0);
+}
+
+TEST(InitialMapsTest, ThreeShapesEndToEnd) { ExpectThreeShapesMatched(false); }
+
+TEST(InitialMapsTest, ThreeShapesEndToEndByExtremities) {
+  ExpectThreeShapesMatched(true);
 }
 
 TEST(InitialMapsTest, RejectsTooFewShapes) {
