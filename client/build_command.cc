@@ -40,6 +40,13 @@ Builds the consistent-map network of a shape collection and writes it to FILE.
                          mirrored correspondences between meshes of one kind of body;
                          not for different bodies, where the matcher fails (see
                          docs/INPUT.md). Not with --work-dir yet
+  --match-extremities    without --initial-maps: for different bodies of one kind
+                         (animals of several species, hands of several people).
+                         The matcher also runs guided by the shapes' matched
+                         extremities (tips of limbs), and each pair keeps the
+                         candidate map that its cycles with the other shapes agree
+                         with (docs/INPUT.md). About 3x the matching time. Not with
+                         --work-dir yet
   --samples N            samples per shape, M (default 512); a shape whose main
                          component has fewer vertices gets one sample per vertex,
                          and a note names it
@@ -95,6 +102,16 @@ absl::Status ReadOptions(const ParsedFlags& flags, BuildOptions* options) {
   options->refine_with_matcher = flags.Has("refine-with-matcher");
   if (options->refine_with_matcher && !options->initial_maps_csv) {
     return absl::InvalidArgumentError("--refine-with-matcher needs --initial-maps");
+  }
+  options->initial.match_extremities = flags.Has("match-extremities");
+  if (options->initial.match_extremities && options->initial_maps_csv) {
+    return absl::InvalidArgumentError(
+        "--match-extremities is for the built-in matcher: not with --initial-maps");
+  }
+  if (options->initial.match_extremities && flags.Has("work-dir")) {
+    return absl::InvalidArgumentError(
+        "--match-extremities is not supported with --work-dir yet: build in one "
+        "process (without --work-dir)");
   }
   if (options->refine_with_matcher && flags.Has("work-dir")) {
     return absl::InvalidArgumentError(

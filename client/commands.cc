@@ -20,6 +20,7 @@ const std::vector<Command>& Table() {
         {"out", true},
         {"initial-maps", true},
         {"refine-with-matcher", false},
+        {"match-extremities", false},
         {"samples", true},
         {"metric", true},
         {"max-bases", true},

@@ -190,6 +190,30 @@ TEST_F(CliTest, BuildRefinesSparseInitialMapsWithTheMatcher) {
   EXPECT_THAT(staged.output, HasSubstr("not supported with --work-dir"));
 }
 
+// The matcher guided by extremities, with its two usage errors.
+TEST_F(CliTest, BuildMatchesExtremities) {
+  const std::string build = "build --quiet --samples 64 --max-bases 1 --shapes " +
+                            shapes().string() + " --match-extremities";
+  const fs::path out = *root_ / "extremities.cmaps";
+  const CommandResult run = RunCmaps(build + " --out " + out.string());
+  ASSERT_EQ(run.exit_status, 0) << run.output;
+  EXPECT_TRUE(fs::exists(out));
+  const fs::path csv = *root_ / "extremities.csv";
+  ASSERT_EQ(RunCmaps("export --network " + snapshot().string() + " --initial --out " +
+                     csv.string())
+                .exit_status,
+            0);
+  const CommandResult with_maps =
+      RunCmaps(build + " --initial-maps " + csv.string() + " --out " + out.string());
+  EXPECT_EQ(with_maps.exit_status, 2) << with_maps.output;
+  EXPECT_THAT(with_maps.output, HasSubstr("not with --initial-maps"));
+  const CommandResult staged =
+      RunCmaps(build + " --work-dir " + (*root_ / "extremities_work").string() +
+               " --out " + out.string());
+  EXPECT_EQ(staged.exit_status, 2) << staged.output;
+  EXPECT_THAT(staged.output, HasSubstr("not supported with --work-dir"));
+}
+
 // Vertex count from an OFF file's header.
 int OffVertexCount(const fs::path& path) {
   std::ifstream in(path);

@@ -96,5 +96,16 @@ TEST(CandidateSelectionTest, UnmappedRowsAreSkipped) {
   EXPECT_EQ(selection.chosen, (std::vector<int>{1, 0}));
 }
 
+TEST(CandidateSelectionTest, MapDistanceIsTheMeanDistanceOfMappedRows) {
+  const Shape line = Line();
+  // |s - (19 - s)| / 10 averaged over s = 0..19 is 1.0; a row unmapped on one side
+  // drops out (rows 0 and 19 differ by 1.9 each, the remaining 18 rows average 0.9).
+  EXPECT_NEAR(MapDistance(line, Identity(), Reversal()), 1.0, 1e-6);
+  PointMap partial = Identity();
+  partial[0] = partial[19] = kUnmapped;
+  EXPECT_NEAR(MapDistance(line, partial, Reversal()), 0.9, 1e-6);
+  EXPECT_EQ(MapDistance(line, Identity(), Identity()), 0.0);
+}
+
 }  // namespace
 }  // namespace cmaps

@@ -1,6 +1,7 @@
 // Consistent choice among candidate maps (see candidate_selection.h).
 #include "cmaps/initial/candidate_selection.h"
 
+#include <algorithm>
 #include <cstdint>
 
 #include "absl/container/flat_hash_map.h"
@@ -91,6 +92,14 @@ bool CandidateCost(std::span<const Shape> shapes, const Choices& choices, int i,
 }
 
 }  // namespace
+
+double MapDistance(const Shape& target, const PointMap& a, const PointMap& b) {
+  double mean = 0.0;
+  MeanDistance(
+      target, static_cast<int>(std::min(a.size(), b.size())), [&](int s) { return a[s]; },
+      [&](int s) { return b[s]; }, &mean);
+  return mean;
+}
 
 CandidateSelection SelectConsistentCandidates(
     std::span<const Shape> shapes, std::span<const std::pair<int, int>> pairs,

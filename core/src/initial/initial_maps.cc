@@ -8,6 +8,7 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <numeric>
 #include <random>
 #include <set>
 
@@ -227,18 +228,41 @@ absl::Status CheckSpectra(std::span<const Shape> shapes,
 
 using PairCandidates = absl::StatusOr<std::vector<PairwiseMatch>>;
 
+// The order in which a pair's candidates go to the selection: the guided candidate
+// nearest the unguided map (candidate 0) first, as the first choice. The unguided map
+// is often wrong on whole limbs, but mostly right about left and right (its
+// orientation term), so its nearest guided candidate is the likely one (SHREC'07 ant,
+// 20 shapes: 0.189 against 0.218 when the selection starts from the unguided maps).
+std::vector<int> CandidateOrder(const Shape& target,
+                                const std::vector<PairwiseMatch>& candidates) {
+  std::vector<int> order(candidates.size());
+  std::iota(order.begin(), order.end(), 0);
+  if (candidates.size() < 2) return order;
+  const auto distance = [&](int c) {
+    return MapDistance(target, candidates[c].map, candidates[0].map);
+  };
+  int nearest = 1;
+  for (int c = 2; c < static_cast<int>(candidates.size()); ++c) {
+    if (distance(c) < distance(nearest)) nearest = c;
+  }
+  std::swap(order[0], order[nearest]);
+  return order;
+}
+
 // Per pair: the chosen candidate (candidate_selection.h over the pairs that have
 // candidates), or the pair's error.
 std::vector<absl::StatusOr<PairwiseMatch>> ChooseCandidates(
     std::span<const Shape> shapes, const std::vector<std::pair<int, int>>& pairs,
     std::vector<PairCandidates>& candidates, InitialMapSummary& summary) {
   std::vector<std::pair<int, int>> matched;
+  std::vector<std::vector<int>> orders;
   std::vector<std::vector<PointMap>> maps;
   for (size_t p = 0; p < pairs.size(); ++p) {
     if (!candidates[p].ok()) continue;
     matched.push_back(pairs[p]);
+    orders.push_back(CandidateOrder(shapes[pairs[p].second], *candidates[p]));
     maps.emplace_back();
-    for (const PairwiseMatch& match : *candidates[p]) maps.back().push_back(match.map);
+    for (const int c : orders.back()) maps.back().push_back((*candidates[p])[c].map);
   }
   const CandidateSelection selection = SelectConsistentCandidates(shapes, matched, maps);
   summary.candidates_changed = selection.changed;
@@ -248,7 +272,9 @@ std::vector<absl::StatusOr<PairwiseMatch>> ChooseCandidates(
     if (!pair.ok()) {
       out.push_back(pair.status());
     } else {
-      out.push_back(std::move((*pair)[selection.chosen[next++]]));
+      const int chosen = orders[next][selection.chosen[next]];
+      ++next;
+      out.push_back(std::move((*pair)[chosen]));
     }
   }
   return out;

@@ -142,6 +142,12 @@ class StagedBuild {
       return absl::UnimplementedError(
           "refine_with_matcher is not supported by the staged build yet");
     }
+    if (options_.initial.match_extremities) {
+      // The choice among candidates needs every pair's candidates at once; the
+      // shards of initial_maps see only their own pairs.
+      return absl::UnimplementedError(
+          "match_extremities is not supported by the staged build yet");
+    }
     return work_.Open(Fingerprint(input_));
   }
 

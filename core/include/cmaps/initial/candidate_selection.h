@@ -38,6 +38,10 @@ CandidateSelection SelectConsistentCandidates(
     std::span<const Shape> shapes, std::span<const std::pair<int, int>> pairs,
     std::span<const std::vector<PointMap>> candidates, int max_sweeps = 10);
 
+// Mean over the source samples of d_target(a(s), b(s)) (rows unmapped in either map
+// skipped; 0 when none is left): how far apart two maps into `target` are.
+double MapDistance(const Shape& target, const PointMap& a, const PointMap& b);
+
 }  // namespace cmaps
 
 #endif  // CMAPS_INITIAL_CANDIDATE_SELECTION_H_

@@ -32,9 +32,9 @@ struct ExtremityMatcherOptions {
   absl::Status Validate() const;
 };
 
-// The candidates of one pair: the maps guided by the extremity matches, best
-// agreement first, then the unguided map (MatchShapes); only the unguided one when no
-// extremity match has enough agreeing pairs. Fails as MatchShapes fails, or on bad
+// The candidates of one pair: the unguided map (MatchShapes) first, then the maps
+// guided by the extremity matches, best agreement first; only the unguided one when
+// no extremity match has enough agreeing pairs. Fails as MatchShapes fails, or on bad
 // options. `*_extremities` are FindExtremities of the shapes.
 absl::StatusOr<std::vector<PairwiseMatch>> MatchCandidatesByExtremities(
     const Shape& source, const ShapeSpectrum& source_spectrum,
