@@ -111,6 +111,7 @@ CandidateSelection SelectConsistentCandidates(
     changed = false;
     ++out.sweeps;
     for (size_t p = 0; p < pairs.size(); ++p) {
+      if (candidates[p].size() < 2) continue;  // nothing to choose
       const auto [i, j] = pairs[p];
       int best = choices.chosen(static_cast<int>(p));
       double best_cost = 0.0;
