@@ -10,23 +10,19 @@
 
 #include "cmaps/collection/default_collection.h"
 #include "cmaps/shape/shape.h"
+#include "testing/small_spectra.h"
 
 namespace cmaps {
 namespace {
+
+using test::SmallMatcher;
+using test::SmallSpectrum;
 
 struct Figures {
   std::vector<Shape> shapes;
   std::vector<ShapeSpectrum> spectra;
   std::vector<ShapeGroundTruth> truth;
 };
-
-SpectrumOptions SmallSpectrum() {
-  SpectrumOptions options;
-  options.eigen.num_eigenpairs = 60;
-  options.operator_size = 30;
-  options.num_points = 400;
-  return options;
-}
 
 Figures MakeFigures() {
   DefaultCollectionOptions options;
@@ -76,8 +72,7 @@ TEST(ExtremityMatcherTest, UnguidedFirstThenAccurateGuidedCandidates) {
   // Head, hands and feet at least.
   EXPECT_GE(source_tips.size(), 5u);
   EXPECT_GE(target_tips.size(), 5u);
-  MatcherOptions matcher;
-  matcher.zoomout.final_size = 60;
+  const MatcherOptions matcher = SmallMatcher();
   const absl::StatusOr<std::vector<PairwiseMatch>> candidates =
       MatchCandidatesByExtremities(f.shapes[0], f.spectra[0], source_tips, f.shapes[1],
                                    f.spectra[1], target_tips, matcher);

@@ -13,6 +13,7 @@
 #include <string>
 
 #include "testing/initial_shapes.h"
+#include "testing/small_spectra.h"
 
 namespace cmaps {
 namespace {
@@ -169,10 +170,8 @@ void ExpectThreeShapesMatched(bool extremities) {
   shapes.push_back(MakeShape(MovedCopy(blob, false, 3.0, &perm1, 1), 80, 11));
   shapes.push_back(MakeShape(MovedCopy(blob, false, 0.5, &perm2, 2), 80, 29));
   InitialMapOptions options;
-  options.spectrum.eigen.num_eigenpairs = 60;
-  options.spectrum.operator_size = 30;
-  options.spectrum.num_points = 400;
-  options.matcher.zoomout.final_size = 60;
+  options.spectrum = test::SmallSpectrum();
+  options.matcher = test::SmallMatcher();
   options.match_extremities = extremities;
   RecordingProgress progress;
   InitialMapSummary summary;

@@ -12,6 +12,7 @@
 
 #include "cmaps/initial/descriptors.h"
 #include "testing/initial_shapes.h"
+#include "testing/small_spectra.h"
 
 namespace cmaps {
 namespace {
@@ -19,21 +20,9 @@ namespace {
 using test::MakeShape;
 using test::MirrorPartners;
 using test::MovedCopy;
+using test::SmallMatcher;
+using test::SmallSpectrum;
 using test::SymmetricBlob;
-
-SpectrumOptions SmallSpectrum() {
-  SpectrumOptions options;
-  options.eigen.num_eigenpairs = 60;
-  options.operator_size = 30;
-  options.num_points = 400;
-  return options;
-}
-
-MatcherOptions SmallMatcher() {
-  MatcherOptions options;
-  options.zoomout.final_size = 60;
-  return options;
-}
 
 struct Fixture {
   TriangleMesh mesh = SymmetricBlob(4);

@@ -5,6 +5,7 @@
 #   mesh_files.h          polygon soups, independent writers of every format, per-test
 #                         files, the reader tests' LoadBytes / ExpectRefused
 #   initial_shapes.h      the symmetric blob and its moved copies (initial/ tests)
+#   small_spectra.h       spectrum and matcher options small enough for tests
 #   network_collections.h synthetic collections and base maps (network/ tests; its
 #                         ShapeFromPoints also in bench/network_instance.h)
 #   joint_instances.h     random joint-optimisation instances and brute force (sync/)
@@ -15,7 +16,7 @@
 # initial_shapes.h, network_collections.h and joint_instances.h are header-only and
 # need the library of their area, which the tests that include them link anyway;
 # sanitizers.h is header-only and needs nothing; nearest_rows_reference.h is header-only
-# and needs cmaps::initial.
+# and needs cmaps::initial, as small_spectra.h does.
 cmaps_cc_library(
   NAME testing
   PCH eigen
@@ -24,6 +25,7 @@ cmaps_cc_library(
     testing/meshes.h
     testing/mesh_files.h
     testing/initial_shapes.h
+    testing/small_spectra.h
     testing/network_collections.h
     testing/joint_instances.h
     testing/command_runner.h
