@@ -280,6 +280,34 @@ std::vector<absl::StatusOr<PairwiseMatch>> ChooseCandidates(
   return out;
 }
 
+// The candidates of the pair (i, j): the extremity candidates when `extremities` are
+// given, else the one match (guided by `guide` when not empty). Only what the model
+// graph keeps of each (map, weight, distortion) is kept: a functional map is 80 KB.
+PairCandidates MatchPair(std::span<const Shape> shapes,
+                         std::span<const ShapeSpectrum> spectra, int i, int j,
+                         const std::vector<std::vector<int>>& extremities,
+                         const PointMap& guide, const InitialMapOptions& options) {
+  PairCandidates out = std::vector<PairwiseMatch>();
+  if (!extremities.empty()) {
+    out = MatchCandidatesByExtremities(shapes[i], spectra[i], extremities[i], shapes[j],
+                                       spectra[j], extremities[j], options.matcher,
+                                       options.extremity_matcher);
+  } else if (absl::StatusOr<PairwiseMatch> match = MatchShapes(
+                 shapes[i], spectra[i], shapes[j], spectra[j], options.matcher, guide);
+             match.ok()) {
+    out->push_back(*std::move(match));
+  } else {
+    out = match.status();
+  }
+  if (out.ok()) {
+    for (PairwiseMatch& match : *out) {
+      match.functional_map = Eigen::MatrixXd();
+      match.vertex_images = std::vector<int>();
+    }
+  }
+  return out;
+}
+
 // The matcher on `pairs`, in parallel; pair p guided by guides[p] when there are
 // guides (MatchShapes), or by the shapes' extremities when options ask for them
 // (extremity_matcher.h, then candidate_selection.h). The summary's all_pairs is the
@@ -314,18 +342,8 @@ absl::StatusOr<ModelGraph> MatchPairs(std::span<const Shape> shapes,
       continue;
     }
     const auto [i, j] = pairs[p];
-    if (by_extremities) {
-      candidates[p] = MatchCandidatesByExtremities(
-          shapes[i], spectra[i], extremities[i], shapes[j], spectra[j], extremities[j],
-          options.matcher, options.extremity_matcher);
-    } else if (absl::StatusOr<PairwiseMatch> match =
-                   MatchShapes(shapes[i], spectra[i], shapes[j], spectra[j],
-                               options.matcher, guides.empty() ? kNoGuide : *guides[p]);
-               match.ok()) {
-      candidates[p] = std::vector<PairwiseMatch>{*std::move(match)};
-    } else {
-      candidates[p] = match.status();
-    }
+    candidates[p] = MatchPair(shapes, spectra, i, j, extremities,
+                              guides.empty() ? kNoGuide : *guides[p], options);
     const int finished = ++done;
 #pragma omp critical(cmaps_initial_progress)
     sink->Advance(finished);

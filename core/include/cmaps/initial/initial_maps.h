@@ -43,8 +43,9 @@ struct InitialMapOptions {
   int num_random_neighbors = 4;    // and r random partners per shape (seeded)
   int shape_descriptor_size = 30;  // eigenvalues 1..L of the shape-level descriptor
   int num_threads = 2;             // OpenMP threads over shapes and pairs
-  // Guide every pair by its matched extremities (extremity_matcher.h): for
-  // collections of different bodies of one kind.
+  // Three candidates per pair, unguided and guided by the matched extremities
+  // (extremity_matcher.h), one chosen by the cycles through the pair
+  // (candidate_selection.h): for collections of different bodies of one kind.
   bool match_extremities = false;
   ExtremityMatcherOptions extremity_matcher;
   absl::Status Validate() const;
