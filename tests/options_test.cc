@@ -17,6 +17,8 @@
 #include "cmaps/eval/curve_plot.h"
 #include "cmaps/initial/dense_map.h"
 #include "cmaps/initial/descriptors.h"
+#include "cmaps/initial/extremities.h"
+#include "cmaps/initial/extremity_matcher.h"
 #include "cmaps/initial/functional_map.h"
 #include "cmaps/initial/initial_maps.h"
 #include "cmaps/initial/laplacian.h"
@@ -71,6 +73,8 @@ std::vector<Defaults> AllDefaults() {
       CMAPS_DEFAULTS(DenseMapsOptions),
       CMAPS_DEFAULTS(DiffusionOptions),
       CMAPS_DEFAULTS(EigenOptions),
+      CMAPS_DEFAULTS(ExtremityMatcherOptions),
+      CMAPS_DEFAULTS(ExtremityOptions),
       CMAPS_DEFAULTS(FarthestPointSamplingOptions),
       CMAPS_DEFAULTS(FunctionalMapOptions),
       CMAPS_DEFAULTS(GeodesicOptions),
