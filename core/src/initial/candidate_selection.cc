@@ -113,19 +113,22 @@ CandidateSelection SelectConsistentCandidates(
     for (size_t p = 0; p < pairs.size(); ++p) {
       if (candidates[p].size() < 2) continue;  // nothing to choose
       const auto [i, j] = pairs[p];
-      int best = choices.chosen(static_cast<int>(p));
+      const int current = choices.chosen(static_cast<int>(p));
+      int best = current;
       double best_cost = 0.0;
-      if (!CandidateCost(shapes, choices, i, j, candidates[p][best], &best_cost))
+      if (!CandidateCost(shapes, choices, i, j, candidates[p][current], &best_cost)) {
         continue;
+      }
       for (int c = 0; c < static_cast<int>(candidates[p].size()); ++c) {
         double cost = 0.0;
-        if (c != best && CandidateCost(shapes, choices, i, j, candidates[p][c], &cost) &&
+        if (c != current &&
+            CandidateCost(shapes, choices, i, j, candidates[p][c], &cost) &&
             cost < best_cost) {
           best = c;
           best_cost = cost;
         }
       }
-      if (best != choices.chosen(static_cast<int>(p))) {
+      if (best != current) {
         choices.chosen(static_cast<int>(p)) = best;
         changed = true;
       }

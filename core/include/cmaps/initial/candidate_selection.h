@@ -9,10 +9,9 @@
 //   3-cycles  i -> k -> j vs c: d_j(c(s), X_kj(X_ik(s)))
 // (the paper's cycle-consistency measure, eq 16, on the candidates). Sweeps over the
 // pairs replace each choice by its cheapest candidate until no choice changes or
-// max_sweeps pass. A wrong candidate
-// of a pair is inconsistent with the right maps of the other pairs, so as long as most
-// first choices are right, their cycles out-vote it. Pairs without a cycle keep
-// their first candidate.
+// max_sweeps pass. A wrong candidate of a pair is inconsistent with the right maps of
+// the other pairs, so as long as most first choices are right, their cycles out-vote
+// it. Pairs without a cycle, or with a single candidate, keep their first one.
 #ifndef CMAPS_INITIAL_CANDIDATE_SELECTION_H_
 #define CMAPS_INITIAL_CANDIDATE_SELECTION_H_
 
